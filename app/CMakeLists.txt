@@ -1,0 +1,1 @@
+# app: the daasim command line (filled by the app work)

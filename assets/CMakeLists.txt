@@ -1,0 +1,1 @@
+# assets: aircraft models and their generator (filled by the render work)

@@ -1,0 +1,54 @@
+# Compile options every daasim target shares.
+add_library(daasim_options INTERFACE)
+target_compile_options(daasim_options INTERFACE -Wall -Wextra -fopenmp-simd)
+if(DAASIM_WERROR)
+  target_compile_options(daasim_options INTERFACE -Werror)
+endif()
+if(DAASIM_ARCH)
+  target_compile_options(daasim_options INTERFACE -march=${DAASIM_ARCH})
+endif()
+if(DAASIM_SANITIZE)
+  target_compile_options(daasim_options INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(daasim_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# daasim_add_module(NAME SOURCES ... DEPS ...): library daasim_<NAME>, headers under
+# <NAME>/include/daasim/<NAME>/, alias daasim::<NAME>.
+function(daasim_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  if(ARG_SOURCES)
+    add_library(daasim_${name} STATIC ${ARG_SOURCES})
+    target_include_directories(daasim_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(daasim_${name} PUBLIC ${ARG_DEPS} PRIVATE daasim_options)
+  else()
+    add_library(daasim_${name} INTERFACE)
+    target_include_directories(daasim_${name} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_link_libraries(daasim_${name} INTERFACE ${ARG_DEPS})
+  endif()
+  add_library(daasim::${name} ALIAS daasim_${name})
+endfunction()
+
+# daasim_add_test(NAME SOURCES ... DEPS ... [LABELS ...]): one GoogleTest binary, its
+# tests registered one by one with ctest.
+function(daasim_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest_main GTest::gmock daasim_options)
+  target_compile_definitions(${name} PRIVATE
+    DAASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DAASIM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  include(GoogleTest)
+  set(labels ${ARG_LABELS})
+  if(NOT labels)
+    set(labels unit)
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# daasim_add_bench(NAME SOURCES ... DEPS ...): one Google Benchmark program in bench/.
+function(daasim_add_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark_main daasim_options)
+endfunction()

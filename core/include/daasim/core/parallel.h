@@ -1,0 +1,41 @@
+#pragma once
+// WorkerPool: a fixed set of threads that split a row range per call. Per-frame
+// filters keep one pool for their lifetime, so no thread is created per frame.
+
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace daasim {
+
+class WorkerPool {
+ public:
+  // num_threads <= 1: everything runs on the calling thread, no threads are made.
+  explicit WorkerPool(int num_threads = 1);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  int num_threads() const { return num_threads_; }
+
+  // Calls fn(begin, end) on disjoint contiguous chunks covering [0, n), one per thread
+  // (the caller takes the first), and returns when all are done.
+  void ParallelFor(int n, const std::function<void(int begin, int end)>& fn);
+
+ private:
+  void WorkerLoop(int index);
+
+  int num_threads_;
+  std::vector<std::thread> threads_;
+  std::mutex mu_;
+  std::condition_variable start_cv_, done_cv_;
+  const std::function<void(int, int)>* job_ = nullptr;
+  int job_n_ = 0;
+  long generation_ = 0;
+  int pending_ = 0;
+  bool stop_ = false;
+};
+
+}  // namespace daasim

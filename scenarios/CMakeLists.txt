@@ -1,0 +1,1 @@
+daasim_add_module(scenarios DEPS daasim::core)

@@ -1,0 +1,7 @@
+add_subdirectory(core)
+add_subdirectory(detector)
+add_subdirectory(sim)
+add_subdirectory(render)
+add_subdirectory(eval)
+add_subdirectory(scenarios)
+add_subdirectory(app)
