@@ -1,0 +1,1 @@
+# render benchmarks (filled by the render work)

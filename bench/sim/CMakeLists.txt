@@ -1,0 +1,1 @@
+# sim benchmarks (filled by the sim work)
