@@ -1,4 +1,4 @@
 configure_file(src/version.cc.in ${CMAKE_CURRENT_BINARY_DIR}/version.cc @ONLY)
 daasim_add_module(core
-  SOURCES src/error.cc src/rng.cc src/parallel.cc ${CMAKE_CURRENT_BINARY_DIR}/version.cc
+  SOURCES src/error.cc src/rng.cc src/parallel.cc src/suggest.cc ${CMAKE_CURRENT_BINARY_DIR}/version.cc
   DEPS Threads::Threads)

@@ -1,3 +1,3 @@
 daasim_add_test(core_test
-  SOURCES error_test.cc rng_test.cc parallel_test.cc
+  SOURCES error_test.cc rng_test.cc parallel_test.cc suggest_test.cc
   DEPS daasim::core)
