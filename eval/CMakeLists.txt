@@ -1,1 +1,1 @@
-daasim_add_module(eval DEPS daasim::core)
+daasim_add_module(eval SOURCES src/metrics.cc DEPS daasim::core)

@@ -1,1 +1,1 @@
-# tests for eval/
+daasim_add_test(eval_test SOURCES metrics_test.cc DEPS daasim::eval)

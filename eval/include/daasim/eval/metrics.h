@@ -1,0 +1,108 @@
+#pragma once
+// Scores a detector's per-frame output against the exact truth, with the paper's
+// metrics (Lai, Mejias & Ford 2011 §4): TDSNR, FDSNR, ΔDSNR (eqs. 11–13), tracking
+// success (estimate within 2 px), consistent detection (a threshold that detects the
+// target in W successive frames with zero false alarms) and the jitter rule of thumb.
+// eval knows nothing of how the truth was made: the app fills TruthSample from sim.
+
+#include <deque>
+
+#include "daasim/core/image.h"
+
+namespace daasim::eval {
+
+struct EvalConfig {
+  // Successful tracking: estimate within this distance of the true centre (paper: 2 px).
+  double track_radius_px = 2.0;
+  // Target pixels for TDSNR/FDSNR: pixel centres within max(this, the target's projected
+  // half-extent) of the true centre; every other pixel is non-target.
+  double target_radius_min_px = 2.0;
+  // Consistent detection window (paper: 10 successive frames).
+  int consistent_frames = 10;
+  void Validate() const;
+};
+
+struct TruthSample {
+  int frame = 0;
+  double t_s = 0;
+  PixelPos centre;              // exact sub-pixel image position of the intruder
+  double half_extent_px = 0;    // half the projected size (bbox diagonal / 2)
+  bool in_view = false;
+  double range_m = 0;
+  double time_to_impact_s = 0;  // the paper's straight-line estimate at this frame
+};
+
+struct Estimate {
+  double statistic = 0;  // η (HMM) or λ (Viterbi)
+  int row = 0, col = 0;  // γ_k or ς_k
+};
+
+struct FrameScore {
+  double p_t = 0;            // mean filter output over target pixels
+  double p_n = 0;            // mean over non-target pixels
+  double p_f = 0;            // highest non-target value
+  double target_peak = 0;    // highest target-pixel value
+  double tdsnr_db = 0, fdsnr_db = 0, delta_dsnr_db = 0;
+  double error_px = 0;       // estimate to truth
+  bool in_view = false;
+  bool tracked = false;      // in view and error <= track_radius_px
+  bool declared = false;     // statistic > operational threshold
+  bool false_alarm = false;  // declared but not tracked
+};
+
+// Scores one frame. `output` is the filter's output map (HMM: the dominant filter's
+// posterior; Viterbi: D_max). Decibel ratios use a floor of 1e-30 so an all-zero map
+// gives finite numbers.
+FrameScore ScoreFrame(const ImageF& output, const TruthSample& truth, const Estimate& estimate,
+                      double threshold, const EvalConfig& config);
+
+struct RunSummary {
+  int frames = 0, frames_in_view = 0;
+  // Consistent detection in the paper's sense: the first window of W successive frames
+  // in which min(target peak) > max(highest non-target value), i.e. a threshold exists
+  // that detects the target in all W frames with zero false alarms. Detection is dated
+  // at the window's last frame: the moment the decision is available.
+  bool consistent_detection = false;
+  int detection_frame = -1;
+  double detection_time_s = 0, detection_range_m = 0, detection_tti_s = 0;
+  double detection_delta_dsnr_db = 0;  // ΔDSNR averaged over the window
+  bool meets_12_5s_rule = false;       // time to impact at detection >= 12.5 s (AC 90-48C)
+  // At the operational threshold: the first frame ending W successive declared and
+  // tracked frames, and the false alarms over the whole run.
+  int operational_detection_frame = -1;
+  double operational_range_m = 0, operational_tti_s = 0;
+  int false_alarms = 0;
+  double tracking_fraction = 0;  // tracked / in-view frames
+  double mean_tdsnr_db = 0, mean_fdsnr_db = 0, mean_delta_dsnr_db = 0;  // over in-view frames
+};
+
+// Accumulates one algorithm's frame scores over a run; O(W) memory.
+class RunScorer {
+ public:
+  explicit RunScorer(const EvalConfig& config = {});
+  void Add(const TruthSample& truth, const FrameScore& score);
+  const RunSummary& summary() const { return summary_; }
+
+ private:
+  struct WindowEntry {
+    double target_peak, p_f, delta_dsnr_db;
+    bool in_view;
+  };
+  EvalConfig config_;
+  RunSummary summary_;
+  std::deque<WindowEntry> window_;
+  int operational_streak_ = 0;
+  int tracked_ = 0;
+  double sum_tdsnr_ = 0, sum_fdsnr_ = 0, sum_delta_ = 0;
+};
+
+// Time to impact needed at detection (FAA AC 90-48C).
+inline constexpr double kRequiredTimeToImpact_s = 12.5;
+
+// The paper's rule of thumb (eq. 14): tracking succeeds in jitter scenario x when
+// ΔDSNR_x > 0.5 · ΔDSNR_0, ΔDSNR_0 being the low-jitter value.
+inline bool RuleOfThumbPredictsSuccess(double delta_dsnr_x_db, double delta_dsnr_0_db) {
+  return delta_dsnr_x_db > 0.5 * delta_dsnr_0_db;
+}
+
+}  // namespace daasim::eval

@@ -1,0 +1,137 @@
+#include "daasim/eval/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "daasim/core/error.h"
+
+namespace daasim::eval {
+namespace {
+constexpr double kFloor = 1e-30;
+double Db(double num, double den) { return 20.0 * std::log10(std::max(num, kFloor) / std::max(den, kFloor)); }
+}  // namespace
+
+void EvalConfig::Validate() const {
+  DAASIM_REQUIRE(track_radius_px > 0 && std::isfinite(track_radius_px), "EvalConfig.track_radius_px",
+                 track_radius_px, "must be > 0");
+  DAASIM_REQUIRE(target_radius_min_px > 0 && std::isfinite(target_radius_min_px),
+                 "EvalConfig.target_radius_min_px", target_radius_min_px, "must be > 0");
+  DAASIM_REQUIRE(consistent_frames >= 1, "EvalConfig.consistent_frames", consistent_frames,
+                 "must be >= 1");
+}
+
+FrameScore ScoreFrame(const ImageF& output, const TruthSample& truth, const Estimate& estimate,
+                      double threshold, const EvalConfig& config) {
+  FrameScore s;
+  s.in_view = truth.in_view;
+  s.declared = estimate.statistic > threshold;
+  const double du = estimate.col - truth.centre.u, dv = estimate.row - truth.centre.v;
+  s.error_px = std::sqrt(du * du + dv * dv);
+  s.tracked = truth.in_view && s.error_px <= config.track_radius_px;
+  s.false_alarm = s.declared && !s.tracked;
+
+  // Sum everything once, then take the target disc out of it: one pass over the image.
+  double total = 0;
+  const int w = output.width(), h = output.height();
+  for (int r = 0; r < h; ++r) {
+    const float* row = output.row(r);
+    double row_sum = 0;
+    for (int c = 0; c < w; ++c) row_sum += row[c];
+    total += row_sum;
+  }
+  const double radius = std::max(config.target_radius_min_px, truth.half_extent_px);
+  double target_sum = 0;
+  int target_n = 0;
+  double target_peak = 0;
+  if (truth.in_view) {
+    const int r0 = std::max(0, static_cast<int>(std::floor(truth.centre.v - radius)));
+    const int r1 = std::min(h - 1, static_cast<int>(std::ceil(truth.centre.v + radius)));
+    const int c0 = std::max(0, static_cast<int>(std::floor(truth.centre.u - radius)));
+    const int c1 = std::min(w - 1, static_cast<int>(std::ceil(truth.centre.u + radius)));
+    for (int r = r0; r <= r1; ++r) {
+      for (int c = c0; c <= c1; ++c) {
+        const double x = c - truth.centre.u, y = r - truth.centre.v;
+        if (x * x + y * y > radius * radius) continue;
+        const double v = output.at(r, c);
+        target_sum += v;
+        target_peak = target_n == 0 ? v : std::max(target_peak, v);
+        ++target_n;
+      }
+    }
+  }
+  // Highest non-target value: scan with the disc masked out.
+  double p_f = 0;
+  bool any_nontarget = false;
+  for (int r = 0; r < h; ++r) {
+    const float* row = output.row(r);
+    const double y = r - truth.centre.v;
+    const bool row_hits_disc = truth.in_view && y * y <= radius * radius;
+    for (int c = 0; c < w; ++c) {
+      if (row_hits_disc) {
+        const double x = c - truth.centre.u;
+        if (x * x + y * y <= radius * radius) continue;
+      }
+      if (!any_nontarget || row[c] > p_f) p_f = row[c];
+      any_nontarget = true;
+    }
+  }
+  const long nontarget_n = static_cast<long>(w) * h - target_n;
+  s.p_t = target_n > 0 ? target_sum / target_n : 0;
+  s.p_n = nontarget_n > 0 ? (total - target_sum) / nontarget_n : 0;
+  s.p_f = p_f;
+  s.target_peak = target_peak;
+  s.tdsnr_db = Db(s.p_t, s.p_n);
+  s.fdsnr_db = Db(s.p_f, s.p_n);
+  s.delta_dsnr_db = Db(s.p_t, s.p_f);
+  return s;
+}
+
+RunScorer::RunScorer(const EvalConfig& config) : config_(config) { config_.Validate(); }
+
+void RunScorer::Add(const TruthSample& truth, const FrameScore& score) {
+  RunSummary& s = summary_;
+  ++s.frames;
+  if (score.in_view) {
+    ++s.frames_in_view;
+    sum_tdsnr_ += score.tdsnr_db;
+    sum_fdsnr_ += score.fdsnr_db;
+    sum_delta_ += score.delta_dsnr_db;
+    s.mean_tdsnr_db = sum_tdsnr_ / s.frames_in_view;
+    s.mean_fdsnr_db = sum_fdsnr_ / s.frames_in_view;
+    s.mean_delta_dsnr_db = sum_delta_ / s.frames_in_view;
+  }
+  if (score.tracked) ++tracked_;
+  s.tracking_fraction = s.frames_in_view > 0 ? static_cast<double>(tracked_) / s.frames_in_view : 0;
+  if (score.false_alarm) ++s.false_alarms;
+
+  const int w = config_.consistent_frames;
+  window_.push_back({score.target_peak, score.p_f, score.delta_dsnr_db, score.in_view});
+  if (static_cast<int>(window_.size()) > w) window_.pop_front();
+  if (!s.consistent_detection && static_cast<int>(window_.size()) == w) {
+    bool all_in_view = true;
+    double min_target = 1e300, max_false = -1e300, delta_sum = 0;
+    for (const auto& e : window_) {
+      all_in_view &= e.in_view;
+      min_target = std::min(min_target, e.target_peak);
+      max_false = std::max(max_false, e.p_f);
+      delta_sum += e.delta_dsnr_db;
+    }
+    if (all_in_view && min_target > max_false) {
+      s.consistent_detection = true;
+      s.detection_frame = truth.frame;
+      s.detection_time_s = truth.t_s;
+      s.detection_range_m = truth.range_m;
+      s.detection_tti_s = truth.time_to_impact_s;
+      s.detection_delta_dsnr_db = delta_sum / w;
+      s.meets_12_5s_rule = truth.time_to_impact_s >= kRequiredTimeToImpact_s;
+    }
+  }
+  operational_streak_ = (score.declared && score.tracked) ? operational_streak_ + 1 : 0;
+  if (s.operational_detection_frame < 0 && operational_streak_ >= w) {
+    s.operational_detection_frame = truth.frame;
+    s.operational_range_m = truth.range_m;
+    s.operational_tti_s = truth.time_to_impact_s;
+  }
+}
+
+}  // namespace daasim::eval

@@ -1,0 +1,124 @@
+#include "daasim/eval/metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "daasim/core/error.h"
+
+namespace daasim::eval {
+namespace {
+
+TruthSample TruthAt(double u, double v, int frame = 0) {
+  TruthSample t;
+  t.frame = frame;
+  t.t_s = frame / 15.0;
+  t.centre = {u, v};
+  t.in_view = true;
+  t.range_m = 2000 - 10.0 * frame;
+  t.time_to_impact_s = t.range_m / 50.0;
+  return t;
+}
+
+TEST(ScoreFrameTest, DsnrMatchesHandComputation) {
+  // 10x10 map of 1s; target disc (radius 1 around (4,4): 5 pixels) at 100; one false peak 10.
+  ImageF map(10, 10, 1.0f);
+  map.at(4, 4) = 100;
+  map.at(3, 4) = map.at(5, 4) = map.at(4, 3) = map.at(4, 5) = 100;
+  map.at(8, 1) = 10;
+  EvalConfig config;
+  config.target_radius_min_px = 1.0;
+  const FrameScore s = ScoreFrame(map, TruthAt(4, 4), {5.0, 4, 5}, 2.0, config);
+  const double p_t = 100, p_n = (94 * 1.0 + 10) / 95, p_f = 10;  // 95 non-target pixels
+  EXPECT_DOUBLE_EQ(s.p_t, p_t);
+  EXPECT_NEAR(s.p_n, p_n, 1e-12);
+  EXPECT_DOUBLE_EQ(s.p_f, p_f);
+  EXPECT_NEAR(s.tdsnr_db, 20 * std::log10(p_t / p_n), 1e-9);
+  EXPECT_NEAR(s.fdsnr_db, 20 * std::log10(p_f / p_n), 1e-9);
+  EXPECT_NEAR(s.delta_dsnr_db, 20.0, 1e-9);  // 20 log10(100/10)
+  EXPECT_TRUE(s.tracked);
+  EXPECT_TRUE(s.declared);
+  EXPECT_FALSE(s.false_alarm);
+  EXPECT_DOUBLE_EQ(s.error_px, 1.0);
+}
+
+TEST(ScoreFrameTest, FarEstimateIsAFalseAlarmAndZeroMapIsFinite) {
+  ImageF map(8, 8, 0.0f);
+  const FrameScore s = ScoreFrame(map, TruthAt(2, 2), {9.0, 7, 7}, 1.0, {});
+  EXPECT_FALSE(s.tracked);
+  EXPECT_TRUE(s.false_alarm);
+  EXPECT_TRUE(std::isfinite(s.tdsnr_db));
+  EXPECT_DOUBLE_EQ(s.delta_dsnr_db, 0.0);
+}
+
+TEST(ScoreFrameTest, TargetFootprintGrowsWithProjectedExtent) {
+  ImageF map(20, 20, 1.0f);
+  map.at(10, 14) = 50;  // 4 px from the centre
+  TruthSample t = TruthAt(10, 10);
+  EvalConfig config;
+  EXPECT_DOUBLE_EQ(ScoreFrame(map, t, {}, 0, config).p_f, 50);  // outside a 2 px disc
+  t.half_extent_px = 5;
+  EXPECT_DOUBLE_EQ(ScoreFrame(map, t, {}, 0, config).p_f, 1);   // inside a 5 px disc
+}
+
+TEST(RunScorerTest, ConsistentDetectionNeedsTheFullWindowWithoutFalseAlarms) {
+  EvalConfig config;  // W = 10
+  RunScorer scorer(config);
+  for (int k = 0; k < 40; ++k) {
+    FrameScore s;
+    s.in_view = true;
+    // Target peak below the false peak until frame 15, except a lucky frame 5.
+    s.target_peak = (k >= 15 || k == 5) ? 9.0 : 3.0;
+    s.p_f = 4.0;
+    s.delta_dsnr_db = 20 * std::log10(s.target_peak / s.p_f);
+    s.tracked = k >= 15;
+    s.declared = k >= 12;
+    s.false_alarm = s.declared && !s.tracked;
+    scorer.Add(TruthAt(0, 0, k), s);
+  }
+  const RunSummary& r = scorer.summary();
+  ASSERT_TRUE(r.consistent_detection);
+  EXPECT_EQ(r.detection_frame, 24);  // window 15..24
+  EXPECT_DOUBLE_EQ(r.detection_range_m, 2000 - 240.0);
+  EXPECT_NEAR(r.detection_delta_dsnr_db, 20 * std::log10(9.0 / 4.0), 1e-12);
+  EXPECT_DOUBLE_EQ(r.detection_tti_s, (2000 - 240.0) / 50);
+  EXPECT_TRUE(r.meets_12_5s_rule);
+  EXPECT_EQ(r.operational_detection_frame, 24);
+  EXPECT_EQ(r.false_alarms, 3);  // frames 12, 13, 14
+  EXPECT_DOUBLE_EQ(r.tracking_fraction, 25.0 / 40.0);
+}
+
+TEST(RunScorerTest, NoDetectionWhenTargetNeverBeatsClutter) {
+  RunScorer scorer;
+  for (int k = 0; k < 30; ++k) {
+    FrameScore s;
+    s.in_view = true;
+    s.target_peak = 1;
+    s.p_f = 2;
+    scorer.Add(TruthAt(0, 0, k), s);
+  }
+  EXPECT_FALSE(scorer.summary().consistent_detection);
+  EXPECT_EQ(scorer.summary().detection_frame, -1);
+}
+
+TEST(RuleOfThumbTest, PaperTablesAgreeWithTheRule) {
+  // Table I (HMM): low 32.13 dB is the baseline.
+  EXPECT_TRUE(RuleOfThumbPredictsSuccess(30.19, 32.13));    // moderate, success periods
+  EXPECT_FALSE(RuleOfThumbPredictsSuccess(-96.71, 32.13));  // moderate, fail periods
+  EXPECT_FALSE(RuleOfThumbPredictsSuccess(-93.21, 32.13));  // extreme
+  // Table II (Viterbi): low 2.92 dB.
+  EXPECT_TRUE(RuleOfThumbPredictsSuccess(3.03, 2.92));
+  EXPECT_FALSE(RuleOfThumbPredictsSuccess(0.40, 2.92));
+}
+
+TEST(EvalConfigTest, RejectsBadValues) {
+  EvalConfig c;
+  c.consistent_frames = 0;
+  EXPECT_THROW(c.Validate(), Error);
+  c = {};
+  c.track_radius_px = NAN;
+  EXPECT_THROW(c.Validate(), Error);
+}
+
+}  // namespace
+}  // namespace daasim::eval
