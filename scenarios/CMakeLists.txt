@@ -1,1 +1,1 @@
-daasim_add_module(scenarios DEPS daasim::core)
+daasim_add_module(scenarios SOURCES src/schema.cc DEPS daasim::core yaml-cpp)

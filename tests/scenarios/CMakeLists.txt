@@ -1,1 +1,1 @@
-# tests for scenarios/
+daasim_add_test(scenarios_test SOURCES schema_test.cc DEPS daasim::scenarios)

@@ -1,0 +1,319 @@
+#pragma once
+// Schema<T>: one declaration per config struct says, for every YAML key, which member it
+// sets, its unit, range and documentation. The same declaration loads YAML (unknown keys
+// are errors with a suggestion, wrong types and out-of-range values name
+// file:line:column and the key path, missing keys keep the struct's defaults), emits a
+// complete file of defaults (`daasim schema`), and generates docs/scenarios.md — so the
+// three cannot drift apart.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "daasim/core/error.h"
+#include "daasim/core/suggest.h"
+
+namespace daasim::scenarios {
+
+// Where a node came from: "file.yaml:12:5" (1-based line and column).
+std::string Where(const std::string& file, const YAML::Node& node);
+// Shortest text that reads back to exactly `v`.
+std::string FormatDouble(double v);
+
+struct Range {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false, max_exclusive = false;
+  static Range Any() { return {}; }
+  static Range Positive() { return {0, std::numeric_limits<double>::infinity(), true, false}; }
+  static Range AtLeast(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
+  static Range Between(double lo, double hi) { return {lo, hi}; }
+  static Range Open(double lo, double hi) { return {lo, hi, true, true}; }
+  bool Contains(double v) const;
+  std::string ToString() const;  // "[0, 1]", "(0, inf)"
+};
+
+struct DocRow {
+  std::string key, type, unit, default_value, range, doc;
+};
+
+struct LoadContext {
+  std::string file;
+};
+
+template <class T>
+class Schema {
+ public:
+  explicit Schema(std::string doc = {}) : doc_(std::move(doc)) {}
+
+  // double, int, bool, std::string, uint64_t members.
+  template <class V>
+  Schema& Value(std::string key, V T::*member, std::string unit, std::string doc,
+                Range range = Range::Any()) {
+    auto f = std::make_shared<Field>();
+    f->key = key;
+    f->unit = unit;
+    f->doc = doc;
+    f->range = range;
+    f->type = TypeName<V>();
+    f->load = [member, range, key](const YAML::Node& n, T& obj, const LoadContext& ctx,
+                                   const std::string& path) {
+      obj.*member = ParseScalar<V>(n, ctx, path, range);
+    };
+    f->emit = [member](YAML::Emitter& out, const T& obj) { out << ScalarText(obj.*member); };
+    f->document = [member, f](std::vector<DocRow>& rows, const T& defaults, const std::string& path) {
+      rows.push_back({path, f->type, f->unit, ScalarText(defaults.*member),
+                      f->range.min == -std::numeric_limits<double>::infinity() &&
+                              f->range.max == std::numeric_limits<double>::infinity()
+                          ? ""
+                          : f->range.ToString(),
+                      f->doc});
+    };
+    fields_.push_back(f);
+    return *this;
+  }
+
+  // A list of numbers (e.g. a 3-vector) of fixed length `size` (0: any length).
+  template <class Vec>
+  Schema& Numbers(std::string key, Vec T::*member, size_t size, std::string unit, std::string doc) {
+    auto f = std::make_shared<Field>();
+    f->key = key;
+    f->unit = unit;
+    f->doc = doc;
+    f->type = size ? "list of " + std::to_string(size) + " numbers" : "list of numbers";
+    f->load = [member, size](const YAML::Node& n, T& obj, const LoadContext& ctx,
+                             const std::string& path) {
+      if (!n.IsSequence() || (size && n.size() != size)) {
+        throw Error("expected a list of " + (size ? std::to_string(size) + " " : std::string()) +
+                        "numbers",
+                    Dump(n), Where(ctx.file, n) + ": " + path);
+      }
+      Vec v{};
+      if constexpr (requires { v.resize(0); }) v.resize(n.size());
+      for (size_t i = 0; i < n.size(); ++i) {
+        v[i] = ParseScalar<double>(n[i], ctx, path + "[" + std::to_string(i) + "]", Range::Any());
+      }
+      obj.*member = v;
+    };
+    f->emit = [member](YAML::Emitter& out, const T& obj) {
+      out << YAML::Flow << YAML::BeginSeq;
+      for (double x : obj.*member) out << FormatDouble(x);
+      out << YAML::EndSeq;
+    };
+    f->document = [member, f](std::vector<DocRow>& rows, const T& d, const std::string& path) {
+      std::string s = "[";
+      for (double x : d.*member) s += (s.size() > 1 ? ", " : "") + FormatDouble(x);
+      rows.push_back({path, f->type, f->unit, s + "]", "", f->doc});
+    };
+    fields_.push_back(f);
+    return *this;
+  }
+
+  // An enum spelt as one of `names`.
+  template <class E>
+  Schema& Enum(std::string key, E T::*member, std::vector<std::pair<std::string, E>> names,
+               std::string doc) {
+    auto f = std::make_shared<Field>();
+    f->key = key;
+    f->doc = doc;
+    std::string choices;
+    for (const auto& [name, value] : names) choices += (choices.empty() ? "" : "|") + name;
+    f->type = choices;
+    f->load = [member, names, choices](const YAML::Node& n, T& obj, const LoadContext& ctx,
+                                       const std::string& path) {
+      const std::string s = ParseScalar<std::string>(n, ctx, path, Range::Any());
+      std::vector<std::string> all;
+      for (const auto& [name, value] : names) {
+        if (name == s) {
+          obj.*member = value;
+          return;
+        }
+        all.push_back(name);
+      }
+      throw Error("expected one of " + choices + DidYouMean(s, all), s,
+                  Where(ctx.file, n) + ": " + path);
+    };
+    auto name_of = [names](E e) {
+      for (const auto& [name, value] : names) {
+        if (value == e) return name;
+      }
+      return std::string("?");
+    };
+    f->emit = [member, name_of](YAML::Emitter& out, const T& obj) { out << name_of(obj.*member); };
+    f->document = [member, name_of, f](std::vector<DocRow>& rows, const T& d, const std::string& path) {
+      rows.push_back({path, f->type, "", name_of(d.*member), "", f->doc});
+    };
+    fields_.push_back(f);
+    return *this;
+  }
+
+  // A nested struct with its own schema.
+  template <class S>
+  Schema& Struct(std::string key, S T::*member, const Schema<S>& sub) {
+    auto f = std::make_shared<Field>();
+    f->key = key;
+    f->doc = sub.doc();
+    f->type = "map";
+    f->load = [member, sub](const YAML::Node& n, T& obj, const LoadContext& ctx,
+                            const std::string& path) { sub.Load(n, obj.*member, ctx, path); };
+    f->emit = [member, sub](YAML::Emitter& out, const T& obj) { sub.Emit(out, obj.*member); };
+    f->document = [member, sub, f](std::vector<DocRow>& rows, const T& d, const std::string& path) {
+      rows.push_back({path, "map", "", "", "", f->doc});
+      sub.Document(rows, d.*member, path);
+    };
+    fields_.push_back(f);
+    return *this;
+  }
+
+  // A list of structs (waypoints, model instances, sweep axes).
+  template <class S>
+  Schema& List(std::string key, std::vector<S> T::*member, const Schema<S>& sub) {
+    auto f = std::make_shared<Field>();
+    f->key = key;
+    f->doc = sub.doc();
+    f->type = "list of maps";
+    f->load = [member, sub](const YAML::Node& n, T& obj, const LoadContext& ctx,
+                            const std::string& path) {
+      if (!n.IsSequence()) throw Error("expected a list", Dump(n), Where(ctx.file, n) + ": " + path);
+      std::vector<S> v(n.size());
+      for (size_t i = 0; i < n.size(); ++i) {
+        sub.Load(n[i], v[i], ctx, path + "[" + std::to_string(i) + "]");
+      }
+      obj.*member = std::move(v);
+    };
+    f->emit = [member, sub](YAML::Emitter& out, const T& obj) {
+      out << YAML::BeginSeq;
+      for (const auto& item : obj.*member) sub.Emit(out, item);
+      out << YAML::EndSeq;
+    };
+    f->document = [member, sub, f](std::vector<DocRow>& rows, const T& d, const std::string& path) {
+      rows.push_back({path, "list of maps", "", std::to_string((d.*member).size()) + " items", "",
+                      f->doc});
+      S item{};
+      if (!(d.*member).empty()) item = (d.*member)[0];
+      sub.Document(rows, item, path + "[]");
+    };
+    fields_.push_back(f);
+    return *this;
+  }
+
+  const std::string& doc() const { return doc_; }
+
+  // Reads the keys present in `node` (a map) into `obj`; absent keys keep their values.
+  void Load(const YAML::Node& node, T& obj, const LoadContext& ctx, const std::string& path) const {
+    if (node.IsNull()) return;
+    if (!node.IsMap()) {
+      throw Error("expected a map of keys", Dump(node),
+                  Where(ctx.file, node) + (path.empty() ? "" : ": " + path));
+    }
+    std::vector<std::string> keys;
+    for (const auto& f : fields_) keys.push_back(f->key);
+    for (const auto& kv : node) {
+      const std::string key = kv.first.Scalar();
+      const std::string child = path.empty() ? key : path + "." + key;
+      const Field* field = nullptr;
+      for (const auto& f : fields_) {
+        if (f->key == key) field = f.get();
+      }
+      if (!field) {
+        throw Error("unknown key" + DidYouMean(key, keys), key,
+                    Where(ctx.file, kv.first) + (path.empty() ? "" : ": " + path));
+      }
+      field->load(kv.second, obj, ctx, child);
+    }
+  }
+
+  void Emit(YAML::Emitter& out, const T& obj) const {
+    out << YAML::BeginMap;
+    for (const auto& f : fields_) {
+      out << YAML::Key << f->key << YAML::Value;
+      f->emit(out, obj);
+      std::string comment = f->unit.empty() ? "" : "[" + f->unit + "]";
+      if (f->type != "map" && f->type != "list of maps" && !f->doc.empty()) {
+        comment += (comment.empty() ? "" : " ") + f->doc;
+      }
+      if (!comment.empty() && f->type != "map" && f->type != "list of maps") {
+        out << YAML::Comment(comment);
+      }
+    }
+    out << YAML::EndMap;
+  }
+
+  void Document(std::vector<DocRow>& rows, const T& defaults, const std::string& prefix) const {
+    for (const auto& f : fields_) f->document(rows, defaults, prefix.empty() ? f->key : prefix + "." + f->key);
+  }
+
+ private:
+  struct Field {
+    std::string key, unit, doc, type;
+    Range range;
+    std::function<void(const YAML::Node&, T&, const LoadContext&, const std::string&)> load;
+    std::function<void(YAML::Emitter&, const T&)> emit;
+    std::function<void(std::vector<DocRow>&, const T&, const std::string&)> document;
+  };
+
+  static std::string Dump(const YAML::Node& n) {
+    if (n.IsScalar()) return n.Scalar();
+    if (n.IsSequence()) return "a list";
+    if (n.IsMap()) return "a map";
+    return "nothing";
+  }
+
+  template <class V>
+  static std::string TypeName() {
+    if constexpr (std::is_same_v<V, bool>) return "bool";
+    else if constexpr (std::is_same_v<V, std::string>) return "string";
+    else if constexpr (std::is_integral_v<V>) return "integer";
+    else return "number";
+  }
+
+  static std::string WithArticle(const std::string& type) {
+    return (type[0] == 'i' ? "an " : "a ") + type;
+  }
+
+  template <class V>
+  static std::string ScalarText(const V& v) {
+    if constexpr (std::is_same_v<V, bool>) return v ? "true" : "false";
+    else if constexpr (std::is_same_v<V, std::string>) return v;
+    else if constexpr (std::is_integral_v<V>) return std::to_string(v);
+    else return FormatDouble(v);
+  }
+
+  template <class V>
+  static V ParseScalar(const YAML::Node& n, const LoadContext& ctx, const std::string& path,
+                       const Range& range) {
+    const std::string where = Where(ctx.file, n) + ": " + path;
+    if (!n.IsScalar()) throw Error("expected " + WithArticle(TypeName<V>()), Dump(n), where);
+    V v{};
+    try {
+      v = n.as<V>();
+    } catch (const YAML::Exception&) {
+      throw Error("expected " + WithArticle(TypeName<V>()), n.Scalar(), where);
+    }
+    if constexpr (std::is_arithmetic_v<V> && !std::is_same_v<V, bool>) {
+      if constexpr (std::is_floating_point_v<V>) {
+        if (!std::isfinite(v)) throw Error("expected a finite number", n.Scalar(), where);
+      }
+      if (!range.Contains(static_cast<double>(v))) {
+        throw Error("expected a value in " + range.ToString(), n.Scalar(), where);
+      }
+    }
+    return v;
+  }
+
+  std::string doc_;
+  std::vector<std::shared_ptr<Field>> fields_;
+};
+
+// Parses a YAML file; syntax errors become daasim::Error with file:line:column.
+YAML::Node LoadYamlFile(const std::string& path);
+YAML::Node LoadYamlString(const std::string& text, const std::string& name);
+
+}  // namespace daasim::scenarios

@@ -1,0 +1,61 @@
+#include "daasim/scenarios/schema.h"
+
+#include <charconv>
+#include <fstream>
+#include <sstream>
+
+namespace daasim::scenarios {
+
+std::string Where(const std::string& file, const YAML::Node& node) {
+  const YAML::Mark m = node.Mark();
+  if (m.line < 0) return file;
+  return file + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+std::string FormatDouble(double v) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof(buf), v);
+  std::string s(buf, res.ptr);
+  // Keep it readable as a float in YAML ("1" would read back the same; that is fine).
+  return s;
+}
+
+bool Range::Contains(double v) const {
+  if (min_exclusive ? !(v > min) : !(v >= min)) return false;
+  if (max_exclusive ? !(v < max) : !(v <= max)) return false;
+  return true;
+}
+
+std::string Range::ToString() const {
+  auto text = [](double x) {
+    if (std::isinf(x)) return std::string(x > 0 ? "inf" : "-inf");
+    return FormatDouble(x);
+  };
+  const bool open_lo = min_exclusive || std::isinf(min), open_hi = max_exclusive || std::isinf(max);
+  return std::string(open_lo ? "(" : "[") + text(min) + ", " + text(max) + (open_hi ? ")" : "]");
+}
+
+namespace {
+YAML::Node Parse(const std::string& text, const std::string& name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw Error("YAML syntax error: " + e.msg, "",
+                name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1));
+  }
+}
+}  // namespace
+
+YAML::Node LoadYamlFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error("cannot open file", "", path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return Parse(s.str(), path);
+}
+
+YAML::Node LoadYamlString(const std::string& text, const std::string& name) {
+  return Parse(text, name);
+}
+
+}  // namespace daasim::scenarios
