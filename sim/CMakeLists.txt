@@ -1,1 +1,4 @@
-daasim_add_module(sim DEPS daasim::core)
+daasim_add_module(sim
+  SOURCES src/aircraft.cc src/airframe.cc src/camera.cc src/encounter.cc src/jitter.cc
+          src/simulation.cc src/truth.cc
+  DEPS daasim::core Eigen3::Eigen)

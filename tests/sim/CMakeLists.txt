@@ -1,1 +1,3 @@
-# tests for sim/
+daasim_add_test(sim_test
+  SOURCES camera_test.cc kinematics_test.cc jitter_test.cc truth_test.cc validate_test.cc
+  DEPS daasim::sim)
