@@ -1,1 +1,445 @@
-// placeholder: filled by the detector work
+#include "daasim/detector/viterbi.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace daasim::detector {
+
+void ViterbiConfig::Validate() const {
+  DAASIM_REQUIRE(beta > 0 && beta < 1, "ViterbiConfig.beta", beta, "must be in (0, 1)");
+  DAASIM_REQUIRE(nms_radius >= 0, "ViterbiConfig.nms_radius", nms_radius, "must be >= 0");
+  DAASIM_REQUIRE(num_threads >= 1, "ViterbiConfig.num_threads", num_threads, "must be >= 1");
+}
+
+namespace {
+
+// The row kernels below are element-wise over contiguous floats so gcc vectorises them
+// (-fopenmp-simd; check with -fopt-info-vec). Each old D row is read once into an
+// L1-resident line buffer before the row is overwritten in place, so the D images are
+// read once and written once per frame.
+//
+// One rounding rule for D = (1-β)·Y + β·m, shared by the fast path and the reference:
+// gcc 12 contracts a·y + b·m into an FMA even with -std=c++20 (its C++ default is
+// -ffp-contract=fast), and which product it fuses depends on the code around it, so a
+// vector loop and a scalar loop could round differently. Spelling it out fixes the
+// result: a·y rounded (Scaled), then b·m + a·y with one rounding (Blend). Where the
+// target has no FMA instruction gcc cannot contract, and the plain expression is used.
+inline float Scaled(float a, uint8_t y) { return a * static_cast<float>(y); }
+inline float Blend(float ay, float b, float m) {
+#if defined(__FMA__) || defined(__ARM_FEATURE_FMA)
+  return std::fma(b, m, ay);
+#else
+  return ay + b * m;
+#endif
+}
+
+// By value: std::max returns a reference, which can stop gcc vectorising a loop.
+inline float Max(float x, float y) { return x > y ? x : y; }
+
+void MaxPairs(const float* __restrict x, const float* __restrict y, float* __restrict dst, int n) {
+#pragma omp simd
+  for (int j = 0; j < n; ++j) dst[j] = Max(x[j], y[j]);
+}
+
+// dst[j] = max(src[j], src[j - dcol]) over the in-image neighbours: the horizontal half
+// of a cell's 2×2 backward set, taken from an old row before it is overwritten. The
+// loop is split at `lead` so that the second part's image accesses are 64-byte aligned.
+void HorizontalMax(const float* src, int dcol, float* dst, int n, int lead) {
+  const int j0 = dcol > 0 ? 1 : 0, j1 = dcol > 0 ? n : n - 1;
+  const int mid = std::clamp(lead, j0, std::max(j0, j1));
+  MaxPairs(src + j0, src + j0 - dcol, dst + j0, mid - j0);
+  MaxPairs(src + mid, src + mid - dcol, dst + mid, j1 - mid);
+  if (dcol > 0) {
+    dst[0] = src[0];
+  } else {
+    dst[n - 1] = src[n - 1];
+  }
+}
+
+// One row of all four cells from the horizontal maxima h of their old rows (row i, and
+// the row i-drow it also looks back to): d = Blend(a·y, b, max(h_row_i, h_other)); the
+// new rows go to d0..d3 in the images and their max to dmax. Returns the row's maximum
+// of dmax. Not inlined: inlined into the sweep, gcc 12 loses the restrict guarantees
+// and runs the loop scalar.
+[[gnu::noinline]] float UpdateRow(const uint8_t* __restrict y, float a, float b,
+                                  const float* __restrict h0, const float* __restrict o0,
+                                  const float* __restrict h1, const float* __restrict o1,
+                                  const float* __restrict h2, const float* __restrict o2,
+                                  const float* __restrict h3, const float* __restrict o3,
+                                  float* __restrict d0, float* __restrict d1, float* __restrict d2,
+                                  float* __restrict d3, float* __restrict dmax, int n) {
+  float row_max = -1;
+#pragma omp simd reduction(max : row_max)
+  for (int j = 0; j < n; ++j) {
+    const float ay = Scaled(a, y[j]);
+    const float v0 = Blend(ay, b, Max(h0[j], o0[j]));
+    const float v1 = Blend(ay, b, Max(h1[j], o1[j]));
+    const float v2 = Blend(ay, b, Max(h2[j], o2[j]));
+    const float v3 = Blend(ay, b, Max(h3[j], o3[j]));
+    d0[j] = v0;
+    d1[j] = v1;
+    d2[j] = v2;
+    d3[j] = v3;
+    const float m = Max(Max(v0, v1), Max(v2, v3));
+    dmax[j] = m;
+    row_max = Max(row_max, m);
+  }
+  return row_max;
+}
+
+static_assert(kViterbiCells[0].drow == 1 && kViterbiCells[0].dcol == 1 &&
+                  kViterbiCells[1].drow == 1 && kViterbiCells[1].dcol == -1 &&
+                  kViterbiCells[2].drow == -1 && kViterbiCells[2].dcol == 1 &&
+                  kViterbiCells[3].drow == -1 && kViterbiCells[3].dcol == -1,
+              "the sweep hard-codes the cell order");
+
+// ---- non-maximal suppression of one row ----
+// window_max[j] = max of dmax over rows q-R..q+R and columns j-R..j+R, the image edge
+// rows/columns repeated: a repeated edge value is inside the window anyway, so the
+// maximum is the one over the in-image pixels only. Kept where dmax equals it.
+
+// Radius known at compile time: one pass over the rows, one over the columns.
+template <int R>
+void SuppressRowFixed(const ImageF& dmax, int q, float* __restrict column_max,
+                      float* __restrict out) {
+  const int w = dmax.width(), h = dmax.height();
+  const float* rows[2 * R + 1];
+  for (int t = 0; t <= 2 * R; ++t) rows[t] = dmax.row(std::clamp(q - R + t, 0, h - 1));
+#pragma omp simd
+  for (int j = 0; j < w; ++j) {
+    float m = rows[0][j];
+    for (int t = 1; t <= 2 * R; ++t) m = Max(m, rows[t][j]);
+    column_max[j] = m;
+  }
+  for (int t = 1; t <= R; ++t) {
+    column_max[-t] = column_max[0];
+    column_max[w - 1 + t] = column_max[w - 1];
+  }
+  const float* center = rows[R];
+#pragma omp simd
+  for (int j = 0; j < w; ++j) {
+    float m = column_max[j - R];
+    for (int t = 1; t <= 2 * R; ++t) m = Max(m, column_max[j - R + t]);
+    out[j] = center[j] >= m ? center[j] : 0.0f;
+  }
+}
+
+void MaxIntoF(float* __restrict dst, const float* __restrict src, int n) {
+#pragma omp simd
+  for (int j = 0; j < n; ++j) dst[j] = Max(dst[j], src[j]);
+}
+
+// Any radius: one pass per tap.
+void SuppressRowAny(const ImageF& dmax, int q, int r, float* __restrict column_max,
+                    float* __restrict window_max, float* __restrict out) {
+  const int w = dmax.width(), h = dmax.height();
+  const int r0 = std::max(0, q - r), r1 = std::min(h - 1, q + r);
+  std::memcpy(column_max, dmax.row(r0), sizeof(float) * w);
+  for (int rr = r0 + 1; rr <= r1; ++rr) MaxIntoF(column_max, dmax.row(rr), w);
+  std::fill(column_max - r, column_max, column_max[0]);
+  std::fill(column_max + w, column_max + w + r, column_max[w - 1]);
+  std::memcpy(window_max, column_max - r, sizeof(float) * w);
+  for (int t = 1; t <= 2 * r; ++t) MaxIntoF(window_max, column_max - r + t, w);
+  const float* center = dmax.row(q);
+#pragma omp simd
+  for (int j = 0; j < w; ++j) out[j] = center[j] >= window_max[j] ? center[j] : 0.0f;
+}
+
+int StripBegin(int rows, int strips, int s) {
+  return static_cast<int>(static_cast<long>(rows) * s / strips);
+}
+
+void RequireFrame(const Image8& y, const ImageF& previous, long frame, const char* where) {
+  DAASIM_REQUIRE(!y.empty(), where, ToText(y.width()) + "x" + ToText(y.height()),
+                 "frame must be at least 1x1");
+  DAASIM_REQUIRE(frame == 0 || previous.SameSize(y), where,
+                 ToText(y.width()) + "x" + ToText(y.height()) + " after " +
+                     ToText(previous.width()) + "x" + ToText(previous.height()),
+                 "frame size differs from the previous frame (call Reset() first)");
+}
+
+// Line-buffer layout inside StripState::line: rows at a fixed stride, each with kGuard
+// floats of room on both sides.
+constexpr size_t kAlignFloats = 16;
+constexpr size_t kGuard = 16;  // >= 1 for the sweep; NMS radii above this use their own
+size_t RowStride(int w) {
+  return (static_cast<size_t>(w) + 2 * kGuard + kAlignFloats - 1) / kAlignFloats * kAlignFloats;
+}
+// `skew` floats past a 64-byte boundary: the line rows share the image rows' offset
+// within a cache line, so one split point aligns both.
+float* AlignedRow(std::vector<float>& line, int w, int index, int skew) {
+  auto base = reinterpret_cast<uintptr_t>(line.data());
+  const uintptr_t aligned = (base + 63) & ~uintptr_t{63};
+  return reinterpret_cast<float*>(aligned) + kGuard + static_cast<size_t>(index) * RowStride(w) +
+         skew;
+}
+// Rows: 0..7 old D rows (cell c, row parity p at 2c + p), 8 column max, 9 window max.
+constexpr int kLineRows = 10;
+enum LineRow { kSaved = 0, kColumnMax = 8, kWindowMax = 9 };
+
+}  // namespace
+
+// ---------------------------------------------------------------- ViterbiFilter
+
+ViterbiFilter::ViterbiFilter(const ViterbiConfig& config)
+    : config_((config.Validate(), config)),
+      a_(static_cast<float>(1.0 - config.beta)),
+      b_(static_cast<float>(config.beta)),
+      pool_(config.num_threads) {}
+
+void ViterbiFilter::Reset() { output_ = ViterbiOutput{}; }
+
+const ImageF& ViterbiFilter::cell(int i) const {
+  DAASIM_REQUIRE(i >= 0 && i < kNumCells, "ViterbiFilter::cell", i, "cell index must be 0..3");
+  return cells_[i];
+}
+
+const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
+  RequireFrame(y, dmax_, output_.frame, "ViterbiFilter::Step");
+  const int w = y.width(), h = y.height();
+  if (output_.frame == 0) {
+    // D_1 = 0. All allocation happens here (Resize keeps capacity for later frames).
+    for (ImageF& d : cells_) d.Resize(w, h, 0.0f);
+    dmax_.Resize(w, h, 0.0f);
+    suppressed_.Resize(w, h, 0.0f);
+    strips_ = std::min(config_.num_threads, h);
+    strip_state_.resize(strips_);
+    for (StripState& st : strip_state_) {
+      st.above.assign(static_cast<size_t>(kNumCells) * w, 0.0f);
+      st.below.assign(static_cast<size_t>(kNumCells) * w, 0.0f);
+      // One spare row (and 2·radius) for radii wider than the guards.
+      st.line.assign((kLineRows + 1) * RowStride(w) + 2 * config_.nms_radius + 64 + kAlignFloats,
+                     0.0f);
+    }
+    const auto offset = reinterpret_cast<uintptr_t>(cells_[0].data()) % 64;
+    skew_ = static_cast<int>(offset / sizeof(float));
+    lead_ = std::min(w, static_cast<int>((kAlignFloats - skew_) % kAlignFloats));
+    output_ = ViterbiOutput{1, 0.0f, 0, 0};
+    return output_;
+  }
+
+  // Strips update the D images in place; the rows just outside a strip belong to its
+  // neighbours, which may overwrite them first, so copy them now.
+  for (int s = 0; s < strips_; ++s) {
+    const int begin = StripBegin(h, strips_, s), end = StripBegin(h, strips_, s + 1);
+    StripState& st = strip_state_[s];
+    for (int c = 0; c < kNumCells; ++c) {
+      if (begin > 0) std::memcpy(&st.above[c * w], cells_[c].row(begin - 1), sizeof(float) * w);
+      if (end < h) std::memcpy(&st.below[c * w], cells_[c].row(end), sizeof(float) * w);
+    }
+  }
+  frame_ = &y;
+  // Capturing only `this` keeps std::function from allocating.
+  pool_.ParallelFor(strips_, [this](int b, int e) {
+    for (int s = b; s < e; ++s) SweepStrip(s);
+  });
+  frame_ = nullptr;
+  // NMS rows whose window crosses into a neighbouring strip, now that all of D_max is
+  // there (at most 2·radius rows per strip boundary).
+  const int r = config_.nms_radius;
+  for (int s = 0; s < strips_; ++s) {
+    const int begin = StripBegin(h, strips_, s), end = StripBegin(h, strips_, s + 1);
+    // Only the first and last r rows of a strip can have such a window.
+    for (int q = begin; q < std::min(end, begin + r); ++q) {
+      if (!NmsInsideStrip(q, begin, end)) SuppressRow(q, strip_state_[0]);
+    }
+    for (int q = std::max(begin + r, end - r); q < end; ++q) {
+      if (!NmsInsideStrip(q, begin, end)) SuppressRow(q, strip_state_[0]);
+    }
+  }
+
+  float best = -1;
+  int best_row = 0, best_col = 0;
+  for (const StripState& st : strip_state_) {
+    if (st.best > best) {  // strict: the earliest strip wins ties (row-major order)
+      best = st.best;
+      best_row = st.best_row;
+      best_col = st.best_col;
+    }
+  }
+  output_ = ViterbiOutput{output_.frame + 1, best, best_row, best_col};
+  return output_;
+}
+
+bool ViterbiFilter::NmsInsideStrip(int q, int begin, int end) const {
+  const int r = config_.nms_radius, h = dmax_.height();
+  return std::max(0, q - r) >= begin && std::min(h - 1, q + r) <= end - 1;
+}
+
+void ViterbiFilter::SuppressRow(int q, StripState& st) {
+  const int w = dmax_.width();
+  float* out = suppressed_.row(q);
+  float* column_max = AlignedRow(st.line, w, kColumnMax, skew_);
+  switch (config_.nms_radius) {
+    case 0:
+      std::memcpy(out, dmax_.row(q), sizeof(float) * w);
+      break;
+    case 1:
+      SuppressRowFixed<1>(dmax_, q, column_max, out);
+      break;
+    case 2:
+      SuppressRowFixed<2>(dmax_, q, column_max, out);
+      break;
+    case 3:
+      SuppressRowFixed<3>(dmax_, q, column_max, out);
+      break;
+    default: {
+      // Radii above the guard width get room after the last line row.
+      const int r = config_.nms_radius;
+      float* wide =
+          r <= static_cast<int>(kGuard) ? column_max : AlignedRow(st.line, w, kLineRows, skew_) + r;
+      SuppressRowAny(dmax_, q, r, wide, AlignedRow(st.line, w, kWindowMax, skew_), out);
+    }
+  }
+}
+
+void ViterbiFilter::SweepStrip(int strip) {
+  const int w = dmax_.width(), h = dmax_.height(), r = config_.nms_radius;
+  const int begin = StripBegin(h, strips_, strip), end = StripBegin(h, strips_, strip + 1);
+  StripState& st = strip_state_[strip];
+  // Two line buffers per cell, by row parity, holding the horizontal maxima of old rows:
+  // cells 0, 1 (drow = +1) those of rows i-1 and i, cells 2, 3 (drow = -1) those of
+  // rows i and i+1. Each old row is read once, before the sweep overwrites it in place.
+  auto line = [&](int c, int row) {
+    return AlignedRow(st.line, w, kSaved + 2 * c + (row & 1), skew_);
+  };
+  auto dcol = [](int c) { return kViterbiCells[c].dcol; };
+  if (begin > 0) {
+    for (int c : {0, 1}) HorizontalMax(&st.above[c * w], dcol(c), line(c, begin - 1), w, lead_);
+  }
+  for (int c : {2, 3}) HorizontalMax(cells_[c].row(begin), dcol(c), line(c, begin), w, lead_);
+  st.best = -1;
+  for (int i = begin; i < end; ++i) {
+    const float* current[kNumCells];  // from old row i
+    const float* other[kNumCells];    // from old row i - drow; row i where that is outside
+    for (int c : {0, 1}) {
+      float* row = line(c, i);
+      HorizontalMax(cells_[c].row(i), dcol(c), row, w, lead_);
+      current[c] = row;
+      other[c] = i > 0 ? line(c, i - 1) : row;
+    }
+    for (int c : {2, 3}) {
+      current[c] = line(c, i);
+      other[c] = current[c];
+      if (i + 1 < h) {
+        // Row i+1 is still frame k-1 inside the strip (rows go top-down); past the
+        // strip's end a neighbour may have overwritten it, so use the copy from Step.
+        float* row = line(c, i + 1);
+        HorizontalMax(i + 1 < end ? cells_[c].row(i + 1) : &st.below[c * w], dcol(c), row, w,
+                      lead_);
+        other[c] = row;
+      }
+    }
+    float* dmax = dmax_.row(i);
+    // Split at lead_ so that the long part's image accesses are 64-byte aligned.
+    auto update = [&](int j0, int j1) {
+      if (j1 <= j0) return -1.0f;
+      return UpdateRow(frame_->row(i) + j0, a_, b_, current[0] + j0, other[0] + j0, current[1] + j0,
+                       other[1] + j0, current[2] + j0, other[2] + j0, current[3] + j0,
+                       other[3] + j0, cells_[0].row(i) + j0, cells_[1].row(i) + j0,
+                       cells_[2].row(i) + j0, cells_[3].row(i) + j0, dmax + j0, j1 - j0);
+    };
+    const float row_max = Max(update(0, lead_), update(lead_, w));
+    if (row_max > st.best) {  // strict: the earliest row wins ties
+      st.best = row_max;
+      st.best_row = i;
+      st.best_col = static_cast<int>(std::find(dmax, dmax + w, row_max) - dmax);
+    }
+    // NMS lags `r` rows behind, while its window is still in cache; rows whose window
+    // reaches into another strip wait for Step.
+    const int q = i - r;
+    if (q >= begin && NmsInsideStrip(q, begin, end)) SuppressRow(q, st);
+  }
+  for (int q = std::max(begin, end - r); q < end; ++q) {
+    if (NmsInsideStrip(q, begin, end)) SuppressRow(q, st);
+  }
+}
+
+void ViterbiFilter::Peaks(float min_value, int max_count, std::vector<ViterbiPeak>* peaks) const {
+  DAASIM_REQUIRE(peaks != nullptr, "ViterbiFilter::Peaks", "null", "peaks must not be null");
+  peaks->clear();
+  if (max_count <= 0) return;
+  for (int i = 0; i < suppressed_.height(); ++i) {
+    const float* row = suppressed_.row(i);
+    for (int j = 0; j < suppressed_.width(); ++j) {
+      if (row[j] > 0 && row[j] >= min_value) peaks->push_back({row[j], i, j});
+    }
+  }
+  // Stable: equal values keep their row-major order.
+  std::stable_sort(peaks->begin(), peaks->end(),
+                   [](const ViterbiPeak& p, const ViterbiPeak& q) { return p.value > q.value; });
+  if (static_cast<int>(peaks->size()) > max_count) peaks->resize(max_count);
+}
+
+// ------------------------------------------------------------- ViterbiReference
+
+ViterbiReference::ViterbiReference(const ViterbiConfig& config)
+    : config_((config.Validate(), config)) {}
+
+void ViterbiReference::Reset() { output_ = ViterbiOutput{}; }
+
+const ImageF& ViterbiReference::cell(int i) const {
+  DAASIM_REQUIRE(i >= 0 && i < 4, "ViterbiReference::cell", i, "cell index must be 0..3");
+  return cells_[i];
+}
+
+const ViterbiOutput& ViterbiReference::Step(const Image8& y) {
+  RequireFrame(y, dmax_, output_.frame, "ViterbiReference::Step");
+  const int w = y.width(), h = y.height();
+  if (output_.frame == 0) {
+    for (ImageF& d : cells_) d = ImageF(w, h, 0.0f);
+    dmax_ = ImageF(w, h, 0.0f);
+    suppressed_ = ImageF(w, h, 0.0f);
+    output_ = ViterbiOutput{1, 0.0f, 0, 0};
+    return output_;
+  }
+  const float a = static_cast<float>(1.0 - config_.beta);
+  const float b = static_cast<float>(config_.beta);
+  auto inside = [&](int i, int j) { return i >= 0 && i < h && j >= 0 && j < w; };
+  for (int c = 0; c < 4; ++c) {
+    const ImageF prev = cells_[c];
+    const int dr = kViterbiCells[c].drow, dc = kViterbiCells[c].dcol;
+    for (int i = 0; i < h; ++i) {
+      for (int j = 0; j < w; ++j) {
+        // Backward set {(i,j), (i-dr,j), (i,j-dc), (i-dr,j-dc)}, outside pixels left out.
+        float m = prev.at(i, j);
+        const int is[3] = {i - dr, i, i - dr}, js[3] = {j, j - dc, j - dc};
+        for (int n = 0; n < 3; ++n) {
+          if (inside(is[n], js[n])) m = std::max(m, prev.at(is[n], js[n]));
+        }
+        cells_[c].at(i, j) = Blend(Scaled(a, y.at(i, j)), b, m);
+      }
+    }
+  }
+  float best = -1;
+  int best_row = 0, best_col = 0;
+  for (int i = 0; i < h; ++i) {
+    for (int j = 0; j < w; ++j) {
+      float m = cells_[0].at(i, j);
+      for (int c = 1; c < 4; ++c) m = std::max(m, cells_[c].at(i, j));
+      dmax_.at(i, j) = m;
+      if (m > best) {
+        best = m;
+        best_row = i;
+        best_col = j;
+      }
+    }
+  }
+  output_ = ViterbiOutput{output_.frame + 1, best, best_row, best_col};
+  const int r = config_.nms_radius;
+  for (int i = 0; i < h; ++i) {
+    for (int j = 0; j < w; ++j) {
+      bool is_max = true;
+      for (int ii = std::max(0, i - r); ii <= std::min(h - 1, i + r); ++ii) {
+        for (int jj = std::max(0, j - r); jj <= std::min(w - 1, j + r); ++jj) {
+          if (dmax_.at(ii, jj) > dmax_.at(i, j)) is_max = false;
+        }
+      }
+      suppressed_.at(i, j) = is_max ? dmax_.at(i, j) : 0.0f;
+    }
+  }
+  return output_;
+}
+
+}  // namespace daasim::detector

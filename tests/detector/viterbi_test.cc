@@ -1,1 +1,277 @@
-// placeholder: filled by the detector work
+#include "daasim/detector/viterbi.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "daasim/core/error.h"
+#include "daasim/core/rng.h"
+
+namespace daasim::detector {
+namespace {
+
+// With β = 0.75 and a point of value 64 that the matching cell follows, the statistic
+// at frame k >= 2 is S_k = 16 + 0.75·S_{k-1} = 64·(1 - 0.75^(k-1)); every value below is
+// exact in float (sums of a few powers of two).
+const float kTrack[] = {0.0f, 16.0f, 28.0f, 37.0f, 43.75f, 48.8125f};
+
+Image8 PointFrame(int w, int h, int row, int col, uint8_t value = 64) {
+  Image8 y(w, h, 0);
+  y.at(row, col) = value;
+  return y;
+}
+
+struct Motion {
+  int drow, dcol;
+  const char* name;
+};
+
+// A point crossing a 6×6 frame one pixel per frame along a quadrant diagonal or an axis.
+void ExpectTracked(const Motion& m, std::vector<int> matching_cells) {
+  SCOPED_TRACE(m.name);
+  ViterbiFilter filter;
+  const int r0 = m.drow > 0 ? 0 : m.drow < 0 ? 5 : 2;
+  const int c0 = m.dcol > 0 ? 0 : m.dcol < 0 ? 5 : 3;
+  for (int k = 1; k <= 6; ++k) {
+    const int r = r0 + (k - 1) * m.drow, c = c0 + (k - 1) * m.dcol;
+    const ViterbiOutput& out = filter.Step(PointFrame(6, 6, r, c));
+    SCOPED_TRACE("frame " + std::to_string(k));
+    EXPECT_EQ(out.frame, k);
+    EXPECT_EQ(out.statistic, kTrack[k - 1]);
+    if (k == 1) {
+      EXPECT_EQ(out.row, 0);  // D_1 = 0: every pixel ties, the first wins
+      EXPECT_EQ(out.col, 0);
+      continue;
+    }
+    EXPECT_EQ(out.row, r);
+    EXPECT_EQ(out.col, c);
+    for (int cell = 0; cell < 4; ++cell) {
+      const bool matching =
+          std::find(matching_cells.begin(), matching_cells.end(), cell) != matching_cells.end();
+      const float value = filter.cell(cell).at(r, c);
+      if (matching) {
+        EXPECT_EQ(value, kTrack[k - 1]) << "cell " << cell;
+      } else if (k >= 3) {
+        EXPECT_LT(value, kTrack[k - 1]) << "cell " << cell;
+      }
+    }
+    EXPECT_EQ(filter.dmax().at(r, c), kTrack[k - 1]);
+  }
+}
+
+TEST(ViterbiTest, GoldenDiagonalMotionPerQuadrant) {
+  // kViterbiCells: 0 (+row,+col), 1 (+row,-col), 2 (-row,+col), 3 (-row,-col).
+  ExpectTracked({+1, +1, "down-right"}, {0});
+  ExpectTracked({+1, -1, "down-left"}, {1});
+  ExpectTracked({-1, +1, "up-right"}, {2});
+  ExpectTracked({-1, -1, "up-left"}, {3});
+}
+
+TEST(ViterbiTest, GoldenAxisMotion) {
+  // Motion along an axis lies in two quadrants: both cells integrate it fully.
+  ExpectTracked({+1, 0, "down"}, {0, 1});
+  ExpectTracked({-1, 0, "up"}, {2, 3});
+  ExpectTracked({0, +1, "right"}, {0, 2});
+  ExpectTracked({0, -1, "left"}, {1, 3});
+}
+
+TEST(ViterbiTest, GoldenStationaryPointEveryCell) {
+  ViterbiFilter filter;
+  for (int k = 1; k <= 6; ++k) {
+    const ViterbiOutput& out = filter.Step(PointFrame(6, 6, 2, 3));
+    EXPECT_EQ(out.statistic, kTrack[k - 1]);
+    for (int c = 0; c < 4; ++c) EXPECT_EQ(filter.cell(c).at(2, 3), kTrack[k - 1]);
+  }
+}
+
+TEST(ViterbiTest, GoldenFullImagesAfterOneImpulse) {
+  // Frame 2: 64 at (1,1) -> D = 16 there. Frame 3: Y = 0 -> each cell carries 0.75·16 = 12
+  // to the pixels whose backward set holds (1,1); together they cover the 3×3 block.
+  ViterbiFilter filter(ViterbiConfig{0.75, 1, 1});
+  filter.Step(Image8(4, 4, 0));
+  filter.Step(PointFrame(4, 4, 1, 1));
+  const ViterbiOutput out = filter.Step(Image8(4, 4, 0));
+  const int expected_cell[4][4][4] = {
+      // cell 0 (+,+): (1,1),(1,2),(2,1),(2,2)
+      {{0, 0, 0, 0}, {0, 12, 12, 0}, {0, 12, 12, 0}, {0, 0, 0, 0}},
+      // cell 1 (+,-): (1,0),(1,1),(2,0),(2,1)
+      {{0, 0, 0, 0}, {12, 12, 0, 0}, {12, 12, 0, 0}, {0, 0, 0, 0}},
+      // cell 2 (-,+): (0,1),(0,2),(1,1),(1,2)
+      {{0, 12, 12, 0}, {0, 12, 12, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}},
+      // cell 3 (-,-): (0,0),(0,1),(1,0),(1,1)
+      {{12, 12, 0, 0}, {12, 12, 0, 0}, {0, 0, 0, 0}, {0, 0, 0, 0}},
+  };
+  for (int c = 0; c < 4; ++c) {
+    for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 4; ++j) {
+        EXPECT_EQ(filter.cell(c).at(i, j), expected_cell[c][i][j]) << c << " " << i << " " << j;
+        const float dmax = (i <= 2 && j <= 2) ? 12.0f : 0.0f;
+        EXPECT_EQ(filter.dmax().at(i, j), dmax);
+        // NMS radius 1: the plateau of 12s all survive (ties are kept); zeros are zero.
+        EXPECT_EQ(filter.suppressed().at(i, j), dmax);
+      }
+    }
+  }
+  EXPECT_EQ(out.statistic, 12.0f);
+  EXPECT_EQ(out.row, 0);  // ties: first in row-major order
+  EXPECT_EQ(out.col, 0);
+}
+
+TEST(ViterbiTest, OutsideNeighboursAreNotInTheSet) {
+  // A point in the top-left corner: cell 0's backward set there is only the pixel
+  // itself, so nothing from outside leaks in and the corner integrates like a
+  // stationary point.
+  ViterbiFilter filter;
+  for (int k = 1; k <= 4; ++k) filter.Step(PointFrame(5, 5, 0, 0));
+  EXPECT_EQ(filter.cell(0).at(0, 0), kTrack[3]);
+  EXPECT_EQ(filter.cell(0).at(0, 1), 0.75f * kTrack[2]);  // from (0,0) one frame back
+}
+
+TEST(ViterbiTest, FirstFrameIsNotIntegrated) {
+  ViterbiFilter filter;
+  const ViterbiOutput& out = filter.Step(Image8(8, 5, 200));
+  EXPECT_EQ(out.frame, 1);
+  EXPECT_EQ(out.statistic, 0.0f);
+  EXPECT_EQ(filter.dmax(), ImageF(8, 5, 0.0f));
+  EXPECT_EQ(filter.Step(Image8(8, 5, 200)).statistic, 50.0f);
+}
+
+TEST(ViterbiTest, NonMaximalSuppressionAndPeaks) {
+  ViterbiFilter filter(ViterbiConfig{0.75, 1, 1});
+  Image8 y(7, 7, 0);
+  y.at(1, 1) = 64;  // 16
+  y.at(1, 2) = 32;  // 8, next to a larger one: suppressed
+  y.at(4, 4) = 32;  // 8, alone: survives
+  y.at(6, 0) = 4;   // 1, corner
+  filter.Step(y);
+  filter.Step(y);
+  const ImageF& s = filter.suppressed();
+  EXPECT_EQ(s.at(1, 1), 16.0f);
+  EXPECT_EQ(s.at(1, 2), 0.0f);
+  EXPECT_EQ(s.at(4, 4), 8.0f);
+  EXPECT_EQ(s.at(6, 0), 1.0f);
+  std::vector<ViterbiPeak> peaks;
+  filter.Peaks(0.5f, 10, &peaks);
+  ASSERT_EQ(peaks.size(), 3u);
+  EXPECT_EQ(peaks[0].value, 16.0f);
+  EXPECT_EQ(peaks[0].row, 1);
+  EXPECT_EQ(peaks[0].col, 1);
+  EXPECT_EQ(peaks[1].row, 4);
+  EXPECT_EQ(peaks[2].row, 6);
+  filter.Peaks(2.0f, 1, &peaks);
+  ASSERT_EQ(peaks.size(), 1u);
+  EXPECT_EQ(peaks[0].value, 16.0f);
+}
+
+// Noise, a few bright points, and a moving point: the case the fast path must agree
+// with the reference on, bit for bit, for every image it exposes.
+std::vector<Image8> NoiseSequence(int w, int h, int frames, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<Image8> seq;
+  for (int k = 0; k < frames; ++k) {
+    Image8 y(w, h);
+    for (size_t i = 0; i < y.size(); ++i) {
+      y.data()[i] = static_cast<uint8_t>(std::min(255.0, std::abs(rng.Normal(0, 12))));
+    }
+    y.at((k * 7) % h, (k * 3) % w) = 255;
+    y.at(rng.UniformInt(0, h - 1), rng.UniformInt(0, w - 1)) = 180;
+    seq.push_back(std::move(y));
+  }
+  return seq;
+}
+
+TEST(ViterbiTest, FastEqualsReferenceExactly) {
+  struct Case {
+    int w, h, threads, radius;
+    double beta;
+  };
+  const Case cases[] = {{1, 1, 1, 2, 0.75},    {1, 7, 2, 1, 0.75},    {7, 1, 1, 2, 0.75},
+                        {2, 2, 3, 1, 0.75},    {6, 6, 1, 2, 0.75},    {6, 6, 2, 0, 0.5},
+                        {33, 17, 1, 3, 0.9},   {33, 17, 2, 2, 0.3},   {33, 17, 5, 1, 0.75},
+                        {129, 96, 1, 2, 0.75}, {129, 96, 2, 2, 0.75}, {3, 40, 4, 2, 0.6},
+                        {50, 30, 2, 5, 0.75},  {50, 30, 1, 20, 0.75}, {17, 9, 3, 3, 0.8}};
+  uint64_t seed = 1;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(std::to_string(c.w) + "x" + std::to_string(c.h) + " threads " +
+                 std::to_string(c.threads) + " radius " + std::to_string(c.radius));
+    const ViterbiConfig config{c.beta, c.radius, c.threads};
+    ViterbiFilter fast(config);
+    ViterbiReference ref(config);
+    for (const Image8& y : NoiseSequence(c.w, c.h, 12, seed++)) {
+      const ViterbiOutput a = fast.Step(y);
+      const ViterbiOutput b = ref.Step(y);
+      ASSERT_EQ(a.frame, b.frame);
+      ASSERT_EQ(a.statistic, b.statistic);
+      ASSERT_EQ(a.row, b.row);
+      ASSERT_EQ(a.col, b.col);
+      for (int i = 0; i < 4; ++i) ASSERT_EQ(fast.cell(i), ref.cell(i)) << "cell " << i;
+      ASSERT_EQ(fast.dmax(), ref.dmax());
+      ASSERT_EQ(fast.suppressed(), ref.suppressed());
+    }
+  }
+}
+
+TEST(ViterbiTest, FullFrameTwoThreadsEqualsReference) {
+  ViterbiFilter fast(ViterbiConfig{0.75, 2, 2});
+  ViterbiReference ref;
+  for (const Image8& y : NoiseSequence(1024, 768, 4, 77)) {
+    const ViterbiOutput a = fast.Step(y);
+    const ViterbiOutput b = ref.Step(y);
+    EXPECT_EQ(a.statistic, b.statistic);
+    EXPECT_EQ(a.row, b.row);
+    EXPECT_EQ(a.col, b.col);
+    EXPECT_EQ(fast.dmax(), ref.dmax());
+    EXPECT_EQ(fast.suppressed(), ref.suppressed());
+  }
+}
+
+TEST(ViterbiTest, SizeChangeThrowsAndResetAllowsIt) {
+  ViterbiFilter filter;
+  filter.Step(Image8(8, 6));
+  filter.Step(Image8(8, 6));
+  try {
+    filter.Step(Image8(6, 8));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), "ViterbiFilter::Step");
+    EXPECT_EQ(e.value(), "6x8 after 8x6");
+  }
+  filter.Reset();
+  EXPECT_EQ(filter.Step(Image8(6, 8)).frame, 1);
+  EXPECT_EQ(filter.Step(PointFrame(6, 8, 7, 5)).statistic, 16.0f);
+  EXPECT_THROW(filter.Step(Image8{}), Error);
+}
+
+TEST(ViterbiTest, ResetForgetsHistory) {
+  ViterbiFilter filter;
+  for (int k = 0; k < 5; ++k) filter.Step(PointFrame(6, 6, 2, 2));
+  filter.Reset();
+  EXPECT_EQ(filter.output().frame, 0);
+  EXPECT_EQ(filter.Step(PointFrame(6, 6, 2, 2)).statistic, 0.0f);
+  EXPECT_EQ(filter.Step(PointFrame(6, 6, 2, 2)).statistic, 16.0f);
+}
+
+TEST(ViterbiTest, ValidateNamesTheField) {
+  auto where = [](const ViterbiConfig& c) {
+    try {
+      c.Validate();
+    } catch (const Error& e) {
+      return e.where() + "=" + e.value();
+    }
+    return std::string("ok");
+  };
+  EXPECT_EQ(where(ViterbiConfig{}), "ok");
+  EXPECT_EQ(where(ViterbiConfig{0.0}), "ViterbiConfig.beta=0");
+  EXPECT_EQ(where(ViterbiConfig{1.0}), "ViterbiConfig.beta=1");
+  EXPECT_EQ(where(ViterbiConfig{0.75, -1}), "ViterbiConfig.nms_radius=-1");
+  EXPECT_EQ(where(ViterbiConfig{0.75, 2, 0}), "ViterbiConfig.num_threads=0");
+  EXPECT_THROW(ViterbiFilter(ViterbiConfig{1.5}), Error);
+  ViterbiFilter filter;
+  EXPECT_THROW(filter.cell(4), Error);
+}
+
+}  // namespace
+}  // namespace daasim::detector
