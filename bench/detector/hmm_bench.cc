@@ -1,1 +1,83 @@
-// placeholder: filled by the detector work
+// HMM filter bank at the paper's frame size (1024x768): the separable, vectorised bank on
+// 1 and 2 threads for 3x3, 5x5 (default) and 7x7 patches, and the scalar reference.
+// Target (issue 2 §5): 5x5 bank <= 2.5 ms per frame on one thread; two threads faster.
+// Run: build/<dir>/bench/detector_bench --benchmark_filter=Hmm --benchmark_repetitions=5
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "daasim/core/image.h"
+#include "daasim/core/rng.h"
+#include "daasim/detector/hmm_bank.h"
+
+namespace daasim::detector {
+namespace {
+
+constexpr int kWidth = 1024, kHeight = 768, kFrames = 8;
+
+// CMO-like frames: background values of the default model's scale (a few grey levels)
+// and one bright point that moves; the timing does not depend on the values.
+std::vector<Image8> MakeFrames() {
+  Rng rng(7);
+  std::vector<Image8> frames;
+  for (int k = 0; k < kFrames; ++k) {
+    Image8 im(kWidth, kHeight);
+    for (size_t i = 0; i < im.size(); ++i) {
+      const double e = -std::log(1.0 - rng.Uniform()) * 2.3;
+      im.data()[i] = static_cast<uint8_t>(std::min(255.0, e));
+    }
+    im.at(300 + k, 400 + k) = 40;
+    frames.push_back(std::move(im));
+  }
+  return frames;
+}
+
+void BM_HmmBank(benchmark::State& state) {
+  HmmConfig config;
+  config.patch_radius = static_cast<int>(state.range(0));
+  config.num_threads = static_cast<int>(state.range(1));
+  const std::vector<Image8> frames = MakeFrames();
+  HmmBank bank(config);
+  bank.Step(frames[0]);  // first frame allocates
+  int k = 0;
+  for (auto _ : state) {
+    const HmmOutput& out = bank.Step(frames[static_cast<size_t>(k++ % kFrames)]);
+    benchmark::DoNotOptimize(out.eta);
+  }
+  state.counters["Mpx/s"] = benchmark::Counter(static_cast<double>(kWidth) * kHeight / 1e6,
+                                               benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_HmmBank)
+    ->ArgNames({"radius", "threads"})
+    ->Args({2, 1})
+    ->Args({2, 2})
+    ->Args({1, 1})
+    ->Args({1, 2})
+    ->Args({3, 1})
+    ->Args({3, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_HmmBankReference(benchmark::State& state) {
+  HmmConfig config;
+  config.patch_radius = static_cast<int>(state.range(0));
+  const std::vector<Image8> frames = MakeFrames();
+  HmmBankReference bank(config);
+  int k = 0;
+  for (auto _ : state) {
+    const HmmOutput& out = bank.Step(frames[static_cast<size_t>(k++ % kFrames)]);
+    benchmark::DoNotOptimize(out.eta);
+  }
+}
+BENCHMARK(BM_HmmBankReference)
+    ->ArgNames({"radius"})
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
+
+}  // namespace
+}  // namespace daasim::detector
