@@ -43,7 +43,7 @@ function(daasim_add_test name)
   if(NOT labels)
     set(labels unit)
   endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # daasim_add_bench(NAME SOURCES ... DEPS ...): one Google Benchmark program in bench/.

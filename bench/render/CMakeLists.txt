@@ -1,1 +1,2 @@
-# render benchmarks (filled by the render work)
+daasim_add_bench(render_bench SOURCES render_bench.cc DEPS daasim::render)
+target_compile_definitions(render_bench PRIVATE DAASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "daasim/core/error.h"
 
@@ -30,55 +31,50 @@ FrameScore ScoreFrame(const ImageF& output, const TruthSample& truth, const Esti
   s.tracked = truth.in_view && s.error_px <= config.track_radius_px;
   s.false_alarm = s.declared && !s.tracked;
 
-  // Sum everything once, then take the target disc out of it: one pass over the image.
-  double total = 0;
+  // One vectorised pass for the sum and the maximum of every row; only the few rows that
+  // cross the target disc's bounding box are looked at pixel by pixel.
   const int w = output.width(), h = output.height();
-  for (int r = 0; r < h; ++r) {
-    const float* row = output.row(r);
-    double row_sum = 0;
-    for (int c = 0; c < w; ++c) row_sum += row[c];
-    total += row_sum;
-  }
   const double radius = std::max(config.target_radius_min_px, truth.half_extent_px);
-  double target_sum = 0;
-  int target_n = 0;
-  double target_peak = 0;
+  int r0 = h, r1 = -1, c0 = 0, c1 = -1;
   if (truth.in_view) {
-    const int r0 = std::max(0, static_cast<int>(std::floor(truth.centre.v - radius)));
-    const int r1 = std::min(h - 1, static_cast<int>(std::ceil(truth.centre.v + radius)));
-    const int c0 = std::max(0, static_cast<int>(std::floor(truth.centre.u - radius)));
-    const int c1 = std::min(w - 1, static_cast<int>(std::ceil(truth.centre.u + radius)));
-    for (int r = r0; r <= r1; ++r) {
-      for (int c = c0; c <= c1; ++c) {
-        const double x = c - truth.centre.u, y = r - truth.centre.v;
-        if (x * x + y * y > radius * radius) continue;
-        const double v = output.at(r, c);
-        target_sum += v;
-        target_peak = target_n == 0 ? v : std::max(target_peak, v);
-        ++target_n;
-      }
-    }
+    r0 = std::max(0, static_cast<int>(std::floor(truth.centre.v - radius)));
+    r1 = std::min(h - 1, static_cast<int>(std::ceil(truth.centre.v + radius)));
+    c0 = std::max(0, static_cast<int>(std::floor(truth.centre.u - radius)));
+    c1 = std::min(w - 1, static_cast<int>(std::ceil(truth.centre.u + radius)));
   }
-  // Highest non-target value: scan with the disc masked out.
-  double p_f = 0;
-  bool any_nontarget = false;
+  double total = 0, target_sum = 0, target_peak = 0;
+  float p_f = -std::numeric_limits<float>::infinity();
+  int target_n = 0;
   for (int r = 0; r < h; ++r) {
     const float* row = output.row(r);
-    const double y = r - truth.centre.v;
-    const bool row_hits_disc = truth.in_view && y * y <= radius * radius;
-    for (int c = 0; c < w; ++c) {
-      if (row_hits_disc) {
-        const double x = c - truth.centre.u;
-        if (x * x + y * y <= radius * radius) continue;
+    if (r < r0 || r > r1) {
+      float row_sum = 0, row_max = -std::numeric_limits<float>::infinity();
+#pragma omp simd reduction(+ : row_sum) reduction(max : row_max)
+      for (int c = 0; c < w; ++c) {
+        row_sum += row[c];
+        row_max = row[c] > row_max ? row[c] : row_max;
       }
-      if (!any_nontarget || row[c] > p_f) p_f = row[c];
-      any_nontarget = true;
+      total += row_sum;
+      p_f = std::max(p_f, row_max);
+      continue;
+    }
+    const double y = r - truth.centre.v;
+    for (int c = 0; c < w; ++c) {
+      total += row[c];
+      const double x = c - truth.centre.u;
+      if (c >= c0 && c <= c1 && x * x + y * y <= radius * radius) {
+        target_sum += row[c];
+        target_peak = target_n == 0 ? row[c] : std::max<double>(target_peak, row[c]);
+        ++target_n;
+      } else {
+        p_f = std::max(p_f, row[c]);
+      }
     }
   }
   const long nontarget_n = static_cast<long>(w) * h - target_n;
   s.p_t = target_n > 0 ? target_sum / target_n : 0;
   s.p_n = nontarget_n > 0 ? (total - target_sum) / nontarget_n : 0;
-  s.p_f = p_f;
+  s.p_f = std::isfinite(p_f) ? p_f : 0.0;
   s.target_peak = target_peak;
   s.tdsnr_db = Db(s.p_t, s.p_n);
   s.fdsnr_db = Db(s.p_f, s.p_n);

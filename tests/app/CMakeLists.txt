@@ -1,1 +1,15 @@
-# tests for app/
+daasim_add_test(app_test
+  SOURCES cli_test.cc frame_source_test.cc output_dir_test.cc
+  DEPS daasim::app)
+# End-to-end: runs the daasim binary itself.
+daasim_add_test(detect_command_test
+  SOURCES detect_command_test.cc
+  DEPS daasim::app)
+add_dependencies(detect_command_test daasim)
+target_compile_definitions(detect_command_test PRIVATE DAASIM_EXE="$<TARGET_FILE:daasim>")
+daasim_add_test(run_command_test
+  SOURCES run_command_test.cc
+  DEPS daasim::app nlohmann_json::nlohmann_json
+  LABELS e2e)
+add_dependencies(run_command_test daasim)
+target_compile_definitions(run_command_test PRIVATE DAASIM_EXE="$<TARGET_FILE:daasim>")

@@ -1,1 +1,6 @@
-# tests for render/
+# tests for render/ (label: render). External glTF tests read $DAASIM_EXTERNAL_GLTF.
+daasim_add_test(render_test
+  SOURCES render_test_util.cc scene_test.cc target_test.cc sensor_test.cc gltf_test.cc
+    external_gltf_test.cc
+  DEPS daasim::render daasim::assetgen
+  LABELS render)

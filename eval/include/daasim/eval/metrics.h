@@ -16,7 +16,7 @@ struct EvalConfig {
   double track_radius_px = 2.0;
   // Target pixels for TDSNR/FDSNR: pixel centres within max(this, the target's projected
   // half-extent) of the true centre; every other pixel is non-target.
-  double target_radius_min_px = 2.0;
+  double target_radius_min_px = 1.0;
   // Consistent detection window (paper: 10 successive frames).
   int consistent_frames = 10;
   void Validate() const;

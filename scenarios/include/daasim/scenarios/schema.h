@@ -50,13 +50,30 @@ struct LoadContext {
 
 template <class T>
 class Schema {
+ private:
+  template <class M, class Obj>
+  static decltype(auto) Access(const M& m, Obj& obj) {
+    if constexpr (std::is_member_object_pointer_v<M>) {
+      return (obj.*m);
+    } else {
+      return m(obj);
+    }
+  }
+  template <class M>
+  using FieldType = std::remove_cvref_t<decltype(Access(std::declval<M>(), std::declval<T&>()))>;
+
  public:
   explicit Schema(std::string doc = {}) : doc_(std::move(doc)) {}
 
+  // Each field names its target by a member pointer (&T::speed_mps) or by an accessor
+  // lambda, [](auto& t) -> auto& { return t.sim.camera; }, for keys that live deeper in
+  // the struct than they sit in the YAML.
+
   // double, int, bool, std::string, uint64_t members.
-  template <class V>
-  Schema& Value(std::string key, V T::*member, std::string unit, std::string doc,
+  template <class M>
+  Schema& Value(std::string key, M member, std::string unit, std::string doc,
                 Range range = Range::Any()) {
+    using V = FieldType<M>;
     auto f = std::make_shared<Field>();
     f->key = key;
     f->unit = unit;
@@ -65,11 +82,11 @@ class Schema {
     f->type = TypeName<V>();
     f->load = [member, range, key](const YAML::Node& n, T& obj, const LoadContext& ctx,
                                    const std::string& path) {
-      obj.*member = ParseScalar<V>(n, ctx, path, range);
+      Access(member, obj) = ParseScalar<V>(n, ctx, path, range);
     };
-    f->emit = [member](YAML::Emitter& out, const T& obj) { out << ScalarText(obj.*member); };
+    f->emit = [member](YAML::Emitter& out, const T& obj) { out << ScalarText(Access(member, obj)); };
     f->document = [member, f](std::vector<DocRow>& rows, const T& defaults, const std::string& path) {
-      rows.push_back({path, f->type, f->unit, ScalarText(defaults.*member),
+      rows.push_back({path, f->type, f->unit, ScalarText(Access(member, defaults)),
                       f->range.min == -std::numeric_limits<double>::infinity() &&
                               f->range.max == std::numeric_limits<double>::infinity()
                           ? ""
@@ -81,8 +98,9 @@ class Schema {
   }
 
   // A list of numbers (e.g. a 3-vector) of fixed length `size` (0: any length).
-  template <class Vec>
-  Schema& Numbers(std::string key, Vec T::*member, size_t size, std::string unit, std::string doc) {
+  template <class M>
+  Schema& Numbers(std::string key, M member, size_t size, std::string unit, std::string doc) {
+    using Vec = FieldType<M>;
     auto f = std::make_shared<Field>();
     f->key = key;
     f->unit = unit;
@@ -100,16 +118,16 @@ class Schema {
       for (size_t i = 0; i < n.size(); ++i) {
         v[i] = ParseScalar<double>(n[i], ctx, path + "[" + std::to_string(i) + "]", Range::Any());
       }
-      obj.*member = v;
+      Access(member, obj) = v;
     };
     f->emit = [member](YAML::Emitter& out, const T& obj) {
       out << YAML::Flow << YAML::BeginSeq;
-      for (double x : obj.*member) out << FormatDouble(x);
+      for (double x : Access(member, obj)) out << FormatDouble(x);
       out << YAML::EndSeq;
     };
     f->document = [member, f](std::vector<DocRow>& rows, const T& d, const std::string& path) {
       std::string s = "[";
-      for (double x : d.*member) s += (s.size() > 1 ? ", " : "") + FormatDouble(x);
+      for (double x : Access(member, d)) s += (s.size() > 1 ? ", " : "") + FormatDouble(x);
       rows.push_back({path, f->type, f->unit, s + "]", "", f->doc});
     };
     fields_.push_back(f);
@@ -117,8 +135,8 @@ class Schema {
   }
 
   // An enum spelt as one of `names`.
-  template <class E>
-  Schema& Enum(std::string key, E T::*member, std::vector<std::pair<std::string, E>> names,
+  template <class M, class E = FieldType<M>>
+  Schema& Enum(std::string key, M member, std::vector<std::pair<std::string, E>> names,
                std::string doc) {
     auto f = std::make_shared<Field>();
     f->key = key;
@@ -132,7 +150,7 @@ class Schema {
       std::vector<std::string> all;
       for (const auto& [name, value] : names) {
         if (name == s) {
-          obj.*member = value;
+          Access(member, obj) = value;
           return;
         }
         all.push_back(name);
@@ -146,35 +164,35 @@ class Schema {
       }
       return std::string("?");
     };
-    f->emit = [member, name_of](YAML::Emitter& out, const T& obj) { out << name_of(obj.*member); };
+    f->emit = [member, name_of](YAML::Emitter& out, const T& obj) { out << name_of(Access(member, obj)); };
     f->document = [member, name_of, f](std::vector<DocRow>& rows, const T& d, const std::string& path) {
-      rows.push_back({path, f->type, "", name_of(d.*member), "", f->doc});
+      rows.push_back({path, f->type, "", name_of(Access(member, d)), "", f->doc});
     };
     fields_.push_back(f);
     return *this;
   }
 
   // A nested struct with its own schema.
-  template <class S>
-  Schema& Struct(std::string key, S T::*member, const Schema<S>& sub) {
+  template <class S, class M>
+  Schema& Struct(std::string key, M member, const Schema<S>& sub) {
     auto f = std::make_shared<Field>();
     f->key = key;
     f->doc = sub.doc();
     f->type = "map";
     f->load = [member, sub](const YAML::Node& n, T& obj, const LoadContext& ctx,
-                            const std::string& path) { sub.Load(n, obj.*member, ctx, path); };
-    f->emit = [member, sub](YAML::Emitter& out, const T& obj) { sub.Emit(out, obj.*member); };
+                            const std::string& path) { sub.Load(n, Access(member, obj), ctx, path); };
+    f->emit = [member, sub](YAML::Emitter& out, const T& obj) { sub.Emit(out, Access(member, obj)); };
     f->document = [member, sub, f](std::vector<DocRow>& rows, const T& d, const std::string& path) {
       rows.push_back({path, "map", "", "", "", f->doc});
-      sub.Document(rows, d.*member, path);
+      sub.Document(rows, Access(member, d), path);
     };
     fields_.push_back(f);
     return *this;
   }
 
   // A list of structs (waypoints, model instances, sweep axes).
-  template <class S>
-  Schema& List(std::string key, std::vector<S> T::*member, const Schema<S>& sub) {
+  template <class S, class M>
+  Schema& List(std::string key, M member, const Schema<S>& sub) {
     auto f = std::make_shared<Field>();
     f->key = key;
     f->doc = sub.doc();
@@ -186,18 +204,18 @@ class Schema {
       for (size_t i = 0; i < n.size(); ++i) {
         sub.Load(n[i], v[i], ctx, path + "[" + std::to_string(i) + "]");
       }
-      obj.*member = std::move(v);
+      Access(member, obj) = std::move(v);
     };
     f->emit = [member, sub](YAML::Emitter& out, const T& obj) {
       out << YAML::BeginSeq;
-      for (const auto& item : obj.*member) sub.Emit(out, item);
+      for (const auto& item : Access(member, obj)) sub.Emit(out, item);
       out << YAML::EndSeq;
     };
     f->document = [member, sub, f](std::vector<DocRow>& rows, const T& d, const std::string& path) {
-      rows.push_back({path, "list of maps", "", std::to_string((d.*member).size()) + " items", "",
+      rows.push_back({path, "list of maps", "", std::to_string(Access(member, d).size()) + " items", "",
                       f->doc});
       S item{};
-      if (!(d.*member).empty()) item = (d.*member)[0];
+      if (!Access(member, d).empty()) item = Access(member, d)[0];
       sub.Document(rows, item, path + "[]");
     };
     fields_.push_back(f);

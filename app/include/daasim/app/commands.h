@@ -1,0 +1,18 @@
+#pragma once
+// One function per `daasim` subcommand. Each takes the arguments after the subcommand,
+// returns the process exit code, and throws daasim::Error for bad input (main turns it
+// into one line on stderr and exit code 2).
+
+#include <string>
+#include <vector>
+
+namespace daasim::app {
+
+int DetectCommand(const std::vector<std::string>& args);
+int RunCommand(const std::vector<std::string>& args);
+int SchemaCommand(const std::vector<std::string>& args);
+int RenderCommand(const std::vector<std::string>& args);
+int TrainCommand(const std::vector<std::string>& args);
+int CalibrateCommand(const std::vector<std::string>& args);
+
+}  // namespace daasim::app

@@ -1,0 +1,47 @@
+#pragma once
+// FrameMaker: stage 1 of the loop — the engagement's frame k simulated, rendered and
+// CMO-filtered. Shared by `run`, `train`, `calibrate` and `render`. The renderer (and its
+// GL context) is made on the first Make() call, on the calling thread.
+
+#include <memory>
+#include <string>
+
+#include "daasim/core/image.h"
+#include "daasim/render/renderer.h"
+#include "daasim/scenarios/scenario.h"
+#include "daasim/sim/simulation.h"
+
+namespace daasim::app {
+
+class FrameMaker {
+ public:
+  // with_intruder = false renders the same scene with no intruder (target-free frames for
+  // calibration and likelihood training); the truth still describes where it would be.
+  explicit FrameMaker(const scenarios::ScenarioConfig& config, bool with_intruder = true);
+  ~FrameMaker();
+
+  int frames() const { return frames_; }
+  const sim::CameraIntrinsics& intrinsics() const { return simulation_.intrinsics(); }
+
+  // Frame k (called for k = 0, 1, ... in order). Any output pointer may be null to skip
+  // that work (cmo null: no CMO; image null: no render). Times in seconds.
+  void Make(int k, sim::FrameTruth* truth, Image8* image, Image8* cmo, double* sim_s = nullptr,
+            double* render_s = nullptr, double* cmo_s = nullptr);
+
+  // Destroys the renderer; call on the thread that rendered.
+  void ReleaseRenderer() { renderer_.reset(); }
+
+ private:
+  const scenarios::ScenarioConfig& config_;
+  sim::Simulation simulation_;
+  sim::AirframeDims intruder_dims_;
+  std::string model_path_;
+  bool with_intruder_;
+  int frames_;
+  int next_ = 0;
+  render::View view_;
+  sim::FrameTruth previous_;
+  std::unique_ptr<render::Renderer> renderer_;
+};
+
+}  // namespace daasim::app

@@ -1,0 +1,86 @@
+#include "daasim/app/engagement_view.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+
+#include "daasim/core/rng.h"
+#include "daasim/render/model.h"
+
+namespace daasim::app {
+namespace {
+
+glm::dmat3 ToGlm(const Eigen::Matrix3d& m) {
+  glm::dmat3 g;
+  for (int c = 0; c < 3; ++c) {
+    for (int r = 0; r < 3; ++r) g[c][r] = m(r, c);  // glm is column-major: g[col][row]
+  }
+  return g;
+}
+
+glm::dvec3 ToGlm(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+render::Intrinsics ToRenderIntrinsics(const sim::CameraIntrinsics& k) {
+  render::Intrinsics r;
+  r.width = k.width;
+  r.height = k.height;
+  r.fx = k.fx;
+  r.fy = k.fy;
+  r.cx = k.cx;
+  r.cy = k.cy;
+  return r;
+}
+
+render::View SceneView(const scenarios::ScenarioConfig& config,
+                       const sim::CameraIntrinsics& intrinsics) {
+  render::View view = config.scene;
+  view.intrinsics = ToRenderIntrinsics(intrinsics);
+  view.scene_seed = Rng::DeriveSeed(config.seed, 101);
+  view.noise_seed = Rng::DeriveSeed(config.seed, 102);
+  view.instances.assign(1, render::ModelInstance{});
+  return view;
+}
+
+void UpdateView(const sim::FrameTruth& truth, const sim::FrameTruth* previous, double frame_dt_s,
+                const std::string& intruder_model_path, const sim::AirframeDims& intruder_dims,
+                render::View* view) {
+  view->R_WC = ToGlm(truth.camera.R_WC);
+  view->p_WC = ToGlm(truth.camera.p_WC);
+  view->frame_index = static_cast<uint64_t>(truth.frame);
+  if (view->instances.empty()) view->instances.resize(1);
+  render::ModelInstance& m = view->instances[0];
+  m.model_path = intruder_model_path;
+  m.R_WM = ToGlm(truth.intruder.R_WB()) * glm::transpose(render::ModelFromBody());
+  m.p_WM = ToGlm(truth.intruder.p_W);
+  m.size_m = std::max(intruder_dims.span_m, intruder_dims.length_m);
+  // Camera angular rate in its own frame, from the last two poses: what smears the image
+  // during the exposure when motion blur is on.
+  glm::dvec3 omega_C(0.0);
+  if (previous && frame_dt_s > 0) {
+    const Eigen::Matrix3d d = previous->camera.R_WC.transpose() * truth.camera.R_WC;
+    // Rotation vector (log map) of d; frame-to-frame rotations are far below pi.
+    const double angle = std::acos(std::clamp((d.trace() - 1.0) / 2.0, -1.0, 1.0));
+    const Eigen::Vector3d skew(d(2, 1) - d(1, 2), d(0, 2) - d(2, 0), d(1, 0) - d(0, 1));
+    const double scale = angle < 1e-9 ? 0.5 : angle / (2.0 * std::sin(angle));
+    const Eigen::Vector3d w = skew * (scale / frame_dt_s);
+    omega_C = {w.x(), w.y(), w.z()};
+  }
+  view->sensor.omega_C_radps = omega_C;
+}
+
+eval::TruthSample ToTruthSample(const sim::FrameTruth& t) {
+  eval::TruthSample s;
+  s.frame = t.frame;
+  s.t_s = t.t_s;
+  s.centre = t.centre_px;
+  const double w = t.bbox_px.u_max - t.bbox_px.u_min, h = t.bbox_px.v_max - t.bbox_px.v_min;
+  s.half_extent_px = t.in_view ? 0.5 * std::sqrt(w * w + h * h) : 0;
+  s.in_view = t.in_view;
+  s.range_m = t.range_m;
+  s.time_to_impact_s = t.tti_s;
+  return s;
+}
+
+}  // namespace daasim::app

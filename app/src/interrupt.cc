@@ -1,0 +1,18 @@
+#include "daasim/app/interrupt.h"
+
+#include <csignal>
+
+namespace daasim::app {
+namespace {
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void OnSignal(int) { g_interrupted = 1; }
+}  // namespace
+
+void InstallInterruptHandler() {
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+}
+
+bool Interrupted() { return g_interrupted != 0; }
+
+}  // namespace daasim::app

@@ -1,0 +1,73 @@
+// daasim: the command line. Only this file catches daasim::Error.
+
+#include <cstdio>
+#include <cstdlib>
+#include <opencv2/core/utils/logger.hpp>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "daasim/app/commands.h"
+#include "daasim/core/error.h"
+#include "daasim/core/suggest.h"
+#include "daasim/core/version.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)(const std::vector<std::string>&);
+  const char* help;
+};
+
+const Command kCommands[] = {
+    {"run", daasim::app::RunCommand,
+     "simulate, render, detect and score one engagement (no argument: the paper's engagement 1)"},
+    {"render", daasim::app::RenderCommand, "render one frame of a scenario to PNG"},
+    {"train", daasim::app::TrainCommand, "train the HMM likelihood table from rendered scenarios"},
+    {"calibrate", daasim::app::CalibrateCommand,
+     "pick operational thresholds for a false-alarm rate on target-free frames"},
+    {"schema", daasim::app::SchemaCommand, "print a complete scenario file with every default"},
+    {"detect", daasim::app::DetectCommand,
+     "run the CMO + HMM / Viterbi detector on a video, a folder of frames or --synthetic"},
+};
+
+void PrintHelp() {
+  std::printf("daasim %s: synthetic collision scenarios with the detector in the loop\n\n",
+              daasim::Version());
+  std::printf("usage: daasim COMMAND [args] (daasim COMMAND --help for its flags)\n\n");
+  for (const auto& c : kCommands) std::printf("  %-10s %s\n", c.name, c.help);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Bad input gets one line from us, not FFmpeg's or OpenCV's own log lines.
+  ::setenv("OPENCV_FFMPEG_LOGLEVEL", "-8", 0);  // AV_LOG_QUIET
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    PrintHelp();
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    std::printf("daasim %s\n", daasim::Version());
+    return 0;
+  }
+  try {
+    std::vector<std::string> names;
+    for (const auto& c : kCommands) {
+      names.push_back(c.name);
+      if (args[0] == c.name) return c.run({args.begin() + 1, args.end()});
+    }
+    throw daasim::Error("unknown command" + daasim::DidYouMean(args[0], names) +
+                            "; run 'daasim --help'",
+                        args[0], "daasim");
+  } catch (const daasim::Error& e) {
+    std::fprintf(stderr, "daasim: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "daasim: internal error: %s\n", e.what());
+    return 1;
+  }
+}

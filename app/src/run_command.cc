@@ -1,0 +1,160 @@
+// daasim run / schema / render: the scenario-driven commands.
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "daasim/app/cli.h"
+#include "daasim/app/commands.h"
+#include "daasim/app/frame_maker.h"
+#include "daasim/app/output_dir.h"
+#include "daasim/app/run.h"
+#include "daasim/core/error.h"
+#include "daasim/detector/cv_interop.h"
+#include "daasim/scenarios/scenario.h"
+
+namespace daasim::app {
+namespace {
+
+const std::vector<FlagSpec>& RunFlags() {
+  static const std::vector<FlagSpec> flags = {
+      {"--out", "DIR", "output folder (default out/<scenario name>)"},
+      {"--video", "", "write video.mp4 with overlays"},
+      {"--frames-png", "", "write every camera frame as PNG"},
+      {"--maps", "", "write 32-bit float TIFF maps of the filter outputs"},
+      {"--no-plots", "", "skip the PNG plots"},
+      {"--max-frames", "N", "stop after N frames"},
+      {"--seed", "N", "override the scenario's seed"},
+      {"--baseline", "SUMMARY.json", "low-jitter run for the rule-of-thumb check"},
+      {"--calibration", "FILE.json", "operational thresholds from daasim calibrate"},
+      {"--threads", "N", "threads inside each filter (default 1)"},
+      {"--serial", "", "run all stages on one thread (no pipelining)"},
+      {"--profile", "", "print the per-stage time breakdown"},
+      {"--print-defaults", "", "print the complete default scenario and exit"},
+      {"--quiet", "", "no progress bar"},
+      {"--help", "", "show this help"},
+  };
+  return flags;
+}
+
+scenarios::ScenarioConfig LoadOrDefault(const ParsedArgs& a) {
+  if (a.positional().empty()) return scenarios::DefaultScenario();
+  return scenarios::LoadScenarioFile(a.positional()[0]);
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw Error("cannot open file", "", path);
+  try {
+    return nlohmann::json::parse(f);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(std::string("not valid JSON: ") + e.what(), "", path);
+  }
+}
+
+std::optional<double> BaselineDelta(const nlohmann::json& j, const char* algo,
+                                    const std::string& path) {
+  if (!j.contains("algorithms") || !j["algorithms"].contains(algo)) return std::nullopt;
+  const auto& a = j["algorithms"][algo];
+  if (!a.contains("mean_delta_dsnr_db") || !a["mean_delta_dsnr_db"].is_number()) {
+    throw Error("summary has no numeric algorithms." + std::string(algo) + ".mean_delta_dsnr_db", "",
+                path);
+  }
+  return a["mean_delta_dsnr_db"].get<double>();
+}
+
+}  // namespace
+
+int RunCommand(const std::vector<std::string>& args) {
+  const std::string cmd = "daasim run";
+  const ParsedArgs a = ParseArgs(cmd, args, RunFlags(), 0, 1);
+  if (a.Has("--help")) {
+    std::printf("%s", Usage(cmd, "[SCENARIO.yaml]", RunFlags()).c_str());
+    std::printf("Without SCENARIO.yaml: the embedded default (%s).\n",
+                scenarios::DefaultScenario().description.c_str());
+    return 0;
+  }
+  scenarios::ScenarioConfig config = LoadOrDefault(a);
+  if (a.Has("--print-defaults")) {
+    std::printf("%s", scenarios::EmitScenario(config).c_str());
+    return 0;
+  }
+  if (a.Has("--video")) config.output.video = true;
+  if (a.Has("--frames-png")) config.output.frames_png = true;
+  if (a.Has("--maps")) config.output.maps = true;
+  if (a.Has("--no-plots")) config.output.plots = false;
+  config.max_frames = a.GetInt("--max-frames", config.max_frames, 1, 100000000);
+  if (a.Has("--seed")) config.seed = static_cast<uint64_t>(a.GetDouble("--seed", 0, 0, 9e15));
+  RunOptions options;
+  options.out_dir = a.GetString("--out", "out/" + config.name);
+  options.quiet = a.Has("--quiet");
+  options.profile = a.Has("--profile");
+  options.pipelined = !a.Has("--serial");
+  options.detector_threads = a.GetInt("--threads", 1, 1, 64);
+  if (auto path = a.Get("--calibration")) {
+    const nlohmann::json j = ReadJson(*path);
+    for (const char* algo : {"hmm", "viterbi"}) {
+      if (!j.contains("thresholds") || !j["thresholds"].contains(algo) ||
+          !j["thresholds"][algo].is_number()) {
+        throw Error("calibration file has no numeric thresholds." + std::string(algo), "", *path);
+      }
+    }
+    config.detector.hmm_threshold = j["thresholds"]["hmm"].get<double>();
+    config.detector.viterbi_threshold = j["thresholds"]["viterbi"].get<double>();
+  }
+  if (auto path = a.Get("--baseline")) {
+    const nlohmann::json j = ReadJson(*path);
+    options.baseline_delta_dsnr_hmm_db = BaselineDelta(j, "hmm", *path);
+    options.baseline_delta_dsnr_viterbi_db = BaselineDelta(j, "viterbi", *path);
+  }
+  const RunResult result = RunScenario(config, options);
+  std::printf("%s", FormatRunTable(config, result).c_str());
+  if (options.profile) std::printf("%s", FormatProfile(result.times).c_str());
+  return 0;
+}
+
+int SchemaCommand(const std::vector<std::string>& args) {
+  const std::vector<FlagSpec> flags = {
+      {"--markdown", "", "print the key reference table (docs/scenarios.md) instead"},
+      {"--help", "", "show this help"}};
+  const ParsedArgs a = ParseArgs("daasim schema", args, flags, 0, 0);
+  if (a.Has("--help")) {
+    std::printf("%s", Usage("daasim schema", "", flags).c_str());
+    return 0;
+  }
+  if (a.Has("--markdown")) {
+    std::printf("%s", scenarios::ScenarioDocMarkdown().c_str());
+  } else {
+    std::printf("%s", scenarios::EmitScenario(scenarios::DefaultScenario()).c_str());
+  }
+  return 0;
+}
+
+int RenderCommand(const std::vector<std::string>& args) {
+  const std::string cmd = "daasim render";
+  const std::vector<FlagSpec> flags = {
+      {"--out", "FILE.png", "output image (default frame.png)"},
+      {"--frame", "K", "which frame of the engagement (default 0)"},
+      {"--help", "", "show this help"}};
+  const ParsedArgs a = ParseArgs(cmd, args, flags, 0, 1);
+  if (a.Has("--help")) {
+    std::printf("%s", Usage(cmd, "[SCENARIO.yaml]", flags).c_str());
+    return 0;
+  }
+  const scenarios::ScenarioConfig config = LoadOrDefault(a);
+  const int frame = a.GetInt("--frame", 0, 0, config.NumFrames() - 1);
+  const std::string out = a.GetString("--out", "frame.png");
+  FrameMaker maker(config);
+  sim::FrameTruth truth;
+  Image8 image;
+  for (int k = 0; k <= frame; ++k) maker.Make(k, &truth, k == frame ? &image : nullptr, nullptr);
+  std::vector<uint8_t> png;
+  if (!cv::imencode(".png", detector::AsMat(image), png)) throw Error("cannot encode PNG", "", out);
+  WriteFileAtomically(out, std::string(png.begin(), png.end()));
+  std::printf("daasim render: frame %d (t = %.2f s, range %.0f m, intruder at u %.1f v %.1f px) -> %s\n",
+              frame, truth.t_s, truth.range_m, truth.centre_px.u, truth.centre_px.v, out.c_str());
+  return 0;
+}
+
+}  // namespace daasim::app

@@ -1,0 +1,199 @@
+// daasim train / calibrate: the detector's data-driven parts, made from rendered scenes.
+//   train      builds the HMM likelihood-ratio table from target-present and target-free
+//              frames (detector::LikelihoodTrainer, the detector's own training function)
+//   calibrate  measures each statistic on target-free frames of a scene and picks the
+//              operational threshold for a stated false-alarm rate
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "daasim/app/cli.h"
+#include "daasim/app/commands.h"
+#include "daasim/app/engagement_view.h"
+#include "daasim/app/frame_maker.h"
+#include "daasim/app/interrupt.h"
+#include "daasim/app/output_dir.h"
+#include "daasim/app/progress.h"
+#include "daasim/core/error.h"
+#include "daasim/detector/hmm_bank.h"
+#include "daasim/detector/likelihood.h"
+#include "daasim/detector/viterbi.h"
+#include "daasim/scenarios/scenario.h"
+
+namespace daasim::app {
+namespace {
+
+// Pixels whose centre lies within `radius` of the true centre: the target's footprint.
+void TargetMask(const sim::FrameTruth& t, double radius, Image8* mask) {
+  std::fill(mask->data(), mask->data() + mask->size(), uint8_t{0});
+  if (!t.in_view) return;
+  const int r0 = std::max(0, static_cast<int>(std::floor(t.centre_px.v - radius)));
+  const int r1 = std::min(mask->height() - 1, static_cast<int>(std::ceil(t.centre_px.v + radius)));
+  const int c0 = std::max(0, static_cast<int>(std::floor(t.centre_px.u - radius)));
+  const int c1 = std::min(mask->width() - 1, static_cast<int>(std::ceil(t.centre_px.u + radius)));
+  for (int r = r0; r <= r1; ++r) {
+    for (int c = c0; c <= c1; ++c) {
+      const double du = c - t.centre_px.u, dv = r - t.centre_px.v;
+      if (du * du + dv * dv <= radius * radius) mask->at(r, c) = 1;
+    }
+  }
+}
+
+std::vector<scenarios::ScenarioConfig> LoadAll(const std::vector<std::string>& paths, int max_frames) {
+  std::vector<scenarios::ScenarioConfig> out;
+  if (paths.empty()) out.push_back(scenarios::DefaultScenario());
+  for (const auto& p : paths) out.push_back(scenarios::LoadScenarioFile(p));
+  for (auto& c : out) {
+    if (max_frames > 0) c.max_frames = max_frames;
+  }
+  return out;
+}
+
+}  // namespace
+
+int TrainCommand(const std::vector<std::string>& args) {
+  const std::string cmd = "daasim train";
+  const std::vector<FlagSpec> flags = {
+      {"--out", "FILE.csv", "where to write the table (default likelihood.csv)"},
+      {"--max-frames", "N", "frames per scenario (default: each scenario's whole duration)"},
+      {"--target-radius", "PX", "target pixels: within PX of the true centre (default 1.5)"},
+      {"--laplace-alpha", "A", "add-A smoothing of both histograms (default 1)"},
+      {"--smoothing-radius", "R", "box-kernel smoothing radius over CMO bins (default 2)"},
+      {"--quiet", "", "no progress bar"},
+      {"--help", "", "show this help"}};
+  const ParsedArgs a = ParseArgs(cmd, args, flags, 0, 1000);
+  if (a.Has("--help")) {
+    std::printf("%s", Usage(cmd, "[SCENARIO.yaml ...]", flags).c_str());
+    return 0;
+  }
+  const std::string out_path = a.GetString("--out", "likelihood.csv");
+  const double radius = a.GetDouble("--target-radius", 1.5, 0.5, 50);
+  detector::LikelihoodTrainingConfig tc;
+  tc.laplace_alpha = a.GetDouble("--laplace-alpha", tc.laplace_alpha, 1e-9, 1e9);
+  tc.smoothing_radius = a.GetInt("--smoothing-radius", tc.smoothing_radius, 0, 16);
+  const auto configs = LoadAll(a.positional(), a.GetInt("--max-frames", 0, 1, 100000000));
+  detector::LikelihoodTrainer trainer(tc);
+  InstallInterruptHandler();
+  int total = 0;
+  for (const auto& c : configs) total += c.NumFrames();
+  ProgressBar progress("train", total, ProgressBar::ShouldShow(a.Has("--quiet")));
+  int done = 0, target_frames = 0;
+  for (const auto& config : configs) {
+    FrameMaker with(config, true), without(config, false);
+    sim::FrameTruth truth;
+    Image8 image, cmo, mask, empty_mask;
+    for (int k = 0; k < with.frames(); ++k) {
+      if (Interrupted()) return kInterruptedExitCode;
+      with.Make(k, &truth, &image, &cmo);
+      if (!mask.SameSize(cmo)) {
+        mask.Resize(cmo.width(), cmo.height());
+        empty_mask.Resize(cmo.width(), cmo.height(), 0);
+      }
+      TargetMask(truth, radius, &mask);
+      trainer.Add(cmo, mask);
+      target_frames += truth.in_view;
+      without.Make(k, nullptr, &image, &cmo);
+      trainer.Add(cmo, empty_mask);
+      progress.Update(++done);
+    }
+  }
+  progress.Finish();
+  DAASIM_REQUIRE(target_frames > 0, cmd, "", "no frame had the intruder in view: nothing to train on");
+  const detector::LikelihoodTable table = trainer.Build();
+  std::ostringstream text;
+  text << "# daasim likelihood table: P(cmo | target) / P(cmo | no target), trained by daasim train\n";
+  text << "# on " << configs.size() << " scenario(s), " << done << " frame pairs, target radius "
+       << radius << " px, laplace_alpha " << tc.laplace_alpha << ", smoothing_radius "
+       << tc.smoothing_radius << "\n";
+  table.Save(text);
+  WriteFileAtomically(out_path, text.str());
+  std::printf("daasim train: %d frame pairs (%d with the intruder in view) -> %s\n", done,
+              target_frames, out_path.c_str());
+  return 0;
+}
+
+int CalibrateCommand(const std::vector<std::string>& args) {
+  const std::string cmd = "daasim calibrate";
+  const std::vector<FlagSpec> flags = {
+      {"--far-per-frame", "P", "false-alarm probability per frame (default 0.01)"},
+      {"--far-per-hour", "H", "false alarms per hour instead (at the scenario's frame rate)"},
+      {"--max-frames", "N", "target-free frames to measure (default: the scenario's duration)"},
+      {"--settle", "N", "frames ignored while the filters warm up (default 30)"},
+      {"--out", "FILE.json", "write the thresholds (default calibration.json)"},
+      {"--quiet", "", "no progress bar"},
+      {"--help", "", "show this help"}};
+  const ParsedArgs a = ParseArgs(cmd, args, flags, 0, 1);
+  if (a.Has("--help")) {
+    std::printf("%s", Usage(cmd, "[SCENARIO.yaml]", flags).c_str());
+    return 0;
+  }
+  scenarios::ScenarioConfig config = LoadAll(a.positional(), a.GetInt("--max-frames", 0, 1, 100000000))[0];
+  DAASIM_REQUIRE(!(a.Has("--far-per-frame") && a.Has("--far-per-hour")), "--far-per-hour", "",
+                 "give --far-per-frame or --far-per-hour, not both");
+  double p = a.GetDouble("--far-per-frame", 0.01, 1e-12, 1);
+  if (a.Has("--far-per-hour")) {
+    p = a.GetDouble("--far-per-hour", 1, 1e-9, 1e9) / (3600.0 * config.sim.frame_rate_hz);
+  }
+  const int settle = a.GetInt("--settle", 30, 0, 100000);
+  const std::string out_path = a.GetString("--out", "calibration.json");
+
+  detector::HmmBank hmm(config.detector.hmm,
+                        config.detector.likelihood_file.empty()
+                            ? detector::LikelihoodTable::Load(scenarios::AssetDir() + "/likelihood/default.csv")
+                            : detector::LikelihoodTable::Load(config.detector.likelihood_file));
+  detector::ViterbiFilter viterbi(config.detector.viterbi);
+  FrameMaker maker(config, false);
+  DAASIM_REQUIRE(maker.frames() > settle, "--settle", settle,
+                 "must be less than the frame count " + ToText(maker.frames()));
+  InstallInterruptHandler();
+  ProgressBar progress("calibrate", maker.frames(), ProgressBar::ShouldShow(a.Has("--quiet")));
+  std::vector<double> etas, lambdas;
+  Image8 image, cmo;
+  for (int k = 0; k < maker.frames(); ++k) {
+    if (Interrupted()) return kInterruptedExitCode;
+    maker.Make(k, nullptr, &image, &cmo);
+    const double eta = hmm.Step(cmo).eta;
+    const double lambda = viterbi.Step(cmo).statistic;
+    if (k >= settle) {
+      etas.push_back(eta);
+      lambdas.push_back(lambda);
+    }
+    progress.Update(k + 1);
+  }
+  progress.Finish();
+  const int n = static_cast<int>(etas.size());
+  // The threshold lets at most floor(p·n) of the measured frames exceed it.
+  const int allowed = static_cast<int>(std::floor(p * n));
+  const bool resolved = allowed >= 1;
+  auto pick = [&](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<size_t>(n - 1 - std::min(allowed, n - 1))];
+  };
+  const double t_hmm = pick(etas), t_viterbi = pick(lambdas);
+  nlohmann::ordered_json j;
+  j["scenario"] = config.name;
+  j["target_free_frames"] = n;
+  j["settle_frames"] = settle;
+  j["far_per_frame"] = p;
+  j["far_per_hour"] = p * 3600.0 * config.sim.frame_rate_hz;
+  j["rate_resolved"] = resolved;
+  j["thresholds"] = {{"hmm", t_hmm}, {"viterbi", t_viterbi}};
+  j["max_statistic"] = {{"hmm", *std::max_element(etas.begin(), etas.end())},
+                        {"viterbi", *std::max_element(lambdas.begin(), lambdas.end())}};
+  WriteFileAtomically(out_path, j.dump(2) + "\n");
+  std::printf("daasim calibrate %s: %d target-free frames, P_FA %.3g per frame (%.3g per hour)\n",
+              config.name.c_str(), n, p, p * 3600.0 * config.sim.frame_rate_hz);
+  if (!resolved) {
+    std::printf("  note: %d frames cannot resolve this rate (needs >= %.0f); thresholds are the "
+                "largest values seen\n", n, std::ceil(1.0 / p));
+  }
+  std::printf("  hmm_threshold: %.6g\n  viterbi_threshold: %.6g\n  -> %s (daasim run --calibration %s)\n",
+              t_hmm, t_viterbi, out_path.c_str(), out_path.c_str());
+  return 0;
+}
+
+}  // namespace daasim::app

@@ -1,0 +1,112 @@
+// Full-frame render benchmarks (1024×768, read back to 8 bits). Baseline: the bare
+// frame (flat sky, nothing else, no noise, no PSF) in the same run.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "daasim/render/renderer.h"
+
+namespace daasim::render {
+namespace {
+
+std::string Asset(const char* name) {
+  return std::string(DAASIM_SOURCE_DIR) + "/assets/models/" + name;
+}
+
+Renderer& R() {
+  static Renderer* r = new Renderer();
+  return *r;
+}
+
+View FullView() {
+  View v;
+  v.R_WC = LookRotation({0, 1, -0.02});
+  v.p_WC = {0, 0, 450};
+  CloudLayer c;
+  c.altitude_m = 1200;
+  c.coverage = 0.35;
+  v.clouds = {c};
+  v.atmosphere.visibility_km = 20;
+  ModelInstance m;
+  m.model_path = Asset("uav_boomerang.glb");
+  m.R_WM = LookRotation({1, 0, 0}, {0, 0, 1});
+  m.p_WM = {20, 1000, 455};
+  v.instances = {m};
+  return v;
+}
+
+void Run(benchmark::State& state, View v) {
+  Image8 img;
+  R().Render(v, &img);  // warm: textures, model upload
+  for (auto _ : state) {
+    R().Render(v, &img);
+    benchmark::DoNotOptimize(img.data());
+    ++v.frame_index;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_BareFrame(benchmark::State& state) {
+  View v;
+  v.terrain.enabled = false;
+  v.atmosphere.haze = false;
+  v.sensor.noise = false;
+  v.sensor.psf_sigma_px = 0;
+  Run(state, v);
+}
+BENCHMARK(BM_BareFrame)->Unit(benchmark::kMillisecond);
+
+// Sky, one cloud layer, terrain, haze, the UAV at 1 km (mesh, supersampled ROI), PSF,
+// noise: the target frame.
+void BM_FullFrame(benchmark::State& state) { Run(state, FullView()); }
+BENCHMARK(BM_FullFrame)->Unit(benchmark::kMillisecond);
+
+// Same without the cloud layer.
+void BM_FullFrameNoClouds(benchmark::State& state) {
+  View v = FullView();
+  v.clouds.clear();
+  Run(state, v);
+}
+BENCHMARK(BM_FullFrameNoClouds)->Unit(benchmark::kMillisecond);
+
+// Sky + haze + sensor noise + PSF + the intruder, no terrain (looking up) and no clouds.
+void BM_SkyOnlyFrame(benchmark::State& state) {
+  View v = FullView();
+  v.clouds.clear();
+  v.terrain.enabled = false;
+  Run(state, v);
+}
+BENCHMARK(BM_SkyOnlyFrame)->Unit(benchmark::kMillisecond);
+
+// Same, intruder at 5 km (point source).
+void BM_FullFramePointTarget(benchmark::State& state) {
+  View v = FullView();
+  v.instances[0].p_WM = {50, 5000, 470};
+  Run(state, v);
+}
+BENCHMARK(BM_FullFramePointTarget)->Unit(benchmark::kMillisecond);
+
+// Same, Cessna at 150 m (a large mesh ROI).
+void BM_FullFrameCloseCessna(benchmark::State& state) {
+  View v = FullView();
+  v.instances[0].model_path = Asset("cessna172.glb");
+  v.instances[0].p_WM = {10, 150, 455};
+  Run(state, v);
+}
+BENCHMARK(BM_FullFrameCloseCessna)->Unit(benchmark::kMillisecond);
+
+// With motion blur (8 samples) and fixed-pattern noise, vignetting and gamma.
+void BM_FullFrameAllSensorEffects(benchmark::State& state) {
+  View v = FullView();
+  v.sensor.exposure_time_s = 0.01;
+  v.sensor.omega_C_radps = {0.0, 0.3, 0.05};
+  v.sensor.prnu_sigma = 0.01;
+  v.sensor.dsnu_sigma_dn = 0.5;
+  v.sensor.vignetting = 0.5;
+  v.sensor.gamma = 2.2;
+  Run(state, v);
+}
+BENCHMARK(BM_FullFrameAllSensorEffects)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace daasim::render

@@ -1,0 +1,48 @@
+#include "daasim/render/gl_context.h"
+
+#include <cstdlib>
+#include <string>
+
+#include "daasim/core/error.h"
+
+namespace daasim::render {
+
+GlContext::GlContext(int llvmpipe_threads) {
+  // Mesa reads LP_NUM_THREADS when the first context is made; a user's setting wins.
+  if (llvmpipe_threads >= 0 && std::getenv("LP_NUM_THREADS") == nullptr) {
+    setenv("LP_NUM_THREADS", std::to_string(llvmpipe_threads).c_str(), 0);
+  }
+  const int attribs[] = {OSMESA_FORMAT,
+                         OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS,
+                         0,
+                         OSMESA_STENCIL_BITS,
+                         0,
+                         OSMESA_ACCUM_BITS,
+                         0,
+                         OSMESA_PROFILE,
+                         OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION,
+                         3,
+                         OSMESA_CONTEXT_MINOR_VERSION,
+                         3,
+                         0};
+  ctx_ = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (ctx_ == nullptr) {
+    throw Error("could not create an OSMesa core 3.3 context (is llvmpipe available?)", "",
+                "render");
+  }
+  MakeCurrent();
+}
+
+GlContext::~GlContext() {
+  if (ctx_ != nullptr) OSMesaDestroyContext(ctx_);
+}
+
+void GlContext::MakeCurrent() {
+  if (!OSMesaMakeCurrent(ctx_, dummy_, GL_UNSIGNED_BYTE, 4, 4)) {
+    throw Error("OSMesaMakeCurrent failed", "", "render");
+  }
+}
+
+}  // namespace daasim::render

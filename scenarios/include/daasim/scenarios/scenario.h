@@ -1,0 +1,81 @@
+#pragma once
+// ScenarioConfig: everything one `daasim run` needs — the engagement, aircraft, camera,
+// jitter, scene, sensor, detector, evaluation and outputs — as plain config structs of
+// the modules that use them. scenarios/ is the only code that reads YAML.
+
+#include <string>
+#include <vector>
+
+#include "daasim/detector/cmo.h"
+#include "daasim/detector/hmm_bank.h"
+#include "daasim/detector/viterbi.h"
+#include "daasim/eval/metrics.h"
+#include "daasim/render/view.h"
+#include "daasim/scenarios/schema.h"
+#include "daasim/sim/simulation.h"
+
+namespace daasim::scenarios {
+
+enum class Algorithms { kBoth, kHmm, kViterbi };
+
+struct AircraftSetup {
+  std::string airframe;  // sim preset: dimensions (sim::PresetAirframeNames())
+  std::string model;     // shipped model name (assets/models/<name>.glb) or a .glb/.gltf path
+};
+
+struct DetectorSettings {
+  Algorithms algorithms = Algorithms::kBoth;
+  detector::CmoConfig cmo;
+  detector::HmmConfig hmm;
+  std::string likelihood_file;  // empty: the shipped trained table (assets/likelihood/)
+  double hmm_threshold = 1.0;   // operational threshold on η
+  detector::ViterbiConfig viterbi;
+  double viterbi_threshold = 12.0;  // operational threshold on λ
+};
+
+struct OutputSettings {
+  bool video = false;       // MP4 with overlays
+  bool frames_png = false;  // every camera frame as PNG
+  bool maps = false;        // 32-bit float TIFF maps of the filter outputs
+  bool plots = true;        // PNG plots through python3-matplotlib
+};
+
+struct ScenarioConfig {
+  std::string name = "default";
+  std::string description;
+  uint64_t seed = 1;
+  int max_frames = 0;  // 0: every frame of the engagement's duration
+  std::string engagement_preset;  // sim::PresetEngagementNames(); applied before other keys
+  sim::SimConfig sim;
+  AircraftSetup ownship{"flamingo", ""};
+  AircraftSetup intruder{"boomerang", "uav_boomerang"};
+  render::View scene;  // intrinsics, poses, instances and frame index are set per frame
+  DetectorSettings detector;
+  eval::EvalConfig eval;
+  OutputSettings output;
+  std::string source_dir;  // folder of the scenario file: relative paths resolve here
+
+  // Checks every module's config and the cross-module rules (e.g. the renderer draws
+  // no lens distortion). Throws daasim::Error.
+  void Validate() const;
+  int NumFrames() const;
+};
+
+// The embedded default: the paper's head-on engagement 1 with moderate jitter.
+ScenarioConfig DefaultScenario();
+
+ScenarioConfig LoadScenarioFile(const std::string& path);
+ScenarioConfig LoadScenarioString(const std::string& text, const std::string& name,
+                                  const std::string& source_dir = ".");
+// A complete YAML file with every key, which loads back to the same config.
+std::string EmitScenario(const ScenarioConfig& config);
+// Every key with type, unit, default and range: the source of docs/scenarios.md.
+std::vector<DocRow> DocumentScenario();
+std::string ScenarioDocMarkdown();
+
+// The glTF file an AircraftSetup::model names.
+std::string ResolveModelPath(const std::string& model, const std::string& source_dir);
+// Root of the shipped data (assets/): $DAASIM_ASSETS, else the source tree's assets/.
+std::string AssetDir();
+
+}  // namespace daasim::scenarios

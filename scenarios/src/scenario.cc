@@ -1,0 +1,417 @@
+#include "daasim/scenarios/scenario.h"
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "daasim/core/error.h"
+
+namespace daasim::scenarios {
+namespace fs = std::filesystem;
+namespace {
+
+const Range kAngle = Range::Between(-360, 360);
+const Range kProbability = Range::Between(0, 1);
+
+Schema<sim::EncounterConfig> EncounterSchema() {
+  using E = sim::EncounterConfig;
+  Schema<E> s("Straight-line encounter geometry, defined at the closest point of approach");
+  s.Value("encounter_angle_deg", &E::encounter_angle_deg, "deg",
+          "angle between the two tracks: 0 head-on, 90 right angle, 180 overtaking", kAngle)
+      .Value("ownship_speed_mps", &E::ownship_speed_mps, "m/s", "camera aircraft speed", Range::Positive())
+      .Value("intruder_speed_mps", &E::intruder_speed_mps, "m/s", "intruder speed", Range::Positive())
+      .Value("horizontal_miss_m", &E::horizontal_miss_m, "m", "horizontal miss distance at CPA (signed: + passes right)")
+      .Value("vertical_miss_m", &E::vertical_miss_m, "m", "intruder above ownship at CPA (signed)")
+      .Value("time_to_cpa_s", &E::time_to_cpa_s, "s", "time from the start to the CPA", Range::Positive())
+      .Value("ownship_altitude_m", &E::ownship_altitude_m, "m", "ownship altitude AMSL at the CPA")
+      .Value("ownship_climb_mps", &E::ownship_climb_mps, "m/s", "ownship climb rate (negative: descent)")
+      .Value("intruder_climb_mps", &E::intruder_climb_mps, "m/s", "intruder climb rate")
+      .Value("ownship_heading_deg", &E::ownship_heading_deg, "deg", "ownship heading, clockwise from north", kAngle)
+      .Value("cpa_east_m", &E::cpa_east_m, "m", "ownship east position at the CPA")
+      .Value("cpa_north_m", &E::cpa_north_m, "m", "ownship north position at the CPA");
+  return s;
+}
+
+Schema<sim::WaypointPathConfig> PathSchema() {
+  using P = sim::WaypointPathConfig;
+  Schema<sim::Waypoint> wp("A waypoint: ENU position and the speed of the leg that leaves it");
+  wp.Numbers("p_W", &sim::Waypoint::p_W, 3, "m", "ENU position [east, north, up]")
+      .Value("speed_mps", &sim::Waypoint::speed_mps, "m/s", "speed on the leg leaving this point",
+             Range::Positive());
+  Schema<P> s("Waypoint flight plan (trajectory: waypoints)");
+  s.List("points", &P::points, wp)
+      .Value("turn_rate_deg_s", &P::turn_rate_deg_s, "deg/s", "turn rate used at waypoints", Range::Positive())
+      .Value("max_climb_mps", &P::max_climb_mps, "m/s", "climb/descent rate limit", Range::Positive())
+      .Value("max_accel_mps2", &P::max_accel_mps2, "m/s^2", "speed change limit", Range::Positive())
+      .Value("heading_time_constant_s", &P::heading_time_constant_s, "s",
+             "heading error to turn rate, before the limit", Range::Positive());
+  return s;
+}
+
+Schema<sim::TurbulenceConfig> TurbulenceSchema() {
+  using T = sim::TurbulenceConfig;
+  Schema<T> s("Seeded attitude disturbances (first-order Gauss-Markov)");
+  s.Value("enabled", &T::enabled, "", "turn turbulence on")
+      .Value("roll_sigma_deg", &T::roll_sigma_deg, "deg", "roll disturbance sigma", Range::AtLeast(0))
+      .Value("pitch_sigma_deg", &T::pitch_sigma_deg, "deg", "pitch disturbance sigma", Range::AtLeast(0))
+      .Value("yaw_sigma_deg", &T::yaw_sigma_deg, "deg", "yaw disturbance sigma", Range::AtLeast(0))
+      .Value("time_constant_s", &T::time_constant_s, "s", "correlation time", Range::Positive());
+  return s;
+}
+
+Schema<sim::WellClearConfig> WellClearSchema() {
+  using W = sim::WellClearConfig;
+  Schema<W> s("Well-clear volume (DAA MOPS-style thresholds)");
+  s.Value("dmod_m", &W::dmod_m, "m", "distance modifier", Range::Positive())
+      .Value("hmd_m", &W::hmd_m, "m", "horizontal miss distance threshold", Range::Positive())
+      .Value("vertical_m", &W::vertical_m, "m", "vertical threshold", Range::Positive())
+      .Value("tau_mod_s", &W::tau_mod_s, "s", "modified tau threshold", Range::Positive());
+  return s;
+}
+
+Schema<sim::SimConfig> EngagementSchema() {
+  using S = sim::SimConfig;
+  Schema<S> s("The two-aircraft engagement (sim/)");
+  s.Enum("trajectory", &S::trajectory,
+         {{"encounter", sim::TrajectoryMode::kEncounter}, {"waypoints", sim::TrajectoryMode::kWaypoints}},
+         "how the trajectories are defined")
+      .Struct("encounter", &S::encounter, EncounterSchema())
+      .Struct("ownship_path", &S::ownship_path, PathSchema())
+      .Struct("intruder_path", &S::intruder_path, PathSchema())
+      .Struct("ownship_turbulence", &S::ownship_turbulence, TurbulenceSchema())
+      .Struct("intruder_turbulence", &S::intruder_turbulence, TurbulenceSchema())
+      .Struct("well_clear", &S::well_clear, WellClearSchema())
+      .Value("frame_rate_hz", &S::frame_rate_hz, "Hz", "camera frame rate", Range::Positive())
+      .Value("duration_s", &S::duration_s, "s", "simulated time", Range::Positive())
+      .Value("integration_step_s", &S::integration_step_s, "s", "fixed kinematics step", Range::Positive())
+      .Value("tti_window_s", &S::tti_window_s, "s", "window of the mean speeds in the time-to-impact estimate",
+             Range::Positive());
+  return s;
+}
+
+Schema<sim::CameraConfig> CameraSchema() {
+  using C = sim::CameraConfig;
+  Schema<sim::MountConfig> mount("Camera mounting on the airframe (body x forward, y right, z down)");
+  mount.Value("yaw_deg", &sim::MountConfig::yaw_deg, "deg", "yaw of the optical axis from body x", kAngle)
+      .Value("pitch_deg", &sim::MountConfig::pitch_deg, "deg", "pitch up of the optical axis", kAngle)
+      .Value("roll_deg", &sim::MountConfig::roll_deg, "deg", "roll about the optical axis", kAngle)
+      .Numbers("offset_B_m", &sim::MountConfig::offset_B_m, 3, "m", "camera centre in the body frame");
+  Schema<C> s("Pinhole camera (defaults: the paper's Basler Scout, 1024x768, 51.4 x 39.5 deg)");
+  s.Value("width", &C::width, "px", "image width", Range::Between(8, render::kMaxImageSide))
+      .Value("height", &C::height, "px", "image height", Range::Between(8, render::kMaxImageSide))
+      .Value("fov_h_deg", &C::fov_h_deg, "deg", "horizontal field of view", Range::Open(0, 180))
+      .Value("fov_v_deg", &C::fov_v_deg, "deg", "vertical field of view", Range::Open(0, 180))
+      .Struct("mount", &C::mount, mount);
+  return s;
+}
+
+Schema<sim::JitterConfig> JitterSchema() {
+  using J = sim::JitterConfig;
+  Schema<J> s("Camera jitter: apparent inter-frame background motion in px/frame");
+  s.Enum("level", &J::level,
+         {{"none", sim::JitterLevel::kNone},
+          {"low", sim::JitterLevel::kLow},
+          {"moderate", sim::JitterLevel::kModerate},
+          {"extreme", sim::JitterLevel::kExtreme},
+          {"custom", sim::JitterLevel::kCustom}},
+         "low 0-1, moderate 1-3, extreme 4-extreme_max_px, custom min_px-max_px")
+      .Enum("model", &J::model,
+            {{"independent", sim::JitterModel::kIndependent}, {"band_limited", sim::JitterModel::kBandLimited}},
+            "independent random-direction steps, or vibration plus gust")
+      .Value("extreme_max_px", &J::extreme_max_px, "px/frame", "upper bound of the extreme band",
+             Range{4, std::numeric_limits<double>::infinity(), true, false})
+      .Value("min_px", &J::min_px, "px/frame", "custom band lower bound", Range::AtLeast(0))
+      .Value("max_px", &J::max_px, "px/frame", "custom band upper bound", Range::AtLeast(0))
+      .Value("leash_px", &J::leash_px, "px", "pull back towards the boresight (0: automatic)", Range::AtLeast(0))
+      .Value("vibration_hz", &J::vibration_hz, "Hz", "band-limited model: vibration frequency", Range::Positive())
+      .Value("gust_time_constant_s", &J::gust_time_constant_s, "s", "band-limited model: gust correlation time",
+             Range::Positive())
+      .Value("roll_max_deg", &J::roll_max_deg, "deg", "roll jitter amplitude (0: none)", Range::AtLeast(0))
+      .Value("roll_hz", &J::roll_hz, "Hz", "band-limited model: roll oscillation", Range::Positive());
+  return s;
+}
+
+Schema<render::View> SceneSchema() {
+  using render::View;
+  Schema<render::Sun> sun("Sun direction and lighting");
+  sun.Value("azimuth_deg", &render::Sun::azimuth_deg, "deg", "from north towards east", kAngle)
+      .Value("elevation_deg", &render::Sun::elevation_deg, "deg", "above the horizon", Range::Between(-90, 90))
+      .Value("irradiance", &render::Sun::irradiance, "", "direct term on a surface facing the sun", Range::AtLeast(0))
+      .Value("ambient", &render::Sun::ambient, "", "sky-fill term", Range::AtLeast(0));
+  Schema<render::Sky> sky("Sky radiance by elevation and sun direction (relative radiance, 1 = white)");
+  sky.Value("horizon_radiance", &render::Sky::horizon_radiance, "", "radiance at the horizon", Range::AtLeast(0))
+      .Value("zenith_radiance", &render::Sky::zenith_radiance, "", "radiance at the zenith", Range::AtLeast(0))
+      .Value("horizon_scale_deg", &render::Sky::horizon_scale_deg, "deg", "elevation scale of the gradient",
+             Range::Positive())
+      .Value("sun_glow", &render::Sky::sun_glow, "", "brightening around the sun", Range::AtLeast(0))
+      .Value("sun_glow_width_deg", &render::Sky::sun_glow_width_deg, "deg", "angular width of the glow",
+             Range::Positive())
+      .Value("sun_side", &render::Sky::sun_side, "", "broad brightening on the sun's side", Range::AtLeast(0));
+  Schema<render::CloudLayer> cloud("A procedural cloud layer (seeded)");
+  cloud.Value("altitude_m", &render::CloudLayer::altitude_m, "m", "height of the layer plane")
+      .Value("coverage", &render::CloudLayer::coverage, "", "0 clear .. 1 overcast", kProbability)
+      .Value("contrast", &render::CloudLayer::contrast, "", "relative brightness vs the sky (< 0: dark)",
+             Range::Between(-1, 1))
+      .Value("feature_size_m", &render::CloudLayer::feature_size_m, "m", "typical cloud size", Range::Positive())
+      .Value("softness", &render::CloudLayer::softness, "", "edge softness", Range::Positive());
+  Schema<render::Terrain> terrain("Terrain below the horizon: field patchwork");
+  terrain.Value("enabled", &render::Terrain::enabled, "", "draw terrain")
+      .Value("ground_z_m", &render::Terrain::ground_z_m, "m", "ground height AMSL")
+      .Value("curved_earth", &render::Terrain::curved_earth, "", "horizon dip sqrt(2h/R)")
+      .Value("earth_radius_m", &render::Terrain::earth_radius_m, "m", "earth radius", Range::Positive())
+      .Value("field_size_m", &render::Terrain::field_size_m, "m", "typical field side", Range::Positive())
+      .Value("mean_albedo", &render::Terrain::mean_albedo, "", "mean ground albedo", kProbability)
+      .Value("field_contrast", &render::Terrain::field_contrast, "", "relative spread of field albedos",
+             kProbability);
+  Schema<render::Atmosphere> atmosphere("Haze: transmittance t = exp(-3.912 d / V)");
+  atmosphere.Value("visibility_km", &render::Atmosphere::visibility_km, "km", "meteorological visibility V",
+                   Range::Positive())
+      .Value("haze", &render::Atmosphere::haze, "", "apply haze");
+  Schema<render::Sensor> sensor("Sensor model after the optics");
+  sensor.Value("psf_sigma_px", &render::Sensor::psf_sigma_px, "px", "Gaussian optics PSF (0: none)", Range::AtLeast(0))
+      .Value("exposure", &render::Sensor::exposure, "", "scales radiance before the gain", Range::Positive())
+      .Value("gain_dn", &render::Sensor::gain_dn, "DN", "DN per unit radiance at exposure 1", Range::Positive())
+      .Value("black_level_dn", &render::Sensor::black_level_dn, "DN", "offset", Range::Between(0, 255))
+      .Value("shot_noise_dn_per_e", &render::Sensor::shot_noise_dn_per_e, "DN/e", "conversion gain: shot variance = K signal",
+             Range::AtLeast(0))
+      .Value("read_noise_dn", &render::Sensor::read_noise_dn, "DN", "read noise sigma", Range::AtLeast(0))
+      .Value("prnu_sigma", &render::Sensor::prnu_sigma, "", "fixed-pattern relative gain sigma", Range::AtLeast(0))
+      .Value("dsnu_sigma_dn", &render::Sensor::dsnu_sigma_dn, "DN", "fixed-pattern offset sigma", Range::AtLeast(0))
+      .Value("vignetting", &render::Sensor::vignetting, "", "0 off, 1 full cos^4 fall-off", kProbability)
+      .Value("gamma", &render::Sensor::gamma, "", "out = 255 (x/255)^(1/gamma)", Range::Positive())
+      .Value("noise", &render::Sensor::noise, "", "add shot and read noise")
+      .Value("exposure_time_s", &render::Sensor::exposure_time_s, "s",
+             "exposure for motion blur from the camera's rotation (0: none)", Range::AtLeast(0))
+      .Value("motion_samples", &render::Sensor::motion_samples, "", "sub-exposures for motion blur",
+             Range::Between(1, 64));
+  Schema<render::TargetModel> target("Point-target model of the distant intruder");
+  target.Value("point_threshold_px", &render::TargetModel::point_threshold_px, "px",
+               "projected extent below which the intruder is a point source", Range::Positive())
+      .Value("band_ratio", &render::TargetModel::band_ratio, "", "blend band: threshold .. threshold x ratio",
+             Range::AtLeast(1))
+      .Value("min_supersample", &render::TargetModel::min_supersample, "", "mesh supersampling per pixel side",
+             Range::Between(1, 16));
+  Schema<View> s("The rendered scene (render/)");
+  s.Struct("sun", &View::sun, sun)
+      .Struct("sky", &View::sky, sky)
+      .List("clouds", &View::clouds, cloud)
+      .Struct("terrain", &View::terrain, terrain)
+      .Struct("atmosphere", &View::atmosphere, atmosphere)
+      .Struct("sensor", &View::sensor, sensor)
+      .Struct("target_model", &View::target_model, target);
+  return s;
+}
+
+Schema<DetectorSettings> DetectorSchema() {
+  Schema<detector::CmoConfig> cmo("Close-minus-open preprocessing");
+  cmo.Value("length", &detector::CmoConfig::length, "px", "structuring element length (odd)",
+            Range::Between(3, 63));
+  Schema<detector::HmmConfig> hmm("HMM filter bank");
+  hmm.Value("patch_radius", &detector::HmmConfig::patch_radius, "px", "transition patch radius: 1, 2 (5x5) or 3",
+            Range::Between(1, 3))
+      .Value("patch_bias_px", &detector::HmmConfig::patch_bias_px, "px/frame", "mean motion of each quadrant's patch",
+             Range::AtLeast(0))
+      .Value("patch_sigma_px", &detector::HmmConfig::patch_sigma_px, "px", "patch spread (0: radius/2)",
+             Range::AtLeast(0))
+      .Value("ewma_length", &detector::HmmConfig::ewma_length, "frames", "L of the test statistic's EWMA",
+             Range::AtLeast(1))
+      .Value("floor_relative", &detector::HmmConfig::floor_relative, "", "posterior floor relative to uniform",
+             Range::Between(1e-30, 1e-2));
+  Schema<detector::ViterbiConfig> viterbi("Viterbi track-before-detect filter");
+  viterbi.Value("beta", &detector::ViterbiConfig::beta, "", "memory factor", Range::Open(0, 1))
+      .Value("nms_radius", &detector::ViterbiConfig::nms_radius, "px", "non-maximal suppression radius",
+             Range::Between(0, 32));
+  Schema<DetectorSettings> s("The detector (detector/)");
+  s.Enum("algorithms", &DetectorSettings::algorithms,
+         {{"both", Algorithms::kBoth}, {"hmm", Algorithms::kHmm}, {"viterbi", Algorithms::kViterbi}},
+         "which detectors run")
+      .Struct("cmo", &DetectorSettings::cmo, cmo)
+      .Struct("hmm", &DetectorSettings::hmm, hmm)
+      .Value("likelihood_file", &DetectorSettings::likelihood_file, "",
+             "HMM likelihood table CSV (empty: the shipped trained table)")
+      .Value("hmm_threshold", &DetectorSettings::hmm_threshold, "", "operational threshold on eta",
+             Range::AtLeast(0))
+      .Struct("viterbi", &DetectorSettings::viterbi, viterbi)
+      .Value("viterbi_threshold", &DetectorSettings::viterbi_threshold, "", "operational threshold on lambda",
+             Range::AtLeast(0));
+  return s;
+}
+
+Schema<eval::EvalConfig> EvalSchema() {
+  using E = eval::EvalConfig;
+  Schema<E> s("Evaluation against the truth (eval/)");
+  s.Value("track_radius_px", &E::track_radius_px, "px", "successful tracking radius", Range::Positive())
+      .Value("target_radius_min_px", &E::target_radius_min_px, "px",
+             "target pixels: within max(this, projected half-extent) of the truth", Range::Positive())
+      .Value("consistent_frames", &E::consistent_frames, "frames", "consistent-detection window",
+             Range::Between(1, 10000));
+  return s;
+}
+
+Schema<AircraftSetup> AircraftSchema(const std::string& doc) {
+  Schema<AircraftSetup> s(doc);
+  s.Value("airframe", &AircraftSetup::airframe, "", "dimension preset (boomerang, cessna172, flamingo, quadcopter)")
+      .Value("model", &AircraftSetup::model, "", "shipped model name or a .glb/.gltf path (ownship: unused)");
+  return s;
+}
+
+Schema<ScenarioConfig> MakeScenarioSchema() {
+  using S = ScenarioConfig;
+  Schema<OutputSettings> out("What `daasim run` writes besides truth.csv, detections.csv, summary.json");
+  out.Value("video", &OutputSettings::video, "", "MP4 of the frames with overlays")
+      .Value("frames_png", &OutputSettings::frames_png, "", "every camera frame as PNG")
+      .Value("maps", &OutputSettings::maps, "", "32-bit float TIFF maps of the filter outputs")
+      .Value("plots", &OutputSettings::plots, "", "PNG plots (python3-matplotlib)");
+  Schema<S> s;
+  s.Value("name", &S::name, "", "run name: output folder out/<name>")
+      .Value("description", &S::description, "", "free text")
+      .Value("seed", &S::seed, "", "master seed: sim, jitter, scene and noise streams derive from it")
+      .Value("max_frames", &S::max_frames, "frames", "stop after this many frames (0: whole duration)",
+             Range::AtLeast(0))
+      .Value("engagement_preset", &S::engagement_preset, "",
+             "start from a sim preset (paper1_head_on, paper2_head_on, paper3_right_angle); keys below override it")
+      .Struct("engagement", &S::sim, EngagementSchema())
+      .Struct("ownship", &S::ownship, AircraftSchema("The camera aircraft"))
+      .Struct("intruder", &S::intruder, AircraftSchema("The intruder"))
+      .Struct("camera", [](auto& c) -> auto& { return c.sim.camera; }, CameraSchema())
+      .Struct("jitter", [](auto& c) -> auto& { return c.sim.jitter; }, JitterSchema())
+      .Struct("scene", &S::scene, SceneSchema())
+      .Struct("detector", &S::detector, DetectorSchema())
+      .Struct("eval", &S::eval, EvalSchema())
+      .Struct("output", &S::output, out);
+  return s;
+}
+
+const Schema<ScenarioConfig>& ScenarioSchema() {
+  static const Schema<ScenarioConfig> schema = MakeScenarioSchema();
+  return schema;
+}
+
+// The truth's above/below-horizon flag must use the same ground as the picture.
+void SyncDerived(ScenarioConfig* c) {
+  c->sim.horizon.ground_altitude_m = c->scene.terrain.ground_z_m;
+  c->sim.horizon.curved_earth = c->scene.terrain.curved_earth;
+  c->sim.horizon.earth_radius_m = c->scene.terrain.earth_radius_m;
+}
+
+ScenarioConfig LoadNode(const YAML::Node& root, const std::string& name, const std::string& source_dir) {
+  ScenarioConfig c = DefaultScenario();
+  c.source_dir = source_dir;
+  if (root.IsMap()) {
+    // The preset sets the whole engagement first, so the file's keys override it wherever
+    // they stand in the file.
+    if (const YAML::Node preset = root["engagement_preset"]; preset && preset.IsScalar()) {
+      const std::string p = preset.Scalar();
+      try {
+        if (!p.empty()) {
+          const sim::SimConfig base = sim::PresetEngagement(p);
+          c.sim = base;
+        }
+      } catch (const Error& e) {
+        throw Error(e.problem(), p, Where(name, preset) + ": engagement_preset");
+      }
+    }
+  }
+  ScenarioSchema().Load(root, c, {name}, "");
+  SyncDerived(&c);
+  try {
+    c.Validate();
+  } catch (const Error& e) {
+    throw e.WithContext(name);
+  }
+  return c;
+}
+
+}  // namespace
+
+void ScenarioConfig::Validate() const {
+  DAASIM_REQUIRE(!name.empty() && name.find('/') == std::string::npos, "name", name,
+                 "must be a non-empty name without '/'");
+  sim.Validate("engagement");
+  render::View v = scene;
+  v.intrinsics = {};
+  v.Validate("scene");
+  detector.cmo.Validate();
+  detector.hmm.Validate();
+  detector.viterbi.Validate();
+  eval.Validate();
+  DAASIM_REQUIRE(sim.camera.k1 == 0 && sim.camera.k2 == 0, "camera.k1/k2", sim.camera.k1,
+                 "the renderer draws no lens distortion; keep k1 = k2 = 0 for rendered runs");
+  sim::PresetAirframe(ownship.airframe);
+  sim::PresetAirframe(intruder.airframe);
+  DAASIM_REQUIRE(!intruder.model.empty(), "intruder.model", "", "must name a model");
+}
+
+int ScenarioConfig::NumFrames() const {
+  const int n = sim.NumFrames();
+  return max_frames > 0 ? std::min(n, max_frames) : n;
+}
+
+ScenarioConfig DefaultScenario() {
+  ScenarioConfig c;
+  c.name = "default";
+  c.description = "The paper's head-on engagement 1 (51 m/s closing) with moderate jitter";
+  c.engagement_preset = "paper1_head_on";
+  c.sim = sim::PresetEngagement(c.engagement_preset);
+  c.sim.jitter.level = sim::JitterLevel::kModerate;
+  c.scene.clouds = {render::CloudLayer{}};
+  SyncDerived(&c);
+  return c;
+}
+
+ScenarioConfig LoadScenarioFile(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path);
+  std::string dir = fs::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  return LoadNode(root, path, dir);
+}
+
+ScenarioConfig LoadScenarioString(const std::string& text, const std::string& name,
+                                  const std::string& source_dir) {
+  return LoadNode(LoadYamlString(text, name), name, source_dir);
+}
+
+std::string EmitScenario(const ScenarioConfig& config) {
+  YAML::Emitter out;
+  out.SetIndent(2);
+  ScenarioSchema().Emit(out, config);
+  return std::string("# daasim scenario: every key with its value; units in brackets.\n") +
+         out.c_str() + "\n";
+}
+
+std::vector<DocRow> DocumentScenario() {
+  std::vector<DocRow> rows;
+  const ScenarioConfig defaults = DefaultScenario();
+  ScenarioSchema().Document(rows, defaults, "");
+  return rows;
+}
+
+std::string ScenarioDocMarkdown() {
+  std::string md;
+  md += "| key | type | unit | default | range | meaning |\n|---|---|---|---|---|---|\n";
+  for (const DocRow& r : DocumentScenario()) {
+    auto cell = [](std::string s) {
+      for (size_t p = 0; (p = s.find('|', p)) != std::string::npos; p += 2) s.replace(p, 1, "\\|");
+      return s;
+    };
+    md += "| `" + r.key + "` | " + cell(r.type) + " | " + r.unit + " | " +
+          (r.default_value.empty() ? "" : "`" + cell(r.default_value) + "`") + " | " + r.range +
+          " | " + cell(r.doc) + " |\n";
+  }
+  return md;
+}
+
+std::string AssetDir() {
+  if (const char* env = std::getenv("DAASIM_ASSETS"); env && *env) return env;
+  return DAASIM_DEFAULT_ASSET_DIR;
+}
+
+std::string ResolveModelPath(const std::string& model, const std::string& source_dir) {
+  const fs::path p(model);
+  const std::string ext = p.extension().string();
+  if (ext == ".glb" || ext == ".gltf" || model.find('/') != std::string::npos) {
+    return p.is_absolute() ? model : (fs::path(source_dir) / p).string();
+  }
+  return (fs::path(AssetDir()) / "models" / (model + ".glb")).string();
+}
+
+}  // namespace daasim::scenarios

@@ -1,0 +1,138 @@
+// `daasim detect` end to end: the real binary on synthetic and bad input.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "test_util.h"
+
+namespace daasim {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunCommand;
+namespace fs = std::filesystem;
+
+const std::string kExe = DAASIM_EXE;
+
+std::vector<std::vector<std::string>> ReadCsv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(testing::ReadFile(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::istringstream ls(line);
+    std::string c;
+    while (std::getline(ls, c, ',')) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(DetectCommandTest, SyntheticRunWritesOneRowPerFrameAndAlgorithm) {
+  testing::ScratchDir dir("detect");
+  const int frames = 40;
+  auto r = RunCommand(kExe + " detect --synthetic --quiet --frames " + std::to_string(frames) +
+                      " --out " + dir / "out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("40 frames of 640x480"));
+  auto rows = ReadCsv(dir / "out/detections.csv");
+  ASSERT_EQ(rows.size(), 1u + 2 * frames);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"frame", "algorithm", "statistic", "row", "col",
+                                               "declared"}));
+  for (size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), 6u);
+    EXPECT_EQ(std::stoi(rows[i][0]), static_cast<int>((i - 1) / 2));
+    EXPECT_EQ(rows[i][1], (i % 2) ? "hmm" : "viterbi");
+    const int row = std::stoi(rows[i][3]), col = std::stoi(rows[i][4]);
+    EXPECT_TRUE(row >= 0 && row < 480 && col >= 0 && col < 640);
+    EXPECT_TRUE(rows[i][5] == "0" || rows[i][5] == "1");
+  }
+  EXPECT_TRUE(fs::exists(dir / "out/truth.csv"));
+}
+
+TEST(DetectCommandTest, MapsAreFloatTiffsPerFrame) {
+  testing::ScratchDir dir("maps");
+  auto r = RunCommand(kExe + " detect --synthetic --quiet --frames 3 --algo viterbi --maps --out " +
+                      dir / "out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  cv::Mat m = cv::imread(dir / "out/maps/viterbi_000002.tiff", cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(m.empty());
+  EXPECT_EQ(m.type(), CV_32FC1);
+  EXPECT_EQ(m.cols, 640);
+  EXPECT_TRUE(fs::exists(dir / "out/maps/cmo_000000.tiff"));
+  EXPECT_FALSE(fs::exists(dir / "out/maps/hmm0_000000.tiff"));
+}
+
+TEST(DetectCommandTest, FolderInputRuns) {
+  testing::ScratchDir dir("folder");
+  fs::create_directories(dir / "frames");
+  for (int i = 0; i < 4; ++i) {
+    cv::Mat m(48, 64, CV_8UC1, cv::Scalar(100));
+    m.at<uint8_t>(20, 10 + i) = 160;
+    cv::imwrite(dir / ("frames/" + std::to_string(i) + ".png"), m);
+  }
+  auto r = RunCommand(kExe + " detect " + dir / "frames" + " --quiet --out " + dir / "out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(ReadCsv(dir / "out/detections.csv").size(), 1u + 2 * 4);
+}
+
+struct BadCase {
+  std::string name, args, message;
+};
+
+class DetectBadInputTest : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(DetectBadInputTest, ExitsTwoWithOneLineAndNoOutput) {
+  testing::ScratchDir dir("bad");
+  fs::create_directories(dir / "empty");
+  fs::create_directories(dir / "mixed");
+  cv::imwrite(dir / "mixed/a.png", cv::Mat(16, 16, CV_8UC1, cv::Scalar(1)));
+  testing::WriteFile(dir / "mixed/readme.txt", "x");
+  fs::create_directories(dir / "tiny");
+  cv::imwrite(dir / "tiny/a.png", cv::Mat(1, 1, CV_8UC1, cv::Scalar(1)));
+  fs::create_directories(dir / "sizes");
+  cv::imwrite(dir / "sizes/a.png", cv::Mat(16, 16, CV_8UC1, cv::Scalar(1)));
+  cv::imwrite(dir / "sizes/b.png", cv::Mat(20, 16, CV_8UC1, cv::Scalar(1)));
+  testing::WriteFile(dir / "empty.mp4", "");
+  testing::WriteFile(dir / "bad_table.csv", "cmo_value,ratio\n0,1\n");
+  testing::WriteFile(dir / "junk.mp4", std::string(4000, 'x'));
+
+  std::string args = GetParam().args;
+  for (std::string key : {"DIR"}) {
+    for (size_t p; (p = args.find(key)) != std::string::npos;) args.replace(p, key.size(), dir.str());
+  }
+  auto r = RunCommand(kExe + " detect " + args + " --quiet --out " + dir / "out");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(GetParam().message));
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out")) << "no output folder on bad input";
+  for (const auto& e : fs::directory_iterator(dir.str())) {
+    EXPECT_EQ(e.path().filename().string().find("out.partial"), std::string::npos);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, DetectBadInputTest,
+    ::testing::Values(
+        BadCase{"Missing", "DIR/nope.mp4", "nope.mp4: no such file or folder"},
+        BadCase{"EmptyFile", "DIR/empty.mp4", "empty.mp4: file is empty"},
+        BadCase{"JunkVideo", "DIR/junk.mp4", "junk.mp4: cannot open as a video"},
+        BadCase{"EmptyFolder", "DIR/empty", "no frames found"},
+        BadCase{"NonImage", "DIR/mixed", "readme.txt: not an image frame"},
+        BadCase{"TinyFrames", "DIR/tiny", "frame too small"},
+        BadCase{"DifferingSizes", "DIR/sizes", "frame size differs"},
+        BadCase{"UnknownFlag", "--synthetic --mapz", "unknown flag (did you mean '--maps'?)"},
+        BadCase{"UnknownAlgo", "--synthetic --algo kalman", "--algo: expected hmm, viterbi or both"},
+        BadCase{"NegativeThreshold", "--synthetic --threshold-hmm -1",
+                "--threshold-hmm: expected a value in"},
+        BadCase{"NoInput", "", "missing INPUT"},
+        BadCase{"MissingTable", "--synthetic --likelihood DIR/none.csv", "none.csv"},
+        BadCase{"ShortTable", "--synthetic --likelihood DIR/bad_table.csv", "bad_table.csv"}),
+    [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace daasim

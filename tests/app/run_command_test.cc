@@ -1,0 +1,193 @@
+// `daasim run` end to end: the real binary on shipped scenarios, checked on metrics and on
+// the agreement between its outputs — not on pixels.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_util.h"
+
+namespace daasim {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunCommand;
+namespace fs = std::filesystem;
+
+const std::string kExe = DAASIM_EXE;
+const std::string kLibrary = std::string(DAASIM_SOURCE_DIR) + "/scenarios/library/";
+
+using Row = std::map<std::string, std::string>;
+
+std::vector<Row> ReadCsv(const std::string& path) {
+  std::istringstream in(testing::ReadFile(path));
+  std::string line;
+  std::vector<std::string> header;
+  std::vector<Row> rows;
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::istringstream ls(l);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    return cells;
+  };
+  if (std::getline(in, line)) header = split(line);
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    Row r;
+    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) r[header[i]] = cells[i];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+nlohmann::json ReadJson(const std::string& path) { return nlohmann::json::parse(testing::ReadFile(path)); }
+
+struct RunOutput {
+  nlohmann::json summary;
+  std::vector<Row> truth, detections;
+};
+
+RunOutput RunScenarioFile(const std::string& scenario, const std::string& out, const std::string& extra = "") {
+  auto r = RunCommand(kExe + " run " + scenario + " --quiet --no-plots --out " + out + " " + extra);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  RunOutput o;
+  o.summary = ReadJson(out + "/summary.json");
+  o.truth = ReadCsv(out + "/truth.csv");
+  o.detections = ReadCsv(out + "/detections.csv");
+  return o;
+}
+
+// The paper's head-on geometry with low jitter. The detection-range band comes from a
+// radiometric estimate, not from the run (docs/validation.md): the Boomerang's head-on
+// cross-section 0.1 m² at range R covers A = 0.1·fx·fy/R² px² (0.46 px² at 500 m); with
+// the default scene its contrast against the sky is ≈ 15–25 DN at the blurred peak
+// (σ_PSF 0.7 px) at 470 m and the noise σ ≈ 3 DN, so the peak SNR is ≈ 5–8 at 470 m and
+// scales as 1/R². Consistent detection needs SNR ≳ 3 for ten frames in a row
+// (R ≲ 470·√(8/3) ≈ 770 m) and cannot fail above SNR ≈ 20 (R ≈ 230 m) unless the
+// detector is broken. Band: 230–900 m, with the paper's 412 m and 425 m inside it.
+TEST(RunCommandTest, HeadOnLowJitterDetectsInTheDerivedBandAndOutputsAgree) {
+  testing::ScratchDir dir("run");
+  const RunOutput o = RunScenarioFile(kLibrary + "head_on_low_jitter.yaml", dir / "out");
+  const auto& algos = o.summary["algorithms"];
+  for (const char* a : {"hmm", "viterbi"}) {
+    SCOPED_TRACE(a);
+    const auto& s = algos[a];
+    ASSERT_TRUE(s["consistent_detection"].get<bool>());
+    const double range = s["detection_range_m"].get<double>();
+    EXPECT_GE(range, 230.0);
+    EXPECT_LE(range, 900.0);
+    // summary.json agrees with the CSVs it summarises.
+    int rows = 0, false_alarms = 0, tracked = 0, in_view = 0;
+    std::map<int, const Row*> truth_by_frame;
+    for (const Row& t : o.truth) truth_by_frame[std::stoi(t.at("frame"))] = &t;
+    for (const Row& d : o.detections) {
+      if (d.at("algorithm") != a) continue;
+      ++rows;
+      false_alarms += d.at("false_alarm") == "1";
+      tracked += d.at("tracked") == "1";
+      in_view += truth_by_frame.at(std::stoi(d.at("frame")))->at("in_view") == "1";
+    }
+    EXPECT_EQ(rows, o.summary["frames"].get<int>());
+    EXPECT_EQ(false_alarms, s["false_alarms"].get<int>());
+    EXPECT_EQ(in_view, s["frames_in_view"].get<int>());
+    EXPECT_NEAR(static_cast<double>(tracked) / in_view, s["tracking_fraction"].get<double>(), 1e-12);
+    const Row& at_detection = *truth_by_frame.at(s["detection_frame"].get<int>());
+    EXPECT_NEAR(std::stod(at_detection.at("range_m")), range, 1e-3);
+    EXPECT_NEAR(std::stod(at_detection.at("tti_s")), s["detection_time_to_impact_s"].get<double>(), 1e-3);
+  }
+  // Table I/II of the paper: the HMM's ΔDSNR is far above the Viterbi filter's.
+  EXPECT_GT(algos["hmm"]["detection_delta_dsnr_db"].get<double>(),
+            algos["viterbi"]["detection_delta_dsnr_db"].get<double>());
+  EXPECT_EQ(o.truth.size(), static_cast<size_t>(o.summary["frames"].get<int>()));
+}
+
+// The paper's jitter study (Tables I-II): the HMM bank's tracking collapses at extreme
+// jitter (its 5x5 motion model cannot follow 4-8 px jumps); the Viterbi filter degrades.
+// The paper has the Viterbi filter failing too; in our study it keeps ~80 % because the
+// current frame's CMO response of this distinct target alone outweighs the background in
+// D_k (0.25·Y_k > max D of clutter) — see docs/validation.md. The test holds what we
+// measure, with margin, and fails if the HMM stops collapsing or the Viterbi filter stops
+// degrading.
+TEST(RunCommandTest, ExtremeJitterCollapsesHmmTrackingAndDegradesViterbi) {
+  testing::ScratchDir dir("jitter");
+  const RunOutput low = RunScenarioFile(kLibrary + "jitter_study_low.yaml", dir / "low");
+  const RunOutput extreme = RunScenarioFile(kLibrary + "jitter_study_extreme.yaml", dir / "extreme");
+  auto fraction = [](const RunOutput& o, const char* a) {
+    return o.summary["algorithms"][a]["tracking_fraction"].get<double>();
+  };
+  EXPECT_GT(fraction(low, "hmm"), 0.9);
+  EXPECT_GT(fraction(low, "viterbi"), 0.9);
+  EXPECT_LT(fraction(extreme, "hmm"), 0.6 * fraction(low, "hmm"));
+  EXPECT_LT(fraction(extreme, "viterbi"), 0.9 * fraction(low, "viterbi"));
+}
+
+TEST(RunCommandTest, SameSeedSameBytesDifferentSeedDifferentTruth) {
+  testing::ScratchDir dir("seed");
+  const std::string scenario = kLibrary + "engagement1_head_on.yaml";
+  RunScenarioFile(scenario, dir / "a", "--max-frames 30");
+  RunScenarioFile(scenario, dir / "b", "--max-frames 30");
+  RunScenarioFile(scenario, dir / "c", "--max-frames 30 --seed 2");
+  for (const char* f : {"/truth.csv", "/detections.csv"}) {
+    EXPECT_EQ(testing::ReadFile(dir / "a" + f), testing::ReadFile(dir / "b" + f)) << f;
+    EXPECT_NE(testing::ReadFile(dir / "a" + f), testing::ReadFile(dir / "c" + f)) << f;
+  }
+}
+
+TEST(RunCommandTest, PlotsAndVideoAreWritten) {
+  testing::ScratchDir dir("plots");
+  auto r = RunCommand(kExe + " run --quiet --max-frames 20 --video --out " + dir / "out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("daasim run default: 20 frames"));
+  for (const char* f : {"statistic_vs_range.png", "delta_dsnr_vs_time.png", "image_track.png", "video.mp4"}) {
+    EXPECT_GT(fs::file_size(dir / ("out/" + std::string(f))), 1000u) << f;
+  }
+}
+
+TEST(RunCommandTest, BadScenarioExitsTwoWithOneLineAndNoOutput) {
+  testing::ScratchDir dir("bad");
+  testing::WriteFile(dir / "bad.yaml", "name: x\njitter:\n  levle: low\n");
+  auto r = RunCommand(kExe + " run " + dir / "bad.yaml" + " --quiet --out " + dir / "out");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("bad.yaml:3:3: jitter: unknown key (did you mean 'level'?)"));
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  r = RunCommand(kExe + " run " + dir / "missing.yaml");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("missing.yaml: cannot open file"));
+}
+
+TEST(RunCommandTest, SchemaPrintsAFileThatRunsTheDefault) {
+  testing::ScratchDir dir("schema");
+  auto r = RunCommand(kExe + " schema > " + dir / "default.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  auto a = RunCommand(kExe + " run " + dir / "default.yaml" + " --quiet --no-plots --max-frames 5 --out " + dir / "a");
+  auto b = RunCommand(kExe + " run --quiet --no-plots --max-frames 5 --out " + dir / "b");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  EXPECT_EQ(testing::ReadFile(dir / "a/detections.csv"), testing::ReadFile(dir / "b/detections.csv"));
+}
+
+TEST(CalibrateTrainTest, WriteTheirFiles) {
+  testing::ScratchDir dir("cal");
+  auto c = RunCommand(kExe + " calibrate --quiet --max-frames 60 --settle 20 --far-per-frame 0.05 --out " +
+                      dir / "cal.json");
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  const auto j = ReadJson(dir / "cal.json");
+  EXPECT_EQ(j["target_free_frames"].get<int>(), 40);
+  EXPECT_TRUE(j["rate_resolved"].get<bool>());
+  auto run = RunCommand(kExe + " run --quiet --no-plots --max-frames 5 --calibration " + dir / "cal.json" +
+                        " --out " + dir / "run");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_DOUBLE_EQ(ReadJson(dir / "run/summary.json")["algorithms"]["hmm"]["threshold"].get<double>(),
+                   j["thresholds"]["hmm"].get<double>());
+  auto t = RunCommand(kExe + " train --quiet --max-frames 10 --out " + dir / "table.csv");
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  EXPECT_THAT(testing::ReadFile(dir / "table.csv"), HasSubstr("cmo_value,ratio\n0,"));
+}
+
+}  // namespace
+}  // namespace daasim

@@ -1,0 +1,110 @@
+#include "daasim/scenarios/scenario.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace daasim::scenarios {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+std::string ErrorOf(const std::string& yaml) {
+  try {
+    LoadScenarioString(yaml, "s.yaml");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ScenarioTest, EveryShippedScenarioLoadsAndValidates) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(std::string(DAASIM_SOURCE_DIR) + "/scenarios/library")) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    const ScenarioConfig c = LoadScenarioFile(e.path().string());
+    EXPECT_EQ(c.name, e.path().stem().string()) << "name matches the file";
+    EXPECT_GT(c.NumFrames(), 10);
+    EXPECT_TRUE(fs::exists(ResolveModelPath(c.intruder.model, c.source_dir)));
+    ++n;
+  }
+  EXPECT_GE(n, 12);
+}
+
+TEST(ScenarioTest, DefaultsRoundTripThroughTheEmittedFile) {
+  ScenarioConfig d = DefaultScenario();
+  d.scene.clouds.push_back({});
+  d.scene.clouds[1].coverage = 0.123456789;
+  d.sim.jitter.level = sim::JitterLevel::kExtreme;
+  const std::string text = EmitScenario(d);
+  const ScenarioConfig back = LoadScenarioString(text, "emitted.yaml");
+  EXPECT_EQ(EmitScenario(back), text);
+  EXPECT_EQ(back.scene.clouds[1].coverage, 0.123456789);
+  EXPECT_EQ(back.sim.encounter.time_to_cpa_s, d.sim.encounter.time_to_cpa_s);
+}
+
+TEST(ScenarioTest, PresetAppliesBeforeTheFilesOtherKeys) {
+  const ScenarioConfig c = LoadScenarioString(
+      "engagement:\n  encounter:\n    intruder_speed_mps: 30\nengagement_preset: paper2_head_on\n",
+      "s.yaml");
+  const sim::SimConfig p2 = sim::PresetEngagement("paper2_head_on");
+  EXPECT_EQ(c.sim.encounter.intruder_speed_mps, 30);  // the file's key wins
+  EXPECT_EQ(c.sim.encounter.ownship_heading_deg, p2.encounter.ownship_heading_deg);
+}
+
+TEST(ScenarioTest, BadInputNamesFileLineAndKeyPath) {
+  EXPECT_EQ(ErrorOf("jitter:\n  levle: low\n"),
+            "s.yaml:2:3: jitter: unknown key (did you mean 'level'?) (got levle)");
+  EXPECT_THAT(ErrorOf("jitter:\n  level: huge\n"),
+              HasSubstr("s.yaml:2:10: jitter.level: expected one of none|low|moderate|extreme|custom"));
+  EXPECT_THAT(ErrorOf("camera:\n  fov_h_deg: 180\n"),
+              HasSubstr("s.yaml:2:14: camera.fov_h_deg: expected a value in (0, 180) (got 180)"));
+  EXPECT_THAT(ErrorOf("engagement:\n  frame_rate_hz: 0\n"), HasSubstr("engagement.frame_rate_hz"));
+  EXPECT_THAT(ErrorOf("engagement:\n  encounter:\n    ownship_speed_mps: -3\n"),
+              HasSubstr("s.yaml:3:24: engagement.encounter.ownship_speed_mps"));
+  EXPECT_THAT(ErrorOf("seed: [1, 2]\n"), HasSubstr("seed: expected an integer (got a list)"));
+  EXPECT_THAT(ErrorOf("engagement_preset: paper9\n"), HasSubstr("s.yaml:1:20: engagement_preset"));
+  EXPECT_THAT(ErrorOf("intruder:\n  airframe: blimp\n"), HasSubstr("blimp"));
+  EXPECT_THAT(ErrorOf("engagement:\n  trajectory: waypoints\n"), HasSubstr("s.yaml"));
+  EXPECT_THAT(ErrorOf("scene:\n  atmosphere: {visibility_km: 0}\n"),
+              HasSubstr("scene.atmosphere.visibility_km"));
+}
+
+TEST(ScenarioTest, KeyReferenceCoversEveryKey) {
+  const std::string md = ScenarioDocMarkdown();
+  for (const char* key : {"`engagement.encounter.encounter_angle_deg`", "`jitter.level`",
+                          "`scene.clouds[].coverage`", "`detector.hmm.patch_radius`",
+                          "`eval.consistent_frames`", "`output.video`"}) {
+    EXPECT_THAT(md, HasSubstr(key));
+  }
+}
+
+}  // namespace
+}  // namespace daasim::scenarios
+
+namespace daasim::scenarios {
+namespace {
+
+// docs/scenarios.md carries the generated key table; regenerate it with
+//   build/release/app/daasim schema --markdown  (between the two marker lines).
+TEST(ScenarioTest, DocsKeyTableIsCurrent) {
+  std::ifstream f(std::string(DAASIM_SOURCE_DIR) + "/docs/scenarios.md");
+  std::stringstream s;
+  s << f.rdbuf();
+  const std::string doc = s.str();
+  const std::string begin = "<!-- BEGIN GENERATED: daasim schema --markdown -->\n";
+  const std::string end = "<!-- END GENERATED -->";
+  const size_t b = doc.find(begin), e = doc.find(end);
+  ASSERT_NE(b, std::string::npos);
+  ASSERT_NE(e, std::string::npos);
+  EXPECT_EQ(doc.substr(b + begin.size(), e - b - begin.size()), ScenarioDocMarkdown())
+      << "docs/scenarios.md is stale: run scripts/update-docs";
+}
+
+}  // namespace
+}  // namespace daasim::scenarios
