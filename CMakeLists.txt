@@ -29,7 +29,6 @@ find_package(Eigen3 CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)
-
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(render)

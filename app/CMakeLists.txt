@@ -10,6 +10,7 @@ daasim_add_module(app
   SOURCES src/cli.cc src/frame_source.cc src/synthetic_sequence.cc src/output_dir.cc
           src/progress.cc src/interrupt.cc src/plots.cc src/engagement_view.cc src/frame_maker.cc src/run.cc
           src/detect_command.cc src/run_command.cc src/train_command.cc
+          src/export_command.cc src/score_command.cc
   DEPS daasim::core daasim::detector daasim::sim daasim::render daasim::eval
        daasim::scenarios ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 target_include_directories(daasim_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -18,7 +18,7 @@ FrameMaker::FrameMaker(const scenarios::ScenarioConfig& config, bool with_intrud
     : config_(config),
       simulation_(config.sim, Rng::DeriveSeed(config.seed, 100)),
       intruder_dims_(sim::PresetAirframe(config.intruder.airframe)),
-      model_path_(scenarios::ResolveModelPath(config.intruder.model, config.source_dir)),
+      model_path_(scenarios::IntruderModelPath(config)),
       with_intruder_(with_intruder),
       frames_(config.NumFrames()) {
   view_ = SceneView(config, simulation_.intrinsics());

@@ -27,6 +27,8 @@ const Command kCommands[] = {
     {"train", daasim::app::TrainCommand, "train the HMM likelihood table from rendered scenarios"},
     {"calibrate", daasim::app::CalibrateCommand,
      "pick operational thresholds for a false-alarm rate on target-free frames"},
+    {"export", daasim::app::ExportCommand, "write a scenario's frames and ground truth for other detectors"},
+    {"score", daasim::app::ScoreCommand, "score someone's detections against exported truth"},
     {"schema", daasim::app::SchemaCommand, "print a complete scenario file with every default"},
     {"detect", daasim::app::DetectCommand,
      "run the CMO + HMM / Viterbi detector on a video, a folder of frames or --synthetic"},

@@ -186,7 +186,7 @@ RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions&
   viterbi_config.num_threads = options.detector_threads;
   if (run_hmm) hmm.emplace(hmm_config, LoadTable(config));
   if (run_viterbi) viterbi.emplace(viterbi_config);
-  render::LoadModel(scenarios::ResolveModelPath(config.intruder.model, config.source_dir));
+  render::LoadModel(scenarios::IntruderModelPath(config));
   FrameMaker maker(config);
   const int frames = maker.frames();
   const sim::CameraIntrinsics& k = maker.intrinsics();
@@ -253,7 +253,7 @@ RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions&
     const eval::FrameScore s = eval::ScoreFrame(map, ts, e, threshold, config.eval);
     scorer->Add(ts, s);
     if (!files) return;
-    std::snprintf(line, sizeof(line), "%d,%.6f,%.4f,%s,%.9g,%d,%d,%.4f,%d,%d,%d,%.6f,%.6f,%.6f\n",
+    std::snprintf(line, sizeof(line), "%d,%.6f,%.4f,%s,%.17g,%d,%d,%.4f,%d,%d,%d,%.6f,%.6f,%.6f\n",
                   p.truth.frame, p.truth.t_s, p.truth.range_m, name, e.statistic, e.row, e.col,
                   s.error_px, s.tracked, s.declared, s.false_alarm, s.tdsnr_db, s.fdsnr_db,
                   s.delta_dsnr_db);

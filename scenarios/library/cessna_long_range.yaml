@@ -13,6 +13,5 @@ engagement:
   duration_s: 58
 intruder:
   airframe: cessna172
-  model: cessna172
 jitter:
   level: low

@@ -250,7 +250,7 @@ Schema<eval::EvalConfig> EvalSchema() {
 Schema<AircraftSetup> AircraftSchema(const std::string& doc) {
   Schema<AircraftSetup> s(doc);
   s.Value("airframe", &AircraftSetup::airframe, "", "dimension preset (boomerang, cessna172, flamingo, quadcopter)")
-      .Value("model", &AircraftSetup::model, "", "shipped model name or a .glb/.gltf path (ownship: unused)");
+      .Value("model", &AircraftSetup::model, "", "shipped model name or a .glb/.gltf path (empty: the airframe's model; ownship: unused)");
   return s;
 }
 
@@ -338,7 +338,8 @@ void ScenarioConfig::Validate() const {
                  "the renderer draws no lens distortion; keep k1 = k2 = 0 for rendered runs");
   sim::PresetAirframe(ownship.airframe);
   sim::PresetAirframe(intruder.airframe);
-  DAASIM_REQUIRE(!intruder.model.empty(), "intruder.model", "", "must name a model");
+  const std::string model = IntruderModelPath(*this);
+  DAASIM_REQUIRE(fs::exists(model), "intruder.model", model, "no such model file");
 }
 
 int ScenarioConfig::NumFrames() const {
@@ -403,6 +404,12 @@ std::string ScenarioDocMarkdown() {
 std::string AssetDir() {
   if (const char* env = std::getenv("DAASIM_ASSETS"); env && *env) return env;
   return DAASIM_DEFAULT_ASSET_DIR;
+}
+
+std::string IntruderModelPath(const ScenarioConfig& config) {
+  std::string model = config.intruder.model;
+  if (model.empty()) model = config.intruder.airframe == "boomerang" ? "uav_boomerang" : config.intruder.airframe;
+  return ResolveModelPath(model, config.source_dir);
 }
 
 std::string ResolveModelPath(const std::string& model, const std::string& source_dir) {

@@ -13,3 +13,9 @@ daasim_add_test(run_command_test
   LABELS e2e)
 add_dependencies(run_command_test daasim)
 target_compile_definitions(run_command_test PRIVATE DAASIM_EXE="$<TARGET_FILE:daasim>")
+daasim_add_test(export_score_test
+  SOURCES export_score_test.cc
+  DEPS daasim::app nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+  LABELS e2e)
+add_dependencies(export_score_test daasim)
+target_compile_definitions(export_score_test PRIVATE DAASIM_EXE="$<TARGET_FILE:daasim>")

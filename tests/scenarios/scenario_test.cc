@@ -30,7 +30,7 @@ TEST(ScenarioTest, EveryShippedScenarioLoadsAndValidates) {
     const ScenarioConfig c = LoadScenarioFile(e.path().string());
     EXPECT_EQ(c.name, e.path().stem().string()) << "name matches the file";
     EXPECT_GT(c.NumFrames(), 10);
-    EXPECT_TRUE(fs::exists(ResolveModelPath(c.intruder.model, c.source_dir)));
+    EXPECT_TRUE(fs::exists(IntruderModelPath(c)));
     ++n;
   }
   EXPECT_GE(n, 12);

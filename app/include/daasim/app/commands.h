@@ -14,5 +14,8 @@ int SchemaCommand(const std::vector<std::string>& args);
 int RenderCommand(const std::vector<std::string>& args);
 int TrainCommand(const std::vector<std::string>& args);
 int CalibrateCommand(const std::vector<std::string>& args);
+// Ground truth for other people's CI (app/src/export_command.cc, score_command.cc).
+int ExportCommand(const std::vector<std::string>& args);
+int ScoreCommand(const std::vector<std::string>& args);
 
 }  // namespace daasim::app

@@ -20,7 +20,9 @@ enum class Algorithms { kBoth, kHmm, kViterbi };
 
 struct AircraftSetup {
   std::string airframe;  // sim preset: dimensions (sim::PresetAirframeNames())
-  std::string model;     // shipped model name (assets/models/<name>.glb) or a .glb/.gltf path
+  // Shipped model name (assets/models/<name>.glb) or a .glb/.gltf path; empty: the
+  // shipped model of the airframe (boomerang → uav_boomerang, cessna172, quadcopter).
+  std::string model;
 };
 
 struct DetectorSettings {
@@ -28,9 +30,12 @@ struct DetectorSettings {
   detector::CmoConfig cmo;
   detector::HmmConfig hmm;
   std::string likelihood_file;  // empty: the shipped trained table (assets/likelihood/)
-  double hmm_threshold = 1.0;   // operational threshold on η
+  // Operational thresholds: `daasim calibrate` on target-free runs of the shipped head-on
+  // scenes at 0.2 % false alarms per frame gave η 1.2-2.0 and λ 8.3-9.6 with the shipped
+  // table (docs/validation.md); recalibrate for other scenes.
+  double hmm_threshold = 2.0;   // operational threshold on η
   detector::ViterbiConfig viterbi;
-  double viterbi_threshold = 12.0;  // operational threshold on λ
+  double viterbi_threshold = 10.0;  // operational threshold on λ
 };
 
 struct OutputSettings {
@@ -48,7 +53,7 @@ struct ScenarioConfig {
   std::string engagement_preset;  // sim::PresetEngagementNames(); applied before other keys
   sim::SimConfig sim;
   AircraftSetup ownship{"flamingo", ""};
-  AircraftSetup intruder{"boomerang", "uav_boomerang"};
+  AircraftSetup intruder{"boomerang", ""};
   render::View scene;  // intrinsics, poses, instances and frame index are set per frame
   DetectorSettings detector;
   eval::EvalConfig eval;
@@ -73,8 +78,10 @@ std::string EmitScenario(const ScenarioConfig& config);
 std::vector<DocRow> DocumentScenario();
 std::string ScenarioDocMarkdown();
 
-// The glTF file an AircraftSetup::model names.
+// The glTF file an AircraftSetup::model names (relative paths against source_dir).
 std::string ResolveModelPath(const std::string& model, const std::string& source_dir);
+// The intruder's glTF file, with the airframe's shipped model when none is named.
+std::string IntruderModelPath(const ScenarioConfig& config);
 // Root of the shipped data (assets/): $DAASIM_ASSETS, else the source tree's assets/.
 std::string AssetDir();
 
