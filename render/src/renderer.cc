@@ -24,7 +24,10 @@ using namespace internal;  // NOLINT: shader locations
 constexpr int kPointTile = 64;      // point-model tile, texels per side
 constexpr int kMaxInstances = 64;   // point instances per frame (reduce texture width)
 constexpr int kMinTileSide = 1024;  // mesh tile; grows on demand
-constexpr int kGridCellPx = 16;     // px per side of the sky-interpolation grid cell
+// Grid cell (px) for the per-vertex smooth terms. llvmpipe pays per triangle (setup,
+// partly covered 4×4 blocks along the diagonal): 16-px cells cost ~4 ms of a bare frame.
+constexpr int kGridCellW = 32;
+constexpr int kGridCellH = 32;
 
 GLuint Compile(GLenum type, const std::string& src) {
   GLuint s = glCreateShader(type);
@@ -653,7 +656,7 @@ struct Renderer::Impl {
 
   void SetGrid(const Intrinsics& k) {
     glUniform2i(kGridCells, grid_cx, grid_cy);
-    glUniform1f(kGridCell, float(kGridCellPx));
+    glUniform2f(kGridCell, float(kGridCellW), float(kGridCellH));
     glUniform2f(kGridSize, float(k.width), float(k.height));
   }
 
@@ -661,14 +664,14 @@ struct Renderer::Impl {
   // elevation at their corners, with margins beyond the horizon ramp; uploads the lists.
   void ClassifyCells(const View& view) {
     const Intrinsics& k = view.intrinsics;
-    grid_cx = (k.width + kGridCellPx - 1) / kGridCellPx;
-    grid_cy = (k.height + kGridCellPx - 1) / kGridCellPx;
+    grid_cx = (k.width + kGridCellW - 1) / kGridCellW;
+    grid_cy = (k.height + kGridCellH - 1) / kGridCellH;
     const int n = grid_cx * grid_cy;
     corner_z.resize(static_cast<size_t>(grid_cx + 1) * (grid_cy + 1));
     for (int j = 0; j <= grid_cy; ++j)
       for (int i = 0; i <= grid_cx; ++i) {
-        const double u = std::min(i * kGridCellPx, k.width) - 0.5;
-        const double v = std::min(j * kGridCellPx, k.height) - 0.5;
+        const double u = std::min(i * kGridCellW, k.width) - 0.5;
+        const double v = std::min(j * kGridCellH, k.height) - 0.5;
         const glm::dvec3 d = view.R_WC * glm::dvec3((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
         corner_z[j * (grid_cx + 1) + i] = d.z / glm::length(d);
       }
@@ -707,20 +710,41 @@ struct Renderer::Impl {
     region_base = {0, region_count[0], region_count[0] + region_count[1]};
     fill = region_base;
     for (int c = 0; c < n; ++c) cells[fill[reg[c]]++] = c;
-    glBindBuffer(GL_ARRAY_BUFFER, cell_vbo);
-    if (n > cell_capacity) {
-      cell_capacity = n;
-      glBufferData(GL_ARRAY_BUFFER, sizeof(int) * n, nullptr, GL_DYNAMIC_DRAW);
-    }
-    glBufferSubData(GL_ARRAY_BUFFER, 0, sizeof(int) * n, cells.data());
+    cells_n = n;
   }
 
-  void DrawCells(int region) {
-    if (region_count[region] == 0) return;
-    glBindVertexArray(grid_vao);
-    glDrawArraysInstancedBaseInstance(GL_TRIANGLES, 0, 6, region_count[region],
-                                      region_base[region]);
+  // The cells of each region that a cluster's rectangle touches, appended after the
+  // frame's lists (a scissored pass over every cell still pays each cell's vertices and
+  // triangle setup); then the whole list is uploaded once.
+  void ClusterCells() {
+    cells.resize(cells_n);
+    for (int c = 0; c < clusters_n; ++c) {
+      const ClusterRect& cl = clusters[c];
+      const int i0 = cl.x0 / kGridCellW, i1 = std::min((cl.x1 - 1) / kGridCellW, grid_cx - 1);
+      const int j0 = cl.y0 / kGridCellH, j1 = std::min((cl.y1 - 1) / kGridCellH, grid_cy - 1);
+      for (int region = 0; region < 3; ++region) {
+        cluster_base[c][region] = static_cast<int>(cells.size());
+        for (int j = j0; j <= j1; ++j)
+          for (int i = i0; i <= i1; ++i)
+            if (cell_region[j * grid_cx + i] == region) cells.push_back(j * grid_cx + i);
+        cluster_count[c][region] = static_cast<int>(cells.size()) - cluster_base[c][region];
+      }
+    }
+    const int total = static_cast<int>(cells.size());
+    glBindBuffer(GL_ARRAY_BUFFER, cell_vbo);
+    if (total > cell_capacity) {
+      cell_capacity = std::max(total, 2 * cell_capacity);
+      glBufferData(GL_ARRAY_BUFFER, sizeof(int) * cell_capacity, nullptr, GL_DYNAMIC_DRAW);
+    }
+    glBufferSubData(GL_ARRAY_BUFFER, 0, sizeof(int) * total, cells.data());
   }
+
+  void DrawCellRange(int base, int count) {
+    if (count == 0) return;
+    glBindVertexArray(grid_vao);
+    glDrawArraysInstancedBaseInstance(GL_TRIANGLES, 0, 6, count, base);
+  }
+  void DrawCells(int region) { DrawCellRange(region_base[region], region_count[region]); }
 
   void CentrePass(const View& view) {
     if (reduce_used == 0) return;
@@ -741,6 +765,8 @@ struct Renderer::Impl {
   void FramePass(const View& view, bool raw) {
     const Intrinsics& k = view.intrinsics;
     ClassifyCells(view);
+    Cluster();
+    ClusterCells();
     CentrePass(view);
     glBindFramebuffer(GL_FRAMEBUFFER, raw ? outf_fb.id : out8_fb.id);
     glViewport(0, 0, k.width, k.height);
@@ -772,7 +798,6 @@ struct Renderer::Impl {
     } else {
       w[0] = 1;
     }
-    Cluster();
     for (int c = 0; c < clusters_n; ++c) {
       const ClusterRect& cl = clusters[c];
       std::array<glm::ivec2, kRoiMax> origin{}, size{}, atlas_o{};
@@ -795,7 +820,7 @@ struct Renderer::Impl {
       }
       glScissor(cl.x0, cl.y0, cl.x1 - cl.x0, cl.y1 - cl.y0);
       for (int region = 0; region < 3; ++region) {
-        if (region_count[region] == 0) continue;
+        if (cluster_count[c][region] == 0) continue;
         glUseProgram(Programs(view, raw, region).roi);
         SetScene(view, raw, region);
         SetGrid(k);
@@ -813,7 +838,7 @@ struct Renderer::Impl {
         glUniform1fv(kRoiSigma, kRoiMax, sigma.data());
         glUniform1fv(kRoiWeight, kRoiMax, pweight.data());
         glUniform2fv(kRoiPos, kRoiMax * 32, &pos[0].x);
-        DrawCells(region);
+        DrawCellRange(cluster_base[c][region], cluster_count[c][region]);
       }
     }
     glDisable(GL_SCISSOR_TEST);
@@ -853,7 +878,8 @@ struct Renderer::Impl {
   int motion_n = 0;
   int grid_cx = 0, grid_cy = 0;
   GLuint grid_vao = 0, cell_vbo = 0;
-  int cell_capacity = 0;
+  int cell_capacity = 0, cells_n = 0;
+  std::array<std::array<int, 3>, kMaxInstances> cluster_base{}, cluster_count{};
   std::vector<int> cells;
   std::vector<uint8_t> cell_region;
   std::vector<double> corner_z;

@@ -83,17 +83,21 @@ layout(location = 45) uniform int uNumH;      // motion-blur samples (0 = none)
 layout(location = 60) uniform mat3 uH[32];    // pixel homographies over the exposure
 layout(binding = 1) uniform sampler2D uCloudTex;
 
+// Integer hash (two multiplies: llvmpipe pays ~10 cycles per 32-bit vector multiply).
 uint Mix(uint h) {
-  h *= 0x9E3779B1u; h ^= h >> 15; h *= 0x2C1B3C6Du; h ^= h >> 12; h *= 0x297A2D39u; h ^= h >> 15;
+  h ^= h >> 16; h *= 0x7FEB352Du; h ^= h >> 15; h *= 0x846CA68Bu; h ^= h >> 16;
   return h;
 }
+// Uniform in [0, 1). int → float: AVX2 has no unsigned conversion, llvmpipe emulates it.
 float Hash(int i, int j, uint salt) {
-  return float(Mix(uint(i) * 73856093u ^ uint(j) * 19349663u ^ salt ^ uSeed) >> 8) * (1.0 / 16777216.0);
+  return float(int(Mix(uint(i) * 73856093u ^ uint(j) * 19349663u ^ salt ^ uSeed) >> 8)) *
+         (1.0 / 16777216.0);
 }
 
 // Field patchwork: rows of fields of varying width, hedgerows between them; the detail
-// fades to its mean where a pixel covers many fields (footprint fp in metres).
-float FieldTone(vec2 g, float fp) {
+// fades to its mean where a pixel covers many fields (footprint fp in metres; far: the
+// fade weight smoothstep(0.05, 0.5, fp/S), both smooth and interpolated from the grid).
+float FieldTone(vec2 g, float fp, float far) {
   float S = uTerrain.x;
   float gy = g.y / S;
   int j = int(floor(gy));
@@ -105,7 +109,6 @@ float FieldTone(vec2 g, float fp) {
   float fx = fract(gx), fy = fract(gy);
   float e = min(min(fx, 1.0 - fx) * wj * S, min(fy, 1.0 - fy) * S);
   float hedge = 1.0 - smoothstep(1.5 - fp, 1.5 + fp, e);
-  float far = smoothstep(0.05, 0.5, fp / S);
   tone = mix(tone, 0.54, far);
   hedge = mix(hedge, 5.0 / S, far);
   return mix(tone, 0.02, hedge);
@@ -113,13 +116,18 @@ float FieldTone(vec2 g, float fp) {
 
 vec3 RayAt(vec2 pix) { return uR * vec3((pix - uK.zw) / uK.xy, 1.0); }
 
-// d: unit ray; sky, air: SkyRadiance(d) and Airlight(d), given so the full-frame pass can
-// interpolate these smooth functions from a vertex grid.
-float Background(vec3 d, float sky, float air) {
-  float L = sky;
+#define MAXC (NUM_CLOUDS > 0 ? NUM_CLOUDS : 1)
+float Transmit(float dist) {
+#if HAZE
+  return exp(-uBeta * dist);
+#else
+  return 1.0;
+#endif
+}
+// Distance along the unit ray d to the ground, or −1 where it misses.
+float GroundDist(vec3 d) {
   float h = uCam.z - uGround.x;
   float tdist = -1.0;
-  float cov = 0.0;
 #if TERRAIN
   if (h > 0.0) {
 #if TERRAIN == 2
@@ -131,60 +139,125 @@ float Background(vec3 d, float sky, float air) {
 #else
     if (d.z < 0.0) tdist = h / -d.z;
 #endif
+  }
+#endif
+  return tdist;
+}
+// The smooth parts of the background (haze transmittance and airlight term, footprint
+// fades): computed per grid vertex and interpolated, so no pixel pays for an exp.
+// Terrain: (t, air·(1 − t), footprint fp, far fade); cloud layer i: (t, air·(1 − t),
+// sub-pixel fade, 0).
+vec4 TerrainTerms(vec3 d, float air) {
+#if TERRAIN
+  float tdist = GroundDist(d);
+  float dist = tdist > 0.0 ? tdist : uHorizon.y;
+  float fp = tdist > 0.0 ? min(tdist * uPixAngle / max(-d.z, 0.01), 4.0 * uTerrain.x) : 4.0 * uTerrain.x;
+  float t = Transmit(dist);
+  return vec4(t, air * (1.0 - t), fp, smoothstep(0.05, 0.5, fp / uTerrain.x));
+#else
+  return vec4(0.0);
+#endif
+}
+vec4 CloudTerms(int i, vec3 d, float air) {
+#if NUM_CLOUDS > 0
+  float hc = uCloudA[i].x - uCam.z;
+  if (hc * d.z <= 0.0) {  // the limit of the terms at the layer's horizon
+    float t0 = Transmit(1e30);
+    return vec4(t0, air * (1.0 - t0), 1.0, 0.0);
+  }
+  float dist = hc / d.z;
+  float t = Transmit(dist);
+  float ratio = dist * uPixAngle / (abs(d.z) * uCloudB[i].w);
+  return vec4(t, air * (1.0 - t), clamp(ratio * 4.0 - 0.25, 0.0, 1.0), 0.0);
+#else
+  return vec4(0.0);
+#endif
+}
+
+// Parameter s of the ground hit cam + s·r along the ray r (any length), or −1 where it
+// misses: r need not be normalised, so the pixel pays no rsqrt.
+float GroundParam(vec3 r) {
+  float h = uCam.z - uGround.x;
+  float s = -1.0;
+#if TERRAIN == 2
+  float R = uGround.y;
+  float b = (R + h) * r.z;
+  float c = h * (2.0 * R + h);
+  float disc = b * b - dot(r, r) * c;
+  if (b < 0.0 && disc >= 0.0) s = c / (-b + sqrt(disc));
+#elif TERRAIN == 1
+  if (r.z < 0.0) s = h / -r.z;
+#endif
+  return s;
+}
+
+// r: the camera ray (any length); sky, air: SkyRadiance(d) and Airlight(d) of its
+// direction d; tt, ct: the terms above, given so the full-frame pass can interpolate
+// these smooth functions from the vertex grid.
+float Background(vec3 r, float sky, float air, vec4 tt, vec4 ct[MAXC]) {
+  float L = sky;
+  float sg = -1.0;  // ground hit parameter along r
+  float cov = 0.0;
+#if TERRAIN
+  if (uCam.z - uGround.x > 0.0) {
+    sg = GroundParam(r);
+#if REGION == 2
+    cov = 1.0;  // ground cells lie wholly below the horizon ramp
+#else
     // Ground coverage of the pixel across the horizon (anti-aliased with the PSF width).
-    cov = clamp(0.5 - (d.z - uHorizon.x) * uHorizon.w / uHorizon.z, 0.0, 1.0);
+    float dz = r.z * inversesqrt(dot(r, r));
+    cov = clamp(0.5 - (dz - uHorizon.x) * uHorizon.w / uHorizon.z, 0.0, 1.0);
+#endif
   }
 #endif
   float Lg = 0.0;
 #if TERRAIN
-  if (cov > 0.0) {
-    float albedo;
-    float dist;
-    if (tdist > 0.0) {
-      vec2 g = uCam.xy + tdist * d.xy;
-      float fp = tdist * uPixAngle / max(-d.z, 0.01);
-      albedo = uTerrain.y * (1.0 + uTerrain.z * (2.0 * FieldTone(g, fp) - 1.0));
-      dist = tdist;
-    } else {
-      albedo = uTerrain.y;
-      dist = uHorizon.y;
-    }
-    Lg = HazeA(albedo * uTerrain.w, dist, air);
+  float albedo = uTerrain.y;
+  if (sg > 0.0) {
+    vec2 g = uCam.xy + sg * r.xy;
+    albedo *= 1.0 + uTerrain.z * (2.0 * FieldTone(g, tt.z, tt.w) - 1.0);
   }
+  Lg = albedo * uTerrain.w * tt.x + tt.y;
 #endif
 #if NUM_CLOUDS > 0
   for (int i = 0; i < NUM_CLOUDS; ++i) {
     float hc = uCloudA[i].x - uCam.z;
-    if (hc * d.z <= 0.0) continue;
-    float dist = hc / d.z;
-    if (tdist > 0.0 && dist > tdist) continue;
-    vec2 p = uCam.xy + dist * d.xy;
-    // Footprint of the pixel in cloud cells. One fixed texture level: llvmpipe samples
-    // a varying per-pixel LOD element by element (slow); instead the pattern fades to its
-    // mean cover where it gets finer than a pixel (no sparkle at the horizon).
-    float ratio = dist * uPixAngle / (abs(d.z) * uCloudB[i].w);
+    if (hc * r.z <= 0.0) continue;
+    float sc = hc / r.z;
+    if (sg > 0.0 && sc > sg) continue;
+    vec2 p = uCam.xy + sc * r.xy;
+    // One fixed texture level: llvmpipe samples a varying per-pixel LOD element by
+    // element (slow); instead the pattern fades to its mean cover (fade = ct[i].z) where
+    // it gets finer than a pixel (no sparkle at the horizon).
     vec2 n = textureLod(uCloudTex, p * uCloudA[i].y + uCloudB[i].xy, 0.0).rg;
-    float fade = clamp(ratio * 4.0 - 0.25, 0.0, 1.0);
+    float fade = ct[i].z;
     float dens = clamp(0.5 + (n.r - uCloudA[i].z) / (2.0 * uCloudA[i].w), 0.0, 1.0);
     dens = mix(dens, 1.0 - uCloudA[i].z, fade);
     n.g = mix(n.g, 0.5, fade);
-    float Lc = HazeA(sky * (1.0 + uCloudB[i].z * (1.0 + (2.0 * n.g - 1.0) * 0.5)), dist, air);
+    float Lc = sky * (1.0 + uCloudB[i].z * (1.0 + (2.0 * n.g - 1.0) * 0.5)) * ct[i].x + ct[i].y;
     if (hc > 0.0) L = mix(L, Lc, dens); else Lg = mix(Lg, Lc, dens);
   }
 #endif
   return mix(L, Lg, cov);
 }
 
+// Everything evaluated at the pixel (centre pass, motion blur).
 float BackgroundAt(vec2 pix) {
-  vec3 d = normalize(RayAt(pix));
-  return Background(d, SkyRadiance(d), Airlight(d));
+  vec3 r = RayAt(pix);
+  vec3 d = normalize(r);
+  float air = Airlight(d);
+  vec4 ct[MAXC];
+  for (int i = 0; i < MAXC; ++i) ct[i] = CloudTerms(i, d, air);
+  return Background(r, SkyRadiance(d), air, TerrainTerms(d, air), ct);
 }
 
 #if defined(FRAGMENT) && !defined(CENTRE_PASS)
 noperspective in vec3 vRay;   // from the grid vertex shader (exact: the camera ray is affine in u, v)
 noperspective in vec2 vSkyAir;
+noperspective in vec4 vTer;
+noperspective in vec4 vCl[MAXC];
 
-// The pixel's background: interpolated sky/airlight, or averaged over the exposure.
+// The pixel's background: interpolated smooth terms, or averaged over the exposure.
 float BackgroundHere(vec2 pix) {
 #if MOTION
   float L = 0.0;
@@ -194,7 +267,7 @@ float BackgroundHere(vec2 pix) {
   }
   return L / float(uNumH);
 #else
-  return Background(normalize(vRay), vSkyAir.x, vSkyAir.y);
+  return Background(vRay, vSkyAir.x, vSkyAir.y, vTer, vCl);
 #endif
 }
 #endif  // FRAGMENT
@@ -202,9 +275,11 @@ float BackgroundHere(vec2 pix) {
 // Approximately normal (sum of four uniform bytes: exact mean and variance, tails cut at
 // ±3.46σ); a counter-based hash of (pixel, key), so it is the same in every pass.
 float Noise(uvec2 q, uint key) {
-  uint h = Mix(q.x * 73856093u ^ q.y * 19349663u ^ key);
-  return (float((h & 255u) + ((h >> 8) & 255u) + ((h >> 16) & 255u) + (h >> 24)) - 510.0) *
-         (1.0 / 147.8018267);
+  // Pixel index (sides ≤ 8192) spread over 32 bits before the key goes in, so two keys
+  // do not give shifted copies of one noise field.
+  uint h = Mix((((q.y << 13) | q.x) * 0x9E3779B1u) ^ key);
+  uint t = (h & 0x00FF00FFu) + ((h >> 8) & 0x00FF00FFu);  // two byte sums at once
+  return (float(int((t & 0xFFFFu) + (t >> 16))) - 510.0) * (1.0 / 147.8018267);
 }
 
 float SensorOut(float L, vec2 pix) {
@@ -219,7 +294,7 @@ float SensorOut(float L, vec2 pix) {
 #endif
   float dn = S + uGain.y;
 #if NOISE
-  uvec2 q = uvec2(pix + 0.5);
+  uvec2 q = uvec2(ivec2(pix + 0.5));  // via int: float → uint is emulated on AVX2
 #if FPN
   S *= max(1.0 + uFpn.x * Noise(q, uKeys.y), 0.0);
   dn = S + uGain.y + uFpn.y * Noise(q, uKeys.y ^ 0x5bd1e995u);
@@ -248,16 +323,19 @@ void main() {
 }
 )";
 
-// The frame (and, scissored, the target ROIs) is a grid of cells: sky radiance and
-// airlight are smooth, so they are computed per vertex and interpolated (llvmpipe pays
-// for every exp per pixel). Both passes use the same grid, so a pixel's value agrees.
+// The frame (and, scissored, the target ROIs) is a grid of cells: sky radiance, airlight,
+// haze transmittance and the footprint fades are smooth, so they are computed per vertex
+// and interpolated (llvmpipe pays for every exp per pixel). Both passes use the same
+// grid, so a pixel's value agrees.
 enum GridLoc { kGridCells = 201, kGridCell = 202, kGridSize = 203 };
 inline constexpr const char* kGridVs = R"(
 layout(location = 201) uniform ivec2 uCells;   // cells per row, rows
-layout(location = 202) uniform float uCell;    // cell side in pixels
+layout(location = 202) uniform vec2 uCell;     // cell size in pixels
 layout(location = 203) uniform vec2 uSizePx;   // image size
 noperspective out vec3 vRay;
 noperspective out vec2 vSkyAir;
+noperspective out vec4 vTer;
+noperspective out vec4 vCl[MAXC];
 layout(location = 0) in int aCell;            // per instance: the cell drawn
 void main() {
   int cell = aCell, corner = gl_VertexID;
@@ -267,7 +345,12 @@ void main() {
   vec2 pix = win - 0.5;                                       // pixel-centre coordinates
   vRay = RayAt(pix);
   vec3 d = normalize(vRay);
-  vSkyAir = vec2(SkyRadiance(d), Airlight(d));
+  float air = Airlight(d);
+  vSkyAir = vec2(SkyRadiance(d), air);
+#if !MOTION
+  vTer = TerrainTerms(d, air);
+  for (int i = 0; i < MAXC; ++i) vCl[i] = CloudTerms(i, d, air);
+#endif
   gl_Position = vec4(win / uSizePx * 2.0 - 1.0, 0.0, 1.0);
 }
 )";
