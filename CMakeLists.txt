@@ -29,6 +29,12 @@ find_package(Eigen3 CONFIG REQUIRED)
 find_package(yaml-cpp CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+# MPI for `mpirun -n N daasim sweep` (optional: built when OpenMPI's libopenmpi-dev is found).
+option(DAASIM_WITH_MPI "Build MPI support into daasim sweep when MPI is found" ON)
+if(DAASIM_WITH_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(render)

@@ -5,3 +5,5 @@ daasim_add_module(scenarios
 # $DAASIM_ASSETS points elsewhere (an installed copy, a cluster's shared folder).
 target_compile_definitions(daasim_scenarios PRIVATE
   DAASIM_DEFAULT_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+# Sweep files (daasim sweep): expansion of a base scenario into cases.
+target_sources(daasim_scenarios PRIVATE src/sweep.cc)

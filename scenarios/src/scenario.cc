@@ -16,55 +16,62 @@ Schema<sim::EncounterConfig> EncounterSchema() {
   using E = sim::EncounterConfig;
   Schema<E> s("Straight-line encounter geometry, defined at the closest point of approach");
   s.Value("encounter_angle_deg", &E::encounter_angle_deg, "deg",
-          "angle between the two tracks: 0 head-on, 90 right angle, 180 overtaking", kAngle)
-      .Value("ownship_speed_mps", &E::ownship_speed_mps, "m/s", "camera aircraft speed", Range::Positive())
-      .Value("intruder_speed_mps", &E::intruder_speed_mps, "m/s", "intruder speed", Range::Positive())
-      .Value("horizontal_miss_m", &E::horizontal_miss_m, "m", "horizontal miss distance at CPA (signed: + passes right)")
-      .Value("vertical_miss_m", &E::vertical_miss_m, "m", "intruder above ownship at CPA (signed)")
-      .Value("time_to_cpa_s", &E::time_to_cpa_s, "s", "time from the start to the CPA", Range::Positive())
-      .Value("ownship_altitude_m", &E::ownship_altitude_m, "m", "ownship altitude AMSL at the CPA")
-      .Value("ownship_climb_mps", &E::ownship_climb_mps, "m/s", "ownship climb rate (negative: descent)")
-      .Value("intruder_climb_mps", &E::intruder_climb_mps, "m/s", "intruder climb rate")
-      .Value("ownship_heading_deg", &E::ownship_heading_deg, "deg", "ownship heading, clockwise from north", kAngle)
-      .Value("cpa_east_m", &E::cpa_east_m, "m", "ownship east position at the CPA")
-      .Value("cpa_north_m", &E::cpa_north_m, "m", "ownship north position at the CPA");
+          "angle between the two tracks: 0 head-on, 90 right angle, 180 overtaking", kAngle);
+  s.Value("ownship_speed_mps", &E::ownship_speed_mps, "m/s", "camera aircraft speed",
+          Range::Positive());
+  s.Value("intruder_speed_mps", &E::intruder_speed_mps, "m/s", "intruder speed", Range::Positive());
+  s.Value("horizontal_miss_m", &E::horizontal_miss_m, "m",
+          "horizontal miss distance at CPA (signed: + passes right)");
+  s.Value("vertical_miss_m", &E::vertical_miss_m, "m", "intruder above ownship at CPA (signed)");
+  s.Value("time_to_cpa_s", &E::time_to_cpa_s, "s", "time from the start to the CPA",
+          Range::Positive());
+  s.Value("ownship_altitude_m", &E::ownship_altitude_m, "m", "ownship altitude AMSL at the CPA");
+  s.Value("ownship_climb_mps", &E::ownship_climb_mps, "m/s",
+          "ownship climb rate (negative: descent)");
+  s.Value("intruder_climb_mps", &E::intruder_climb_mps, "m/s", "intruder climb rate");
+  s.Value("ownship_heading_deg", &E::ownship_heading_deg, "deg",
+          "ownship heading, clockwise from north", kAngle);
+  s.Value("cpa_east_m", &E::cpa_east_m, "m", "ownship east position at the CPA");
+  s.Value("cpa_north_m", &E::cpa_north_m, "m", "ownship north position at the CPA");
   return s;
 }
 
 Schema<sim::WaypointPathConfig> PathSchema() {
   using P = sim::WaypointPathConfig;
   Schema<sim::Waypoint> wp("A waypoint: ENU position and the speed of the leg that leaves it");
-  wp.Numbers("p_W", &sim::Waypoint::p_W, 3, "m", "ENU position [east, north, up]")
-      .Value("speed_mps", &sim::Waypoint::speed_mps, "m/s", "speed on the leg leaving this point",
-             Range::Positive());
+  wp.Numbers("p_W", &sim::Waypoint::p_W, 3, "m", "ENU position [east, north, up]");
+  wp.Value("speed_mps", &sim::Waypoint::speed_mps, "m/s", "speed on the leg leaving this point",
+           Range::Positive());
   Schema<P> s("Waypoint flight plan (trajectory: waypoints)");
-  s.List("points", &P::points, wp)
-      .Value("turn_rate_deg_s", &P::turn_rate_deg_s, "deg/s", "turn rate used at waypoints", Range::Positive())
-      .Value("max_climb_mps", &P::max_climb_mps, "m/s", "climb/descent rate limit", Range::Positive())
-      .Value("max_accel_mps2", &P::max_accel_mps2, "m/s^2", "speed change limit", Range::Positive())
-      .Value("heading_time_constant_s", &P::heading_time_constant_s, "s",
-             "heading error to turn rate, before the limit", Range::Positive());
+  s.List("points", &P::points, wp);
+  s.Value("turn_rate_deg_s", &P::turn_rate_deg_s, "deg/s", "turn rate used at waypoints",
+          Range::Positive());
+  s.Value("max_climb_mps", &P::max_climb_mps, "m/s", "climb/descent rate limit", Range::Positive());
+  s.Value("max_accel_mps2", &P::max_accel_mps2, "m/s^2", "speed change limit", Range::Positive());
+  s.Value("heading_time_constant_s", &P::heading_time_constant_s, "s",
+          "heading error to turn rate, before the limit", Range::Positive());
   return s;
 }
 
 Schema<sim::TurbulenceConfig> TurbulenceSchema() {
   using T = sim::TurbulenceConfig;
   Schema<T> s("Seeded attitude disturbances (first-order Gauss-Markov)");
-  s.Value("enabled", &T::enabled, "", "turn turbulence on")
-      .Value("roll_sigma_deg", &T::roll_sigma_deg, "deg", "roll disturbance sigma", Range::AtLeast(0))
-      .Value("pitch_sigma_deg", &T::pitch_sigma_deg, "deg", "pitch disturbance sigma", Range::AtLeast(0))
-      .Value("yaw_sigma_deg", &T::yaw_sigma_deg, "deg", "yaw disturbance sigma", Range::AtLeast(0))
-      .Value("time_constant_s", &T::time_constant_s, "s", "correlation time", Range::Positive());
+  s.Value("enabled", &T::enabled, "", "turn turbulence on");
+  s.Value("roll_sigma_deg", &T::roll_sigma_deg, "deg", "roll disturbance sigma", Range::AtLeast(0));
+  s.Value("pitch_sigma_deg", &T::pitch_sigma_deg, "deg", "pitch disturbance sigma",
+          Range::AtLeast(0));
+  s.Value("yaw_sigma_deg", &T::yaw_sigma_deg, "deg", "yaw disturbance sigma", Range::AtLeast(0));
+  s.Value("time_constant_s", &T::time_constant_s, "s", "correlation time", Range::Positive());
   return s;
 }
 
 Schema<sim::WellClearConfig> WellClearSchema() {
   using W = sim::WellClearConfig;
   Schema<W> s("Well-clear volume (DAA MOPS-style thresholds)");
-  s.Value("dmod_m", &W::dmod_m, "m", "distance modifier", Range::Positive())
-      .Value("hmd_m", &W::hmd_m, "m", "horizontal miss distance threshold", Range::Positive())
-      .Value("vertical_m", &W::vertical_m, "m", "vertical threshold", Range::Positive())
-      .Value("tau_mod_s", &W::tau_mod_s, "s", "modified tau threshold", Range::Positive());
+  s.Value("dmod_m", &W::dmod_m, "m", "distance modifier", Range::Positive());
+  s.Value("hmd_m", &W::hmd_m, "m", "horizontal miss distance threshold", Range::Positive());
+  s.Value("vertical_m", &W::vertical_m, "m", "vertical threshold", Range::Positive());
+  s.Value("tau_mod_s", &W::tau_mod_s, "s", "modified tau threshold", Range::Positive());
   return s;
 }
 
@@ -72,35 +79,42 @@ Schema<sim::SimConfig> EngagementSchema() {
   using S = sim::SimConfig;
   Schema<S> s("The two-aircraft engagement (sim/)");
   s.Enum("trajectory", &S::trajectory,
-         {{"encounter", sim::TrajectoryMode::kEncounter}, {"waypoints", sim::TrajectoryMode::kWaypoints}},
-         "how the trajectories are defined")
-      .Struct("encounter", &S::encounter, EncounterSchema())
-      .Struct("ownship_path", &S::ownship_path, PathSchema())
-      .Struct("intruder_path", &S::intruder_path, PathSchema())
-      .Struct("ownship_turbulence", &S::ownship_turbulence, TurbulenceSchema())
-      .Struct("intruder_turbulence", &S::intruder_turbulence, TurbulenceSchema())
-      .Struct("well_clear", &S::well_clear, WellClearSchema())
-      .Value("frame_rate_hz", &S::frame_rate_hz, "Hz", "camera frame rate", Range::Positive())
-      .Value("duration_s", &S::duration_s, "s", "simulated time", Range::Positive())
-      .Value("integration_step_s", &S::integration_step_s, "s", "fixed kinematics step", Range::Positive())
-      .Value("tti_window_s", &S::tti_window_s, "s", "window of the mean speeds in the time-to-impact estimate",
-             Range::Positive());
+         {{"encounter", sim::TrajectoryMode::kEncounter},
+          {"waypoints", sim::TrajectoryMode::kWaypoints}},
+         "how the trajectories are defined");
+  s.Struct("encounter", &S::encounter, EncounterSchema());
+  s.Struct("ownship_path", &S::ownship_path, PathSchema());
+  s.Struct("intruder_path", &S::intruder_path, PathSchema());
+  s.Struct("ownship_turbulence", &S::ownship_turbulence, TurbulenceSchema());
+  s.Struct("intruder_turbulence", &S::intruder_turbulence, TurbulenceSchema());
+  s.Struct("well_clear", &S::well_clear, WellClearSchema());
+  s.Value("frame_rate_hz", &S::frame_rate_hz, "Hz", "camera frame rate", Range::Positive());
+  s.Value("duration_s", &S::duration_s, "s", "simulated time", Range::Positive());
+  s.Value("integration_step_s", &S::integration_step_s, "s", "fixed kinematics step",
+          Range::Positive());
+  s.Value("tti_window_s", &S::tti_window_s, "s",
+          "window of the mean speeds in the time-to-impact estimate", Range::Positive());
   return s;
 }
 
 Schema<sim::CameraConfig> CameraSchema() {
   using C = sim::CameraConfig;
-  Schema<sim::MountConfig> mount("Camera mounting on the airframe (body x forward, y right, z down)");
-  mount.Value("yaw_deg", &sim::MountConfig::yaw_deg, "deg", "yaw of the optical axis from body x", kAngle)
-      .Value("pitch_deg", &sim::MountConfig::pitch_deg, "deg", "pitch up of the optical axis", kAngle)
-      .Value("roll_deg", &sim::MountConfig::roll_deg, "deg", "roll about the optical axis", kAngle)
-      .Numbers("offset_B_m", &sim::MountConfig::offset_B_m, 3, "m", "camera centre in the body frame");
+  Schema<sim::MountConfig> mount(
+      "Camera mounting on the airframe (body x forward, y right, z down)");
+  mount.Value("yaw_deg", &sim::MountConfig::yaw_deg, "deg", "yaw of the optical axis from body x",
+              kAngle);
+  mount.Value("pitch_deg", &sim::MountConfig::pitch_deg, "deg", "pitch up of the optical axis",
+              kAngle);
+  mount.Value("roll_deg", &sim::MountConfig::roll_deg, "deg", "roll about the optical axis",
+              kAngle);
+  mount.Numbers("offset_B_m", &sim::MountConfig::offset_B_m, 3, "m",
+                "camera centre in the body frame");
   Schema<C> s("Pinhole camera (defaults: the paper's Basler Scout, 1024x768, 51.4 x 39.5 deg)");
-  s.Value("width", &C::width, "px", "image width", Range::Between(8, render::kMaxImageSide))
-      .Value("height", &C::height, "px", "image height", Range::Between(8, render::kMaxImageSide))
-      .Value("fov_h_deg", &C::fov_h_deg, "deg", "horizontal field of view", Range::Open(0, 180))
-      .Value("fov_v_deg", &C::fov_v_deg, "deg", "vertical field of view", Range::Open(0, 180))
-      .Struct("mount", &C::mount, mount);
+  s.Value("width", &C::width, "px", "image width", Range::Between(8, render::kMaxImageSide));
+  s.Value("height", &C::height, "px", "image height", Range::Between(8, render::kMaxImageSide));
+  s.Value("fov_h_deg", &C::fov_h_deg, "deg", "horizontal field of view", Range::Open(0, 180));
+  s.Value("fov_v_deg", &C::fov_v_deg, "deg", "vertical field of view", Range::Open(0, 180));
+  s.Struct("mount", &C::mount, mount);
   return s;
 }
 
@@ -113,91 +127,115 @@ Schema<sim::JitterConfig> JitterSchema() {
           {"moderate", sim::JitterLevel::kModerate},
           {"extreme", sim::JitterLevel::kExtreme},
           {"custom", sim::JitterLevel::kCustom}},
-         "low 0-1, moderate 1-3, extreme 4-extreme_max_px, custom min_px-max_px")
-      .Enum("model", &J::model,
-            {{"independent", sim::JitterModel::kIndependent}, {"band_limited", sim::JitterModel::kBandLimited}},
-            "independent random-direction steps, or vibration plus gust")
-      .Value("extreme_max_px", &J::extreme_max_px, "px/frame", "upper bound of the extreme band",
-             Range{4, std::numeric_limits<double>::infinity(), true, false})
-      .Value("min_px", &J::min_px, "px/frame", "custom band lower bound", Range::AtLeast(0))
-      .Value("max_px", &J::max_px, "px/frame", "custom band upper bound", Range::AtLeast(0))
-      .Value("leash_px", &J::leash_px, "px", "pull back towards the boresight (0: automatic)", Range::AtLeast(0))
-      .Value("vibration_hz", &J::vibration_hz, "Hz", "band-limited model: vibration frequency", Range::Positive())
-      .Value("gust_time_constant_s", &J::gust_time_constant_s, "s", "band-limited model: gust correlation time",
-             Range::Positive())
-      .Value("roll_max_deg", &J::roll_max_deg, "deg", "roll jitter amplitude (0: none)", Range::AtLeast(0))
-      .Value("roll_hz", &J::roll_hz, "Hz", "band-limited model: roll oscillation", Range::Positive());
+         "low 0-1, moderate 1-3, extreme 4-extreme_max_px, custom min_px-max_px");
+  s.Enum("model", &J::model,
+         {{"independent", sim::JitterModel::kIndependent},
+          {"band_limited", sim::JitterModel::kBandLimited}},
+         "independent random-direction steps, or vibration plus gust");
+  s.Value("extreme_max_px", &J::extreme_max_px, "px/frame", "upper bound of the extreme band",
+          Range{4, std::numeric_limits<double>::infinity(), true, false});
+  s.Value("min_px", &J::min_px, "px/frame", "custom band lower bound", Range::AtLeast(0));
+  s.Value("max_px", &J::max_px, "px/frame", "custom band upper bound", Range::AtLeast(0));
+  s.Value("leash_px", &J::leash_px, "px", "pull back towards the boresight (0: automatic)",
+          Range::AtLeast(0));
+  s.Value("vibration_hz", &J::vibration_hz, "Hz", "band-limited model: vibration frequency",
+          Range::Positive());
+  s.Value("gust_time_constant_s", &J::gust_time_constant_s, "s",
+          "band-limited model: gust correlation time", Range::Positive());
+  s.Value("roll_max_deg", &J::roll_max_deg, "deg", "roll jitter amplitude (0: none)",
+          Range::AtLeast(0));
+  s.Value("roll_hz", &J::roll_hz, "Hz", "band-limited model: roll oscillation", Range::Positive());
   return s;
 }
 
 Schema<render::View> SceneSchema() {
   using render::View;
   Schema<render::Sun> sun("Sun direction and lighting");
-  sun.Value("azimuth_deg", &render::Sun::azimuth_deg, "deg", "from north towards east", kAngle)
-      .Value("elevation_deg", &render::Sun::elevation_deg, "deg", "above the horizon", Range::Between(-90, 90))
-      .Value("irradiance", &render::Sun::irradiance, "", "direct term on a surface facing the sun", Range::AtLeast(0))
-      .Value("ambient", &render::Sun::ambient, "", "sky-fill term", Range::AtLeast(0));
-  Schema<render::Sky> sky("Sky radiance by elevation and sun direction (relative radiance, 1 = white)");
-  sky.Value("horizon_radiance", &render::Sky::horizon_radiance, "", "radiance at the horizon", Range::AtLeast(0))
-      .Value("zenith_radiance", &render::Sky::zenith_radiance, "", "radiance at the zenith", Range::AtLeast(0))
-      .Value("horizon_scale_deg", &render::Sky::horizon_scale_deg, "deg", "elevation scale of the gradient",
-             Range::Positive())
-      .Value("sun_glow", &render::Sky::sun_glow, "", "brightening around the sun", Range::AtLeast(0))
-      .Value("sun_glow_width_deg", &render::Sky::sun_glow_width_deg, "deg", "angular width of the glow",
-             Range::Positive())
-      .Value("sun_side", &render::Sky::sun_side, "", "broad brightening on the sun's side", Range::AtLeast(0));
+  sun.Value("azimuth_deg", &render::Sun::azimuth_deg, "deg", "from north towards east", kAngle);
+  sun.Value("elevation_deg", &render::Sun::elevation_deg, "deg", "above the horizon",
+            Range::Between(-90, 90));
+  sun.Value("irradiance", &render::Sun::irradiance, "", "direct term on a surface facing the sun",
+            Range::AtLeast(0));
+  sun.Value("ambient", &render::Sun::ambient, "", "sky-fill term", Range::AtLeast(0));
+  Schema<render::Sky> sky(
+      "Sky radiance by elevation and sun direction (relative radiance, 1 = white)");
+  sky.Value("horizon_radiance", &render::Sky::horizon_radiance, "", "radiance at the horizon",
+            Range::AtLeast(0));
+  sky.Value("zenith_radiance", &render::Sky::zenith_radiance, "", "radiance at the zenith",
+            Range::AtLeast(0));
+  sky.Value("horizon_scale_deg", &render::Sky::horizon_scale_deg, "deg",
+            "elevation scale of the gradient", Range::Positive());
+  sky.Value("sun_glow", &render::Sky::sun_glow, "", "brightening around the sun",
+            Range::AtLeast(0));
+  sky.Value("sun_glow_width_deg", &render::Sky::sun_glow_width_deg, "deg",
+            "angular width of the glow", Range::Positive());
+  sky.Value("sun_side", &render::Sky::sun_side, "", "broad brightening on the sun's side",
+            Range::AtLeast(0));
   Schema<render::CloudLayer> cloud("A procedural cloud layer (seeded)");
-  cloud.Value("altitude_m", &render::CloudLayer::altitude_m, "m", "height of the layer plane")
-      .Value("coverage", &render::CloudLayer::coverage, "", "0 clear .. 1 overcast", kProbability)
-      .Value("contrast", &render::CloudLayer::contrast, "", "relative brightness vs the sky (< 0: dark)",
-             Range::Between(-1, 1))
-      .Value("feature_size_m", &render::CloudLayer::feature_size_m, "m", "typical cloud size", Range::Positive())
-      .Value("softness", &render::CloudLayer::softness, "", "edge softness", Range::Positive());
+  cloud.Value("altitude_m", &render::CloudLayer::altitude_m, "m", "height of the layer plane");
+  cloud.Value("coverage", &render::CloudLayer::coverage, "", "0 clear .. 1 overcast", kProbability);
+  cloud.Value("contrast", &render::CloudLayer::contrast, "",
+              "relative brightness vs the sky (< 0: dark)", Range::Between(-1, 1));
+  cloud.Value("feature_size_m", &render::CloudLayer::feature_size_m, "m", "typical cloud size",
+              Range::Positive());
+  cloud.Value("softness", &render::CloudLayer::softness, "", "edge softness", Range::Positive());
   Schema<render::Terrain> terrain("Terrain below the horizon: field patchwork");
-  terrain.Value("enabled", &render::Terrain::enabled, "", "draw terrain")
-      .Value("ground_z_m", &render::Terrain::ground_z_m, "m", "ground height AMSL")
-      .Value("curved_earth", &render::Terrain::curved_earth, "", "horizon dip sqrt(2h/R)")
-      .Value("earth_radius_m", &render::Terrain::earth_radius_m, "m", "earth radius", Range::Positive())
-      .Value("field_size_m", &render::Terrain::field_size_m, "m", "typical field side", Range::Positive())
-      .Value("mean_albedo", &render::Terrain::mean_albedo, "", "mean ground albedo", kProbability)
-      .Value("field_contrast", &render::Terrain::field_contrast, "", "relative spread of field albedos",
-             kProbability);
+  terrain.Value("enabled", &render::Terrain::enabled, "", "draw terrain");
+  terrain.Value("ground_z_m", &render::Terrain::ground_z_m, "m", "ground height AMSL");
+  terrain.Value("curved_earth", &render::Terrain::curved_earth, "", "horizon dip sqrt(2h/R)");
+  terrain.Value("earth_radius_m", &render::Terrain::earth_radius_m, "m", "earth radius",
+                Range::Positive());
+  terrain.Value("field_size_m", &render::Terrain::field_size_m, "m", "typical field side",
+                Range::Positive());
+  terrain.Value("mean_albedo", &render::Terrain::mean_albedo, "", "mean ground albedo",
+                kProbability);
+  terrain.Value("field_contrast", &render::Terrain::field_contrast, "",
+                "relative spread of field albedos", kProbability);
   Schema<render::Atmosphere> atmosphere("Haze: transmittance t = exp(-3.912 d / V)");
-  atmosphere.Value("visibility_km", &render::Atmosphere::visibility_km, "km", "meteorological visibility V",
-                   Range::Positive())
-      .Value("haze", &render::Atmosphere::haze, "", "apply haze");
+  atmosphere.Value("visibility_km", &render::Atmosphere::visibility_km, "km",
+                   "meteorological visibility V", Range::Positive());
+  atmosphere.Value("haze", &render::Atmosphere::haze, "", "apply haze");
   Schema<render::Sensor> sensor("Sensor model after the optics");
-  sensor.Value("psf_sigma_px", &render::Sensor::psf_sigma_px, "px", "Gaussian optics PSF (0: none)", Range::AtLeast(0))
-      .Value("exposure", &render::Sensor::exposure, "", "scales radiance before the gain", Range::Positive())
-      .Value("gain_dn", &render::Sensor::gain_dn, "DN", "DN per unit radiance at exposure 1", Range::Positive())
-      .Value("black_level_dn", &render::Sensor::black_level_dn, "DN", "offset", Range::Between(0, 255))
-      .Value("shot_noise_dn_per_e", &render::Sensor::shot_noise_dn_per_e, "DN/e", "conversion gain: shot variance = K signal",
-             Range::AtLeast(0))
-      .Value("read_noise_dn", &render::Sensor::read_noise_dn, "DN", "read noise sigma", Range::AtLeast(0))
-      .Value("prnu_sigma", &render::Sensor::prnu_sigma, "", "fixed-pattern relative gain sigma", Range::AtLeast(0))
-      .Value("dsnu_sigma_dn", &render::Sensor::dsnu_sigma_dn, "DN", "fixed-pattern offset sigma", Range::AtLeast(0))
-      .Value("vignetting", &render::Sensor::vignetting, "", "0 off, 1 full cos^4 fall-off", kProbability)
-      .Value("gamma", &render::Sensor::gamma, "", "out = 255 (x/255)^(1/gamma)", Range::Positive())
-      .Value("noise", &render::Sensor::noise, "", "add shot and read noise")
-      .Value("exposure_time_s", &render::Sensor::exposure_time_s, "s",
-             "exposure for motion blur from the camera's rotation (0: none)", Range::AtLeast(0))
-      .Value("motion_samples", &render::Sensor::motion_samples, "", "sub-exposures for motion blur",
-             Range::Between(1, 64));
+  sensor.Value("psf_sigma_px", &render::Sensor::psf_sigma_px, "px", "Gaussian optics PSF (0: none)",
+               Range::AtLeast(0));
+  sensor.Value("exposure", &render::Sensor::exposure, "", "scales radiance before the gain",
+               Range::Positive());
+  sensor.Value("gain_dn", &render::Sensor::gain_dn, "DN", "DN per unit radiance at exposure 1",
+               Range::Positive());
+  sensor.Value("black_level_dn", &render::Sensor::black_level_dn, "DN", "offset",
+               Range::Between(0, 255));
+  sensor.Value("shot_noise_dn_per_e", &render::Sensor::shot_noise_dn_per_e, "DN/e",
+               "conversion gain: shot variance = K signal", Range::AtLeast(0));
+  sensor.Value("read_noise_dn", &render::Sensor::read_noise_dn, "DN", "read noise sigma",
+               Range::AtLeast(0));
+  sensor.Value("prnu_sigma", &render::Sensor::prnu_sigma, "", "fixed-pattern relative gain sigma",
+               Range::AtLeast(0));
+  sensor.Value("dsnu_sigma_dn", &render::Sensor::dsnu_sigma_dn, "DN", "fixed-pattern offset sigma",
+               Range::AtLeast(0));
+  sensor.Value("vignetting", &render::Sensor::vignetting, "", "0 off, 1 full cos^4 fall-off",
+               kProbability);
+  sensor.Value("gamma", &render::Sensor::gamma, "", "out = 255 (x/255)^(1/gamma)",
+               Range::Positive());
+  sensor.Value("noise", &render::Sensor::noise, "", "add shot and read noise");
+  sensor.Value("exposure_time_s", &render::Sensor::exposure_time_s, "s",
+               "exposure for motion blur from the camera's rotation (0: none)", Range::AtLeast(0));
+  sensor.Value("motion_samples", &render::Sensor::motion_samples, "",
+               "sub-exposures for motion blur", Range::Between(1, 64));
   Schema<render::TargetModel> target("Point-target model of the distant intruder");
   target.Value("point_threshold_px", &render::TargetModel::point_threshold_px, "px",
-               "projected extent below which the intruder is a point source", Range::Positive())
-      .Value("band_ratio", &render::TargetModel::band_ratio, "", "blend band: threshold .. threshold x ratio",
-             Range::AtLeast(1))
-      .Value("min_supersample", &render::TargetModel::min_supersample, "", "mesh supersampling per pixel side",
-             Range::Between(1, 16));
+               "projected extent below which the intruder is a point source", Range::Positive());
+  target.Value("band_ratio", &render::TargetModel::band_ratio, "",
+               "blend band: threshold .. threshold x ratio", Range::AtLeast(1));
+  target.Value("min_supersample", &render::TargetModel::min_supersample, "",
+               "mesh supersampling per pixel side", Range::Between(1, 16));
   Schema<View> s("The rendered scene (render/)");
-  s.Struct("sun", &View::sun, sun)
-      .Struct("sky", &View::sky, sky)
-      .List("clouds", &View::clouds, cloud)
-      .Struct("terrain", &View::terrain, terrain)
-      .Struct("atmosphere", &View::atmosphere, atmosphere)
-      .Struct("sensor", &View::sensor, sensor)
-      .Struct("target_model", &View::target_model, target);
+  s.Struct("sun", &View::sun, sun);
+  s.Struct("sky", &View::sky, sky);
+  s.List("clouds", &View::clouds, cloud);
+  s.Struct("terrain", &View::terrain, terrain);
+  s.Struct("atmosphere", &View::atmosphere, atmosphere);
+  s.Struct("sensor", &View::sensor, sensor);
+  s.Struct("target_model", &View::target_model, target);
   return s;
 }
 
@@ -206,78 +244,86 @@ Schema<DetectorSettings> DetectorSchema() {
   cmo.Value("length", &detector::CmoConfig::length, "px", "structuring element length (odd)",
             Range::Between(3, 63));
   Schema<detector::HmmConfig> hmm("HMM filter bank");
-  hmm.Value("patch_radius", &detector::HmmConfig::patch_radius, "px", "transition patch radius: 1, 2 (5x5) or 3",
-            Range::Between(1, 3))
-      .Value("patch_bias_px", &detector::HmmConfig::patch_bias_px, "px/frame", "mean motion of each quadrant's patch",
-             Range::AtLeast(0))
-      .Value("patch_sigma_px", &detector::HmmConfig::patch_sigma_px, "px", "patch spread (0: radius/2)",
-             Range::AtLeast(0))
-      .Value("ewma_length", &detector::HmmConfig::ewma_length, "frames", "L of the test statistic's EWMA",
-             Range::AtLeast(1))
-      .Value("floor_relative", &detector::HmmConfig::floor_relative, "", "posterior floor relative to uniform",
-             Range::Between(1e-30, 1e-2));
+  hmm.Value("patch_radius", &detector::HmmConfig::patch_radius, "px",
+            "transition patch radius: 1, 2 (5x5) or 3", Range::Between(1, 3));
+  hmm.Value("patch_bias_px", &detector::HmmConfig::patch_bias_px, "px/frame",
+            "mean motion of each quadrant's patch", Range::AtLeast(0));
+  hmm.Value("patch_sigma_px", &detector::HmmConfig::patch_sigma_px, "px",
+            "patch spread (0: radius/2)", Range::AtLeast(0));
+  hmm.Value("ewma_length", &detector::HmmConfig::ewma_length, "frames",
+            "L of the test statistic's EWMA", Range::AtLeast(1));
+  hmm.Value("floor_relative", &detector::HmmConfig::floor_relative, "",
+            "posterior floor relative to uniform", Range::Between(1e-30, 1e-2));
   Schema<detector::ViterbiConfig> viterbi("Viterbi track-before-detect filter");
-  viterbi.Value("beta", &detector::ViterbiConfig::beta, "", "memory factor", Range::Open(0, 1))
-      .Value("nms_radius", &detector::ViterbiConfig::nms_radius, "px", "non-maximal suppression radius",
-             Range::Between(0, 32));
+  viterbi.Value("beta", &detector::ViterbiConfig::beta, "", "memory factor", Range::Open(0, 1));
+  viterbi.Value("nms_radius", &detector::ViterbiConfig::nms_radius, "px",
+                "non-maximal suppression radius", Range::Between(0, 32));
   Schema<DetectorSettings> s("The detector (detector/)");
-  s.Enum("algorithms", &DetectorSettings::algorithms,
-         {{"both", Algorithms::kBoth}, {"hmm", Algorithms::kHmm}, {"viterbi", Algorithms::kViterbi}},
-         "which detectors run")
-      .Struct("cmo", &DetectorSettings::cmo, cmo)
-      .Struct("hmm", &DetectorSettings::hmm, hmm)
-      .Value("likelihood_file", &DetectorSettings::likelihood_file, "",
-             "HMM likelihood table CSV (empty: the shipped trained table)")
-      .Value("hmm_threshold", &DetectorSettings::hmm_threshold, "", "operational threshold on eta",
-             Range::AtLeast(0))
-      .Struct("viterbi", &DetectorSettings::viterbi, viterbi)
-      .Value("viterbi_threshold", &DetectorSettings::viterbi_threshold, "", "operational threshold on lambda",
-             Range::AtLeast(0));
+  s.Enum(
+      "algorithms", &DetectorSettings::algorithms,
+      {{"both", Algorithms::kBoth}, {"hmm", Algorithms::kHmm}, {"viterbi", Algorithms::kViterbi}},
+      "which detectors run");
+  s.Struct("cmo", &DetectorSettings::cmo, cmo);
+  s.Struct("hmm", &DetectorSettings::hmm, hmm);
+  s.Value("likelihood_file", &DetectorSettings::likelihood_file, "",
+          "HMM likelihood table CSV (empty: the shipped trained table)");
+  s.Value("hmm_threshold", &DetectorSettings::hmm_threshold, "", "operational threshold on eta",
+          Range::AtLeast(0));
+  s.Struct("viterbi", &DetectorSettings::viterbi, viterbi);
+  s.Value("viterbi_threshold", &DetectorSettings::viterbi_threshold, "",
+          "operational threshold on lambda", Range::AtLeast(0));
   return s;
 }
 
 Schema<eval::EvalConfig> EvalSchema() {
   using E = eval::EvalConfig;
   Schema<E> s("Evaluation against the truth (eval/)");
-  s.Value("track_radius_px", &E::track_radius_px, "px", "successful tracking radius", Range::Positive())
-      .Value("target_radius_min_px", &E::target_radius_min_px, "px",
-             "target pixels: within max(this, projected half-extent) of the truth", Range::Positive())
-      .Value("consistent_frames", &E::consistent_frames, "frames", "consistent-detection window",
-             Range::Between(1, 10000));
+  s.Value("track_radius_px", &E::track_radius_px, "px", "successful tracking radius",
+          Range::Positive());
+  s.Value("target_radius_min_px", &E::target_radius_min_px, "px",
+          "target pixels: within max(this, projected half-extent) of the truth", Range::Positive());
+  s.Value("consistent_frames", &E::consistent_frames, "frames", "consistent-detection window",
+          Range::Between(1, 10000));
   return s;
 }
 
 Schema<AircraftSetup> AircraftSchema(const std::string& doc) {
   Schema<AircraftSetup> s(doc);
-  s.Value("airframe", &AircraftSetup::airframe, "", "dimension preset (boomerang, cessna172, flamingo, quadcopter)")
-      .Value("model", &AircraftSetup::model, "", "shipped model name or a .glb/.gltf path (empty: the airframe's model; ownship: unused)");
+  s.Value("airframe", &AircraftSetup::airframe, "",
+          "dimension preset (boomerang, cessna172, flamingo, quadcopter)");
+  s.Value("model", &AircraftSetup::model, "",
+          "shipped model name or a .glb/.gltf path (empty: the airframe's model; ownship: unused)");
   return s;
 }
 
 Schema<ScenarioConfig> MakeScenarioSchema() {
   using S = ScenarioConfig;
-  Schema<OutputSettings> out("What `daasim run` writes besides truth.csv, detections.csv, summary.json");
-  out.Value("video", &OutputSettings::video, "", "MP4 of the frames with overlays")
-      .Value("frames_png", &OutputSettings::frames_png, "", "every camera frame as PNG")
-      .Value("maps", &OutputSettings::maps, "", "32-bit float TIFF maps of the filter outputs")
-      .Value("plots", &OutputSettings::plots, "", "PNG plots (python3-matplotlib)");
+  Schema<OutputSettings> out(
+      "What `daasim run` writes besides truth.csv, detections.csv, summary.json");
+  out.Value("video", &OutputSettings::video, "", "MP4 of the frames with overlays");
+  out.Value("frames_png", &OutputSettings::frames_png, "", "every camera frame as PNG");
+  out.Value("maps", &OutputSettings::maps, "", "32-bit float TIFF maps of the filter outputs");
+  out.Value("plots", &OutputSettings::plots, "", "PNG plots (python3-matplotlib)");
   Schema<S> s;
-  s.Value("name", &S::name, "", "run name: output folder out/<name>")
-      .Value("description", &S::description, "", "free text")
-      .Value("seed", &S::seed, "", "master seed: sim, jitter, scene and noise streams derive from it")
-      .Value("max_frames", &S::max_frames, "frames", "stop after this many frames (0: whole duration)",
-             Range::AtLeast(0))
-      .Value("engagement_preset", &S::engagement_preset, "",
-             "start from a sim preset (paper1_head_on, paper2_head_on, paper3_right_angle); keys below override it")
-      .Struct("engagement", &S::sim, EngagementSchema())
-      .Struct("ownship", &S::ownship, AircraftSchema("The camera aircraft"))
-      .Struct("intruder", &S::intruder, AircraftSchema("The intruder"))
-      .Struct("camera", [](auto& c) -> auto& { return c.sim.camera; }, CameraSchema())
-      .Struct("jitter", [](auto& c) -> auto& { return c.sim.jitter; }, JitterSchema())
-      .Struct("scene", &S::scene, SceneSchema())
-      .Struct("detector", &S::detector, DetectorSchema())
-      .Struct("eval", &S::eval, EvalSchema())
-      .Struct("output", &S::output, out);
+  s.Value("name", &S::name, "", "run name: output folder out/<name>");
+  s.Value("description", &S::description, "", "free text");
+  s.Value("seed", &S::seed, "", "master seed: sim, jitter, scene and noise streams derive from it");
+  s.Value("max_frames", &S::max_frames, "frames", "stop after this many frames (0: whole duration)",
+          Range::AtLeast(0));
+  s.Value("engagement_preset", &S::engagement_preset, "",
+          "start from a sim preset (paper1_head_on, paper2_head_on, paper3_right_angle); keys "
+          "below override it");
+  s.Struct("engagement", &S::sim, EngagementSchema());
+  s.Struct("ownship", &S::ownship, AircraftSchema("The camera aircraft"));
+  s.Struct("intruder", &S::intruder, AircraftSchema("The intruder"));
+  s.Struct(
+      "camera", [](auto& c) -> auto& { return c.sim.camera; }, CameraSchema());
+  s.Struct(
+      "jitter", [](auto& c) -> auto& { return c.sim.jitter; }, JitterSchema());
+  s.Struct("scene", &S::scene, SceneSchema());
+  s.Struct("detector", &S::detector, DetectorSchema());
+  s.Struct("eval", &S::eval, EvalSchema());
+  s.Struct("output", &S::output, out);
   return s;
 }
 
@@ -293,7 +339,8 @@ void SyncDerived(ScenarioConfig* c) {
   c->sim.horizon.earth_radius_m = c->scene.terrain.earth_radius_m;
 }
 
-ScenarioConfig LoadNode(const YAML::Node& root, const std::string& name, const std::string& source_dir) {
+ScenarioConfig LoadNode(const YAML::Node& root, const std::string& name,
+                        const std::string& source_dir) {
   ScenarioConfig c = DefaultScenario();
   c.source_dir = source_dir;
   if (root.IsMap()) {
@@ -408,7 +455,8 @@ std::string AssetDir() {
 
 std::string IntruderModelPath(const ScenarioConfig& config) {
   std::string model = config.intruder.model;
-  if (model.empty()) model = config.intruder.airframe == "boomerang" ? "uav_boomerang" : config.intruder.airframe;
+  if (model.empty())
+    model = config.intruder.airframe == "boomerang" ? "uav_boomerang" : config.intruder.airframe;
   return ResolveModelPath(model, config.source_dir);
 }
 

@@ -19,3 +19,12 @@ daasim_add_test(export_score_test
   LABELS e2e)
 add_dependencies(export_score_test daasim)
 target_compile_definitions(export_score_test PRIVATE DAASIM_EXE="$<TARGET_FILE:daasim>")
+daasim_add_test(sweep_command_test
+  SOURCES sweep_command_test.cc
+  DEPS daasim::app nlohmann_json::nlohmann_json
+  LABELS e2e)
+add_dependencies(sweep_command_test daasim)
+target_compile_definitions(sweep_command_test PRIVATE DAASIM_EXE="$<TARGET_FILE:daasim>")
+if(DAASIM_WITH_MPI AND MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  target_compile_definitions(sweep_command_test PRIVATE DAASIM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

@@ -26,28 +26,8 @@ namespace fs = std::filesystem;
 const std::string kExe = DAASIM_EXE;
 constexpr int kFrames = 50;
 
-using Row = std::map<std::string, std::string>;
-
-std::vector<Row> ReadCsv(const std::string& path) {
-  std::istringstream in(testing::ReadFile(path));
-  std::string line;
-  std::vector<std::string> header;
-  std::vector<Row> rows;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::istringstream ls(l);
-    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
-    return cells;
-  };
-  if (std::getline(in, line)) header = split(line);
-  while (std::getline(in, line)) {
-    const auto cells = split(line);
-    Row r;
-    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) r[header[i]] = cells[i];
-    rows.push_back(r);
-  }
-  return rows;
-}
+using testing::ReadCsv;
+using testing::Row;
 
 nlohmann::json ReadJson(const std::string& path) {
   return nlohmann::json::parse(testing::ReadFile(path));

@@ -6,9 +6,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace daasim::testing {
 
@@ -58,6 +60,29 @@ inline std::string ReadFile(const std::string& path) {
 
 inline void WriteFile(const std::string& path, const std::string& contents) {
   std::ofstream(path, std::ios::binary) << contents;
+}
+
+// A CSV file with a header line as rows of column name → cell text.
+using Row = std::map<std::string, std::string>;
+inline std::vector<Row> ReadCsv(const std::string& path) {
+  std::istringstream in(ReadFile(path));
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::istringstream ls(l);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    return cells;
+  };
+  std::string line;
+  std::vector<std::string> header;
+  if (std::getline(in, line)) header = split(line);
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    Row r;
+    for (size_t i = 0; i < header.size() && i < cells.size(); ++i) r[header[i]] = cells[i];
+    rows.push_back(r);
+  }
+  return rows;
 }
 
 }  // namespace daasim::testing

@@ -14,6 +14,10 @@ int SchemaCommand(const std::vector<std::string>& args);
 int RenderCommand(const std::vector<std::string>& args);
 int TrainCommand(const std::vector<std::string>& args);
 int CalibrateCommand(const std::vector<std::string>& args);
+// Monte Carlo and studies (app/src/sweep_command.cc, report_command.cc).
+int SweepCommand(const std::vector<std::string>& args);
+int MergeCommand(const std::vector<std::string>& args);
+int ReportCommand(const std::vector<std::string>& args);
 // Ground truth for other people's CI (app/src/export_command.cc, score_command.cc).
 int ExportCommand(const std::vector<std::string>& args);
 int ScoreCommand(const std::vector<std::string>& args);

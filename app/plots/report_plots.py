@@ -1,0 +1,141 @@
+# daasim report: PNG plots of a sweep's results.csv (embedded in the daasim binary).
+# usage: report_plots.py RESULTS.csv OUT_DIR  -- writes the PNGs it can make and prints
+# one line per file written.
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ALGOS = [("hmm", "HMM filter bank", "tab:blue"), ("viterbi", "Viterbi", "tab:orange")]
+
+
+def num(s):
+    try:
+        v = float(s)
+        return v if math.isfinite(v) else None
+    except (TypeError, ValueError):
+        return None
+
+
+def mean_ci(values):
+    n = len(values)
+    if n == 0:
+        return float("nan"), 0.0
+    m = sum(values) / n
+    if n < 2:
+        return m, 0.0
+    sd = math.sqrt(sum((v - m) ** 2 for v in values) / (n - 1))
+    return m, 1.96 * sd / math.sqrt(n)
+
+
+def save(fig, out_dir, name):
+    path = os.path.join(out_dir, name)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print(path)
+
+
+def jitter_plots(rows, out_dir):
+    if "jitter.level" in rows[0]:
+        levels = [lv for lv in ["none", "low", "moderate", "extreme"] if any(r.get("jitter.level") == lv for r in rows)]
+        if levels:
+            fig, ax = plt.subplots(figsize=(6.4, 4))
+            width = 0.38
+            for k, (a, label, colour) in enumerate(ALGOS):
+                ms, cis = [], []
+                for lv in levels:
+                    m, ci = mean_ci([v for v in (num(r.get(a + "_mean_delta_dsnr_db")) for r in rows
+                                                 if r.get("jitter.level") == lv) if v is not None])
+                    ms.append(m)
+                    cis.append(ci)
+                xs = [i + (k - 0.5) * width for i in range(len(levels))]
+                ax.bar(xs, ms, width, yerr=cis, capsize=4, label=label, color=colour)
+            ax.set_xticks(range(len(levels)))
+            ax.set_xticklabels(levels)
+            ax.set_xlabel("jitter level")
+            ax.set_ylabel("mean ΔDSNR [dB] (95% CI)")
+            ax.set_title("ΔDSNR by jitter level")
+            ax.legend()
+            save(fig, out_dir, "delta_dsnr_by_level.png")
+    mag = [r for r in rows if r.get("jitter.level") == "custom" and num(r.get("jitter.max_px")) is not None]
+    if mag:
+        fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
+        for a, label, colour in ALGOS:
+            xs = sorted({num(r["jitter.max_px"]) for r in mag})
+            ms, cis, tr = [], [], []
+            for x in xs:
+                sel = [r for r in mag if num(r["jitter.max_px"]) == x]
+                m, ci = mean_ci([v for v in (num(r.get(a + "_mean_delta_dsnr_db")) for r in sel) if v is not None])
+                ms.append(m)
+                cis.append(ci)
+                t = [v for v in (num(r.get(a + "_tracking_fraction")) for r in sel) if v is not None]
+                tr.append(sum(t) / len(t) if t else float("nan"))
+            ax1.errorbar(xs, ms, yerr=cis, marker="o", capsize=3, label=label, color=colour)
+            ax2.plot(xs, tr, marker="o", label=label, color=colour)
+        ax1.set_xlabel("jitter magnitude [px/frame]")
+        ax1.set_ylabel("mean ΔDSNR [dB] (95% CI)")
+        ax1.set_title("ΔDSNR vs jitter magnitude")
+        ax2.set_xlabel("jitter magnitude [px/frame]")
+        ax2.set_ylabel("tracking fraction")
+        ax2.set_ylim(-0.02, 1.02)
+        ax2.set_title("tracking vs jitter magnitude")
+        ax1.legend()
+        save(fig, out_dir, "jitter_magnitude.png")
+
+
+def geometry_plots(rows, out_dir):
+    parts = sorted({r["part"] for r in rows})
+    ranges = {}
+    for p in parts:
+        for a, _, _ in ALGOS:
+            ranges[(p, a)] = [v for v in (num(r.get(a + "_detection_range_m")) for r in rows if r["part"] == p)
+                              if v is not None]
+    if not any(ranges.values()):
+        return
+    fig, ax = plt.subplots(figsize=(6.4, 4))
+    data, labels = [], []
+    for (p, a), v in ranges.items():
+        if v:
+            data.append(v)
+            labels.append(p + "\n" + a)
+    ax.boxplot(data)
+    ax.set_xticks(range(1, len(labels) + 1))
+    ax.set_xticklabels(labels)
+    ax.set_ylabel("detection range [m]")
+    ax.set_title("Detection range per geometry and algorithm")
+    save(fig, out_dir, "detection_range.png")
+    fig, ax = plt.subplots(figsize=(6.4, 4))
+    top = max(max(v) for v in ranges.values() if v)
+    grid = [top * i / 100 for i in range(101)]
+    for (p, a), v in ranges.items():
+        n = sum(1 for r in rows if r["part"] == p)
+        if n == 0:
+            continue
+        ax.plot(grid, [sum(1 for x in v if x >= g) / n for g in grid], label=f"{p} {a}")
+    ax.set_xlabel("range [m]")
+    ax.set_ylabel("P(detected at this range or farther)")
+    ax.set_ylim(-0.02, 1.02)
+    ax.set_title("Probability of detection vs range")
+    ax.legend()
+    save(fig, out_dir, "detection_probability.png")
+
+
+def main():
+    path, out_dir = sys.argv[1], sys.argv[2]
+    with open(path, newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r.get("status") == "ok"]
+    os.makedirs(out_dir, exist_ok=True)
+    if not rows:
+        return
+    jitter_plots(rows, out_dir)
+    geometry_plots(rows, out_dir)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,720 @@
+#include "daasim/scenarios/sweep.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "daasim/core/error.h"
+#include "daasim/core/rng.h"
+#include "daasim/core/suggest.h"
+
+namespace daasim::scenarios {
+namespace fs = std::filesystem;
+namespace {
+
+std::string ReadText(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw Error("cannot open file", "", path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Every scenario key with its documentation row, by normalised path ("a.b[].c").
+const std::map<std::string, DocRow>& ScenarioKeys() {
+  static const std::map<std::string, DocRow> keys = [] {
+    std::map<std::string, DocRow> m;
+    for (const DocRow& r : DocumentScenario()) m[r.key] = r;
+    return m;
+  }();
+  return keys;
+}
+
+// "scene.clouds[0].coverage" -> "scene.clouds[].coverage".
+std::string Normalise(const std::string& key) {
+  std::string out;
+  for (size_t i = 0; i < key.size(); ++i) {
+    if (key[i] == '[') {
+      const size_t close = key.find(']', i);
+      if (close == std::string::npos) return key + "?";
+      out += "[]";
+      i = close;
+    } else {
+      out += key[i];
+    }
+  }
+  return out;
+}
+
+const DocRow& CheckKey(const std::string& key, const std::string& where) {
+  if (key == "seed" || key == "name") {
+    throw Error("is set by the sweep for every case (the case seed and name) and cannot be varied",
+                key, where);
+  }
+  const auto& keys = ScenarioKeys();
+  const auto it = keys.find(Normalise(key));
+  if (it == keys.end()) {
+    std::vector<std::string> names;
+    for (const auto& [k, r] : keys) names.push_back(k);
+    throw Error("unknown scenario key path" + DidYouMean(Normalise(key), names), key, where);
+  }
+  return it->second;
+}
+
+Range ParseRangeText(const std::string& s) {
+  Range r;
+  if (s.size() < 5) return r;
+  const size_t comma = s.find(", ");
+  if (comma == std::string::npos) return r;
+  auto num = [](const std::string& t) {
+    if (t == "inf") return std::numeric_limits<double>::infinity();
+    if (t == "-inf") return -std::numeric_limits<double>::infinity();
+    return std::stod(t);
+  };
+  r.min = num(s.substr(1, comma - 1));
+  r.max = num(s.substr(comma + 2, s.size() - comma - 3));
+  r.min_exclusive = s.front() == '(' && !std::isinf(r.min);
+  r.max_exclusive = s.back() == ')' && !std::isinf(r.max);
+  return r;
+}
+
+bool IsEnumType(const std::string& type) {
+  return type.find('|') != std::string::npos && type.rfind("list", 0) != 0;
+}
+
+// Checks one value against the key's type and range (what can be checked without the rest
+// of the scenario); `where` is the value's place in the sweep file.
+void CheckValue(const DocRow& row, const YAML::Node& v, const std::string& where) {
+  const std::string what = row.key + ": ";
+  if (row.type == "number" || row.type == "integer") {
+    if (!v.IsScalar()) throw Error(what + "expected a " + row.type, "a list or map", where);
+    double x = 0;
+    try {
+      x = v.as<double>();
+    } catch (const YAML::Exception&) {
+      throw Error(what + "expected a " + row.type, v.Scalar(), where);
+    }
+    if (!std::isfinite(x)) throw Error(what + "expected a finite number", v.Scalar(), where);
+    if (row.type == "integer" && x != std::floor(x)) {
+      throw Error(what + "expected an integer", v.Scalar(), where);
+    }
+    if (!row.range.empty()) {
+      const Range r = ParseRangeText(row.range);
+      if (!r.Contains(x)) throw Error(what + "expected a value in " + row.range, v.Scalar(), where);
+    }
+  } else if (row.type == "bool") {
+    bool b = false;
+    if (!v.IsScalar() || !YAML::convert<bool>::decode(v, b)) {
+      throw Error(what + "expected a bool", NodeText(v), where);
+    }
+  } else if (IsEnumType(row.type)) {
+    std::vector<std::string> names;
+    std::stringstream ss(row.type);
+    for (std::string n; std::getline(ss, n, '|');) names.push_back(n);
+    const std::string s = v.IsScalar() ? v.Scalar() : NodeText(v);
+    if (std::find(names.begin(), names.end(), s) == names.end()) {
+      throw Error(what + "expected one of " + row.type + DidYouMean(s, names), s, where);
+    }
+  } else if (row.type == "string") {
+    if (!v.IsScalar()) throw Error(what + "expected a string", NodeText(v), where);
+  } else if (row.type.rfind("list", 0) == 0) {
+    if (!v.IsSequence()) throw Error(what + "expected a list", NodeText(v), where);
+  }
+}
+
+double Number(const YAML::Node& n, const std::string& file, const std::string& what) {
+  if (!n || !n.IsScalar())
+    throw Error("expected a number for " + what, n ? NodeText(n) : "", Where(file, n));
+  try {
+    const double v = n.as<double>();
+    if (!std::isfinite(v)) throw YAML::Exception(n.Mark(), "not finite");
+    return v;
+  } catch (const YAML::Exception&) {
+    throw Error("expected a finite number for " + what, n.Scalar(), Where(file, n));
+  }
+}
+
+YAML::Node Scalar(double v, bool integer) {
+  if (integer) return YAML::Node(std::to_string(static_cast<long long>(std::llround(v))));
+  return YAML::Node(FormatDouble(v));
+}
+
+void RequireMap(const YAML::Node& n, const std::string& file, const std::string& what) {
+  if (!n.IsMap()) throw Error("expected a map of " + what, NodeText(n), Where(file, n));
+}
+
+// grid: {key: [values] | {start, stop, step}}.
+SweepParameter ParseGridAxis(const std::string& key, const YAML::Node& v, const std::string& file,
+                             const YAML::Node& key_node) {
+  SweepParameter p;
+  p.key = key;
+  p.where = Where(file, key_node);
+  const DocRow& row = CheckKey(key, p.where);
+  p.integer = row.type == "integer";
+  if (v.IsSequence()) {
+    if (v.size() == 0) throw Error("empty list of values", "[]", Where(file, v) + ": grid." + key);
+    for (const auto& item : v) {
+      CheckValue(row, item, Where(file, item) + ": grid." + key);
+      p.values.push_back(item);
+    }
+  } else if (v.IsMap() && v["start"]) {
+    for (const auto& kv : v) {
+      const std::string k = kv.first.Scalar();
+      if (k != "start" && k != "stop" && k != "step") {
+        throw Error("unknown range key" + DidYouMean(k, {"start", "stop", "step"}), k,
+                    Where(file, kv.first) + ": grid." + key);
+      }
+    }
+    if (!v["stop"] || !v["step"]) {
+      throw Error("a range needs start, stop and step", "", Where(file, v) + ": grid." + key);
+    }
+    const double start = Number(v["start"], file, "start"), stop = Number(v["stop"], file, "stop"),
+                 step = Number(v["step"], file, "step");
+    if (!(step > 0))
+      throw Error("range step must be > 0", FormatDouble(step),
+                  Where(file, v["step"]) + ": grid." + key);
+    if (stop < start) {
+      throw Error("empty range: stop < start", FormatDouble(stop),
+                  Where(file, v["stop"]) + ": grid." + key);
+    }
+    const double n_exact = (stop - start) / step;
+    const long n = static_cast<long>(std::floor(n_exact + 1e-9)) + 1;
+    if (n > 1000000)
+      throw Error("range has too many values", std::to_string(n), Where(file, v) + ": grid." + key);
+    for (long k = 0; k < n; ++k) {
+      char buf[64];
+      std::snprintf(buf, sizeof(buf), "%.12g", start + static_cast<double>(k) * step);
+      YAML::Node item = Scalar(std::stod(buf), p.integer);
+      CheckValue(row, item, Where(file, v) + ": grid." + key + " value " + item.Scalar());
+      p.values.push_back(item);
+    }
+  } else {
+    throw Error("expected a list of values or a range {start, stop, step}", NodeText(v),
+                Where(file, v) + ": grid." + key);
+  }
+  return p;
+}
+
+// random: {key: {uniform: [a, b]} | {log_uniform: [a, b]} | {normal: {mean, sigma}} | {choice:
+// [..]}}.
+SweepParameter ParseRandom(const std::string& key, const YAML::Node& v, const std::string& file,
+                           const YAML::Node& key_node) {
+  SweepParameter p;
+  p.key = key;
+  p.where = Where(file, key_node);
+  const DocRow& row = CheckKey(key, p.where);
+  p.integer = row.type == "integer";
+  const std::string ctx = ": random." + key;
+  if (!v.IsMap() || v.size() != 1) {
+    throw Error(
+        "expected one distribution: {uniform: [a, b]}, {log_uniform: [a, b]}, "
+        "{normal: {mean: m, sigma: s}} or {choice: [..]}",
+        NodeText(v), Where(file, v) + ctx);
+  }
+  const std::string dist = v.begin()->first.Scalar();
+  const YAML::Node arg = v.begin()->second;
+  const std::string arg_where = Where(file, arg) + ctx;
+  auto bounds = [&](const char* name) {
+    if (!arg.IsSequence() || arg.size() != 2)
+      throw Error(std::string(name) + " needs [low, high]", NodeText(arg), arg_where);
+    p.a = Number(arg[0], file, "low");
+    p.b = Number(arg[1], file, "high");
+    if (!(p.b > p.a))
+      throw Error(std::string(name) + ": empty interval, high must be > low", NodeText(arg),
+                  arg_where);
+  };
+  auto numeric = [&]() {
+    if (row.type != "number" && row.type != "integer") {
+      throw Error(dist + " draws numbers; " + row.key + " is a " + row.type + " (use choice)", "",
+                  arg_where);
+    }
+  };
+  if (dist == "uniform") {
+    p.kind = SweepParameter::Kind::kUniform;
+    numeric();
+    bounds("uniform");
+    CheckValue(row, Scalar(p.a, p.integer), arg_where + " low");
+    CheckValue(row, Scalar(std::nextafter(p.b, p.a), p.integer), arg_where + " high");
+  } else if (dist == "log_uniform") {
+    p.kind = SweepParameter::Kind::kLogUniform;
+    numeric();
+    if (!arg.IsSequence() || arg.size() != 2)
+      throw Error("log_uniform needs [low, high]", NodeText(arg), arg_where);
+    const double lo = Number(arg[0], file, "low"), hi = Number(arg[1], file, "high");
+    if (!(lo > 0) || !(hi > 0)) {
+      throw Error("log_uniform bounds must be > 0", NodeText(arg), arg_where);
+    }
+    bounds("log_uniform");
+    CheckValue(row, Scalar(p.a, p.integer), arg_where + " low");
+    CheckValue(row, Scalar(std::nextafter(p.b, p.a), p.integer), arg_where + " high");
+  } else if (dist == "normal") {
+    p.kind = SweepParameter::Kind::kNormal;
+    numeric();
+    if (arg.IsMap()) {
+      for (const auto& kv : arg) {
+        const std::string k = kv.first.Scalar();
+        if (k != "mean" && k != "sigma") {
+          throw Error("unknown normal key" + DidYouMean(k, {"mean", "sigma"}), k,
+                      Where(file, kv.first) + ctx);
+        }
+      }
+      if (!arg["mean"] || !arg["sigma"]) throw Error("normal needs mean and sigma", "", arg_where);
+      p.a = Number(arg["mean"], file, "mean");
+      p.b = Number(arg["sigma"], file, "sigma");
+      if (p.b < 0)
+        throw Error("normal: sigma must be >= 0", FormatDouble(p.b),
+                    Where(file, arg["sigma"]) + ctx);
+    } else if (arg.IsSequence() && arg.size() == 2) {
+      p.a = Number(arg[0], file, "mean");
+      p.b = Number(arg[1], file, "sigma");
+      if (p.b < 0)
+        throw Error("normal: sigma must be >= 0", FormatDouble(p.b), Where(file, arg[1]) + ctx);
+    } else {
+      throw Error("normal needs {mean: m, sigma: s}", NodeText(arg), arg_where);
+    }
+  } else if (dist == "choice") {
+    p.kind = SweepParameter::Kind::kChoice;
+    if (!arg.IsSequence() || arg.size() == 0)
+      throw Error("choice needs a non-empty list", NodeText(arg), arg_where);
+    for (const auto& item : arg) {
+      CheckValue(row, item, Where(file, item) + ctx);
+      p.values.push_back(item);
+    }
+  } else {
+    throw Error(
+        "unknown distribution" + DidYouMean(dist, {"uniform", "log_uniform", "normal", "choice"}),
+        dist, Where(file, v.begin()->first) + ctx);
+  }
+  return p;
+}
+
+struct PartSource {
+  YAML::Node node;  // the top level or one parts[] entry
+};
+
+const std::vector<std::string> kTopKeys = {"name", "description", "base",   "seed", "repetitions",
+                                           "set",  "grid",        "random", "link", "parts"};
+const std::vector<std::string> kPartKeys = {"name", "base",   "repetitions", "set",
+                                            "grid", "random", "link"};
+
+void CheckKeys(const YAML::Node& n, const std::vector<std::string>& allowed,
+               const std::string& file, const std::string& ctx) {
+  for (const auto& kv : n) {
+    const std::string k = kv.first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
+      throw Error("unknown sweep key" + DidYouMean(k, allowed), k, Where(file, kv.first) + ctx);
+    }
+  }
+}
+
+void LoadBase(const YAML::Node& base, const std::string& file, const std::string& dir,
+              SweepPart* part, std::string* text) {
+  if (!base || base.IsNull()) {
+    part->base = YAML::Node(YAML::NodeType::Map);
+    part->base_name = file + " (default scenario)";
+    part->base_dir = dir;
+  } else if (base.IsScalar()) {
+    const fs::path p = fs::path(base.Scalar()).is_absolute() ? fs::path(base.Scalar())
+                                                             : fs::path(dir) / base.Scalar();
+    if (!fs::exists(p))
+      throw Error("base scenario file not found", p.string(), Where(file, base) + ": base");
+    const std::string t = ReadText(p.string());
+    *text += std::string("\0base\0", 6) + t;
+    part->base = LoadYamlString(t, p.string());
+    if (part->base.IsNull()) part->base = YAML::Node(YAML::NodeType::Map);
+    part->base_name = p.string();
+    part->base_dir = p.parent_path().empty() ? "." : p.parent_path().string();
+    LoadScenarioString(t, p.string(), part->base_dir);  // its own errors, with its file:line
+  } else if (base.IsMap()) {
+    part->base = base;
+    part->base_name = file;
+    part->base_dir = dir;
+  } else {
+    throw Error("base must be a scenario file path or an inline scenario map", "a list",
+                Where(file, base) + ": base");
+  }
+  if (!part->base.IsMap())
+    throw Error("the base scenario must be a map of keys", "", part->base_name);
+}
+
+void AddSection(const YAML::Node& src, const std::string& file, SweepPart* part) {
+  if (const YAML::Node set = src["set"]) {
+    RequireMap(set, file, "key paths to values");
+    for (const auto& kv : set) {
+      const std::string key = kv.first.Scalar();
+      const DocRow& row = CheckKey(key, Where(file, kv.first) + ": set");
+      CheckValue(row, kv.second, Where(file, kv.second) + ": set." + key);
+      bool replaced = false;
+      for (auto& [k, v] : part->set) {
+        if (k == key) v = kv.second, replaced = true;
+      }
+      if (!replaced) part->set.emplace_back(key, kv.second);
+    }
+  }
+  if (const YAML::Node grid = src["grid"]) {
+    RequireMap(grid, file, "key paths to values");
+    for (const auto& kv : grid)
+      part->grid.push_back(ParseGridAxis(kv.first.Scalar(), kv.second, file, kv.first));
+  }
+  if (const YAML::Node random = src["random"]) {
+    RequireMap(random, file, "key paths to distributions");
+    for (const auto& kv : random)
+      part->random.push_back(ParseRandom(kv.first.Scalar(), kv.second, file, kv.first));
+  }
+  if (const YAML::Node link = src["link"]) {
+    RequireMap(link, file, "key paths to the key paths whose value they copy");
+    for (const auto& kv : link) {
+      const std::string key = kv.first.Scalar();
+      CheckKey(key, Where(file, kv.first) + ": link");
+      if (!kv.second.IsScalar())
+        throw Error("expected a key path", NodeText(kv.second),
+                    Where(file, kv.second) + ": link." + key);
+      part->link.emplace_back(key, kv.second.Scalar());
+      // The source must be a parameter (checked once the part is complete).
+    }
+  }
+}
+
+void CheckPart(const SweepPart& part, const std::string& file, const YAML::Node& at) {
+  std::set<std::string> seen;
+  auto add = [&](const std::string& key) {
+    if (!seen.insert(key).second) {
+      throw Error("key path varied twice in one part", key,
+                  Where(file, at) + (part.name.empty() ? "" : ": part " + part.name));
+    }
+  };
+  for (const auto& p : part.grid) add(p.key);
+  for (const auto& p : part.random) add(p.key);
+  for (const auto& [k, src] : part.link) {
+    bool found = false;
+    for (const auto& p : part.grid) found |= p.key == src;
+    for (const auto& p : part.random) found |= p.key == src;
+    for (const auto& [sk, sv] : part.set) found |= sk == src;
+    if (!found)
+      throw Error("link source is not a set, grid or random key of this part", src,
+                  Where(file, at) + ": link." + k);
+    add(k);
+  }
+}
+
+// yaml-cpp nodes share their memory between copies, and even copying or assigning a node
+// can touch that shared state: every use of a spec's nodes is serialised (microseconds
+// per case, next to seconds of rendering).
+std::mutex& NodeMutex() {
+  static std::mutex m;
+  return m;
+}
+
+uint64_t Fnv1a(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+int SweepPart::NumCases() const {
+  long n = repetitions;
+  for (const auto& p : grid) n *= static_cast<long>(p.values.size());
+  return static_cast<int>(n);
+}
+
+int SweepSpec::NumCases() const {
+  int n = 0;
+  for (const auto& p : parts) n += p.NumCases();
+  return n;
+}
+
+std::string SweepSpec::Hash() const {
+  char buf[20];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(Fnv1a(text)));
+  return buf;
+}
+
+std::string NodeText(const YAML::Node& node) {
+  if (!node) return "";
+  if (node.IsScalar()) return node.Scalar();
+  if (node.IsNull()) return "null";
+  YAML::Emitter out;
+  out << YAML::Flow << node;
+  return out.c_str();
+}
+
+void SetKeyPath(YAML::Node root, const std::string& key, const YAML::Node& value) {
+  std::vector<std::string> segments;
+  std::stringstream ss(key);
+  for (std::string s; std::getline(ss, s, '.');) segments.push_back(s);
+  YAML::Node node = root;
+  std::string path;
+  for (size_t i = 0; i < segments.size(); ++i) {
+    std::string seg = segments[i];
+    std::vector<long> indices;
+    if (const size_t b = seg.find('['); b != std::string::npos) {
+      std::string rest = seg.substr(b);
+      seg = seg.substr(0, b);
+      while (!rest.empty() && rest[0] == '[') {
+        const size_t close = rest.find(']');
+        if (close == std::string::npos) throw Error("unclosed '[' in key path", key, "sweep");
+        try {
+          indices.push_back(std::stol(rest.substr(1, close - 1)));
+        } catch (const std::exception&) {
+          throw Error("expected a list index in key path", key, "sweep");
+        }
+        rest = rest.substr(close + 1);
+      }
+    }
+    path += (path.empty() ? "" : ".") + seg;
+    if (!node.IsMap()) {
+      if (node.IsNull()) {
+        node = YAML::Node(YAML::NodeType::Map);
+      } else {
+        throw Error("the base scenario's value here is not a map", NodeText(node), path);
+      }
+    }
+    const bool last = i + 1 == segments.size();
+    if (last && indices.empty()) {
+      node[seg] = YAML::Clone(value);
+      return;
+    }
+    YAML::Node child = node[seg];
+    if (!child.IsDefined() || child.IsNull()) {
+      if (!indices.empty()) {
+        throw Error("the base scenario has no list here to index", key, path);
+      }
+      node[seg] = YAML::Node(YAML::NodeType::Map);
+      child.reset(node[seg]);
+    }
+    for (size_t j = 0; j < indices.size(); ++j) {
+      if (!child.IsSequence() || indices[j] < 0 || indices[j] >= static_cast<long>(child.size())) {
+        throw Error("list index past the end of the base scenario's list (" +
+                        std::to_string(child.IsSequence() ? child.size() : 0) + " items)",
+                    key, path);
+      }
+      path += '[';
+      path += std::to_string(indices[j]);
+      path += ']';
+      if (last && j + 1 == indices.size()) {
+        child[static_cast<size_t>(indices[j])] = YAML::Clone(value);
+        return;
+      }
+      YAML::Node item = child[static_cast<size_t>(indices[j])];
+      child.reset(item);  // (operator= would assign into the tree: yaml-cpp nodes are references)
+    }
+    node.reset(child);
+  }
+}
+
+SweepSpec LoadSweepString(const std::string& text, const std::string& name,
+                          const std::string& source_dir) {
+  SweepSpec spec;
+  spec.file = name;
+  spec.text = text;
+  const YAML::Node root = LoadYamlString(text, name);
+  if (!root.IsMap())
+    throw Error("a sweep file is a map of keys (name, base, grid, random ...)", "", name);
+  CheckKeys(root, kTopKeys, name, "");
+  spec.name = fs::path(name).stem().string();
+  if (root["name"]) spec.name = root["name"].as<std::string>();
+  if (spec.name.empty() || spec.name.find('/') != std::string::npos) {
+    throw Error("name must be non-empty and without '/'", spec.name,
+                Where(name, root["name"]) + ": name");
+  }
+  if (root["description"]) spec.description = root["description"].as<std::string>();
+  if (const YAML::Node s = root["seed"]) {
+    try {
+      spec.seed = s.as<uint64_t>();
+    } catch (const YAML::Exception&) {
+      throw Error("expected a non-negative integer", NodeText(s), Where(name, s) + ": seed");
+    }
+  }
+  auto repetitions = [&](const YAML::Node& n, int fallback) {
+    if (!n) return fallback;
+    long r = 0;
+    try {
+      r = n.as<long>();
+    } catch (const YAML::Exception&) {
+      throw Error("expected an integer >= 1", NodeText(n), Where(name, n) + ": repetitions");
+    }
+    if (r < 1 || r > 10000000)
+      throw Error("expected an integer >= 1", NodeText(n), Where(name, n) + ": repetitions");
+    return static_cast<int>(r);
+  };
+  SweepPart top;
+  LoadBase(root["base"], name, source_dir, &top, &spec.text);
+  top.repetitions = repetitions(root["repetitions"], 1);
+  AddSection(root, name, &top);
+  if (const YAML::Node parts = root["parts"]) {
+    if (!parts.IsSequence() || parts.size() == 0) {
+      throw Error("parts must be a non-empty list of sub-sweeps", NodeText(parts),
+                  Where(name, parts) + ": parts");
+    }
+    for (size_t i = 0; i < parts.size(); ++i) {
+      const YAML::Node pn = parts[i];
+      RequireMap(pn, name, "part keys");
+      CheckKeys(pn, kPartKeys, name, ": parts[" + std::to_string(i) + "]");
+      SweepPart part = top;
+      part.name = pn["name"] ? pn["name"].as<std::string>() : "part" + std::to_string(i);
+      if (pn["base"]) LoadBase(pn["base"], name, source_dir, &part, &spec.text);
+      part.repetitions = repetitions(pn["repetitions"], top.repetitions);
+      AddSection(pn, name, &part);
+      // Part-level `set` keys distinguish the parts: they become result columns.
+      if (pn["set"]) {
+        for (const auto& kv : pn["set"]) {
+          const std::string key = kv.first.Scalar();
+          if (std::find(spec.columns.begin(), spec.columns.end(), key) == spec.columns.end()) {
+            spec.columns.push_back(key);
+          }
+        }
+      }
+      CheckPart(part, name, pn);
+      spec.parts.push_back(std::move(part));
+    }
+  } else {
+    top.name = spec.name;
+    CheckPart(top, name, root);
+    spec.parts.push_back(std::move(top));
+  }
+  int first = 0;
+  for (auto& part : spec.parts) {
+    part.first_case = first;
+    const long n = static_cast<long>(part.NumCases());
+    if (n <= 0 || first + n > 100000000)
+      throw Error("too many cases", std::to_string(first + n), name);
+    first += static_cast<int>(n);
+    auto add = [&](const std::string& key) {
+      if (std::find(spec.columns.begin(), spec.columns.end(), key) == spec.columns.end())
+        spec.columns.push_back(key);
+    };
+    for (const auto& p : part.grid) add(p.key);
+    for (const auto& p : part.random) add(p.key);
+    for (const auto& [k, s] : part.link) add(k);
+  }
+  return spec;
+}
+
+SweepSpec LoadSweepFile(const std::string& path) {
+  std::string dir = fs::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  return LoadSweepString(ReadText(path), path, dir);
+}
+
+SweepCase ExpandCase(const SweepSpec& spec, int index) {
+  std::lock_guard<std::mutex> lock(NodeMutex());
+  DAASIM_REQUIRE(index >= 0 && index < spec.NumCases(), "--case", index,
+                 "case index out of range [0, " + std::to_string(spec.NumCases() - 1) + "]");
+  SweepCase c;
+  c.index = index;
+  c.seed = Rng::DeriveSeed(spec.seed, static_cast<uint64_t>(index));
+  size_t pi = 0;
+  while (pi + 1 < spec.parts.size() && index >= spec.parts[pi + 1].first_case) ++pi;
+  c.part = static_cast<int>(pi);
+  const SweepPart& part = spec.parts[pi];
+  std::map<std::string, YAML::Node> values;
+  for (const auto& [k, v] : part.set) {
+    c.assignments.emplace_back(k, v);
+    values[k] = v;
+  }
+  long g = (index - part.first_case) / part.repetitions;
+  std::vector<size_t> pick(part.grid.size());
+  for (size_t j = part.grid.size(); j-- > 0;) {
+    const long n = static_cast<long>(part.grid[j].values.size());
+    pick[j] = static_cast<size_t>(g % n);
+    g /= n;
+  }
+  for (size_t j = 0; j < part.grid.size(); ++j) {
+    const YAML::Node v = part.grid[j].values[pick[j]];
+    c.assignments.emplace_back(part.grid[j].key, v);
+    values[part.grid[j].key] = v;
+  }
+  Rng rng(Rng::DeriveSeed(c.seed, 7));
+  for (const auto& p : part.random) {
+    YAML::Node v;
+    switch (p.kind) {
+      case SweepParameter::Kind::kUniform:
+        v = Scalar(rng.Uniform(p.a, p.b), p.integer);
+        break;
+      case SweepParameter::Kind::kLogUniform:
+        v = Scalar(std::exp(rng.Uniform(std::log(p.a), std::log(p.b))), p.integer);
+        break;
+      case SweepParameter::Kind::kNormal:
+        v = Scalar(rng.Normal(p.a, p.b), p.integer);
+        break;
+      case SweepParameter::Kind::kChoice:
+      case SweepParameter::Kind::kList:
+        v = p.values[static_cast<size_t>(rng.UniformInt(0, static_cast<int>(p.values.size()) - 1))];
+        break;
+    }
+    c.assignments.emplace_back(p.key, v);
+    values[p.key] = v;
+  }
+  for (const auto& [k, src] : part.link) {
+    c.assignments.emplace_back(k, values[src]);
+    values[k] = values[src];
+  }
+  for (const std::string& col : spec.columns) {
+    const auto it = values.find(col);
+    c.values.push_back(it == values.end() ? "" : NodeText(it->second));
+  }
+  return c;
+}
+
+namespace {
+YAML::Node CaseTree(const SweepSpec& spec, const SweepCase& c) {
+  std::lock_guard<std::mutex> lock(NodeMutex());
+  const SweepPart& part = spec.parts[static_cast<size_t>(c.part)];
+  YAML::Node tree = YAML::Clone(part.base);
+  const std::string where = spec.file + " case " + std::to_string(c.index);
+  for (const auto& [k, v] : c.assignments) {
+    try {
+      SetKeyPath(tree, k, v);
+    } catch (const Error& e) {
+      throw e.WithContext(where);
+    }
+  }
+  char name[32];
+  std::snprintf(name, sizeof(name), "_%04d", c.index);
+  tree["name"] = spec.name + name;
+  tree["seed"] = std::to_string(c.seed);
+  return tree;
+}
+}  // namespace
+
+ScenarioConfig CaseScenario(const SweepSpec& spec, const SweepCase& c) {
+  const SweepPart& part = spec.parts[static_cast<size_t>(c.part)];
+  const YAML::Node tree = CaseTree(spec, c);
+  YAML::Emitter out;
+  out << tree;
+  // Lines in its errors count in the case's scenario (`--case i --emit-scenario` prints it).
+  return LoadScenarioString(out.c_str(), spec.file + " case " + std::to_string(c.index),
+                            part.base_dir);
+}
+
+std::string EmitCaseScenario(const SweepSpec& spec, const SweepCase& c) {
+  ScenarioConfig config = CaseScenario(spec, c);
+  const std::string& m = config.intruder.model;
+  const std::string ext = fs::path(m).extension().string();
+  if (ext == ".glb" || ext == ".gltf" || m.find('/') != std::string::npos) {
+    config.intruder.model =
+        fs::absolute(ResolveModelPath(m, config.source_dir)).lexically_normal().string();
+  }
+  if (!config.detector.likelihood_file.empty() &&
+      fs::path(config.detector.likelihood_file).is_relative()) {
+    config.detector.likelihood_file =
+        fs::absolute(fs::path(config.source_dir) / config.detector.likelihood_file)
+            .lexically_normal()
+            .string();
+  }
+  std::string header = "# " + spec.file + " case " + std::to_string(c.index) + " (seed " +
+                       std::to_string(c.seed) + "); rerun with: daasim run THIS_FILE\n";
+  return header + EmitScenario(config);
+}
+
+}  // namespace daasim::scenarios

@@ -1,0 +1,277 @@
+// `daasim sweep` / `daasim merge` end to end: the real binary on tiny sweeps (small
+// images, a dozen frames). The same results with 1 and 2 workers, 2 MPI ranks and 2
+// shards merged; SIGKILL and --resume; bad files; a failing case recorded, not fatal.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "daasim/app/sweep_results.h"
+#include "test_util.h"
+
+namespace daasim {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::RunCommand;
+namespace fs = std::filesystem;
+
+const std::string kExe = DAASIM_EXE;
+const std::string kLibrary = std::string(DAASIM_SOURCE_DIR) + "/scenarios/library/";
+
+// Four cases of the jitter-study geometry at 320x240: two jitter levels x two draws.
+std::string SmallSweep(int repetitions = 2, int frames = 12) {
+  return "name: small\nbase: " + kLibrary +
+         "jitter_study_low.yaml\nseed: 7\nrepetitions: " + std::to_string(repetitions) +
+         "\nset:\n  max_frames: " + std::to_string(frames) +
+         "\n  camera.width: 320\n  camera.height: 240\ngrid:\n  jitter.level: [low, extreme]\n"
+         "random:\n  engagement.encounter.intruder_speed_mps: {uniform: [24, 25]}\n";
+}
+
+// results.csv's rows (header excluded), sorted: the order of completion does not matter.
+std::vector<std::string> SortedRows(const std::string& dir) {
+  std::istringstream in(testing::ReadFile(dir + "/results.csv"));
+  std::vector<std::string> rows;
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) rows.push_back(line);
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+std::vector<int> CaseIndices(const std::vector<std::string>& rows) {
+  std::vector<int> v;
+  for (const auto& r : rows) v.push_back(std::stoi(r.substr(0, r.find(','))));
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+void Sweep(const std::string& args) {
+  const auto r = RunCommand(kExe + " sweep " + args + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+}
+
+TEST(SweepCommandTest, SameResultsWithOneAndTwoWorkersMpiRanksAndMergedShards) {
+  testing::ScratchDir dir("sweep");
+  const std::string sweep = dir / "small.yaml";
+  testing::WriteFile(sweep, SmallSweep());
+  Sweep(sweep + " --workers 1 --out " + (dir / "w1"));
+  const auto reference = SortedRows(dir / "w1");
+  ASSERT_EQ(reference.size(), 4u);
+  EXPECT_EQ(CaseIndices(reference), (std::vector<int>{0, 1, 2, 3}));
+  for (const auto& row : reference) EXPECT_THAT(row, HasSubstr(",ok,"));
+  Sweep(sweep + " --workers 2 --out " + (dir / "w2"));
+  EXPECT_EQ(SortedRows(dir / "w2"), reference);
+
+  Sweep(sweep + " --workers 1 --shard 1/2 --out " + (dir / "s1"));
+  Sweep(sweep + " --workers 1 --shard 2/2 --out " + (dir / "s2"));
+  EXPECT_EQ(CaseIndices(SortedRows(dir / "s1")), (std::vector<int>{0, 2}));
+  const auto partial = RunCommand(kExe + " merge " + (dir / "s1") + " --out " + (dir / "bad"));
+  EXPECT_EQ(partial.exit_code, 2);
+  EXPECT_THAT(partial.output, HasSubstr("cases missing"));
+  EXPECT_THAT(partial.output, HasSubstr("1, 3"));
+  const auto twice = RunCommand(kExe + " merge " + (dir / "s1") + " " + (dir / "s1") + " " +
+                                (dir / "s2") + " --out " + (dir / "bad"));
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_THAT(twice.output, HasSubstr("more than once: 0, 2"));
+  const auto merged =
+      RunCommand(kExe + " merge " + (dir / "s1") + " " + (dir / "s2") + " --out " + (dir / "m"));
+  ASSERT_EQ(merged.exit_code, 0) << merged.output;
+  EXPECT_EQ(SortedRows(dir / "m"), reference);
+
+#ifdef DAASIM_MPIEXEC
+  const auto mpi = RunCommand("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
+                              std::string(DAASIM_MPIEXEC) + " --oversubscribe -n 2 " + kExe +
+                              " sweep " + sweep + " --quiet --out " + (dir / "mpi"));
+  ASSERT_EQ(mpi.exit_code, 0) << mpi.output;
+  EXPECT_EQ(SortedRows(dir / "mpi"), reference);
+#else
+  GTEST_LOG_(INFO) << "built without MPI: the 2-rank check is skipped";
+#endif
+}
+
+TEST(SweepCommandTest, SigkillAndResumeGivesTheUninterruptedResults) {
+  testing::ScratchDir dir("sweep-kill");
+  const std::string sweep = dir / "small.yaml";
+  testing::WriteFile(sweep, SmallSweep(5, 15));  // 10 cases
+  Sweep(sweep + " --workers 2 --out " + (dir / "ref"));
+  const auto reference = SortedRows(dir / "ref");
+  ASSERT_EQ(reference.size(), 10u);
+
+  // Start a one-worker sweep, kill it with SIGKILL once some cases are committed.
+  const std::string out = dir / "killed";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl(kExe.c_str(), kExe.c_str(), "sweep", sweep.c_str(), "--workers", "1", "--quiet",
+            "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  size_t seen = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(out + "/results.csv")) seen = SortedRows(out).size();
+    if (seen >= 3) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep finished before it was killed";
+  const auto before = SortedRows(out);
+  ASSERT_GE(before.size(), 3u);
+  ASSERT_LT(before.size(), 10u);
+  // A torn last line (a write cut short) is ignored and overwritten.
+  {
+    std::ofstream f(out + "/results.csv", std::ios::app);
+    f << "9,small,123,ok,,extr";
+  }
+  // Without --resume the folder is refused; with it the sweep finishes.
+  const auto refused = RunCommand(kExe + " sweep " + sweep + " --quiet --out " + out);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.output, HasSubstr("--resume"));
+  Sweep(sweep + " --workers 2 --resume --out " + out);
+  const auto after = SortedRows(out);
+  EXPECT_EQ(after, reference);
+  EXPECT_EQ(CaseIndices(after), (std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  // Resuming a finished sweep runs nothing and changes nothing.
+  Sweep(sweep + " --resume --out " + out);
+  EXPECT_EQ(SortedRows(out), reference);
+  // A different sweep file is refused by --resume.
+  testing::WriteFile(dir / "other.yaml", SmallSweep(6, 15));
+  const auto other =
+      RunCommand(kExe + " sweep " + (dir / "other.yaml") + " --quiet --resume --out " + out);
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_THAT(other.output, HasSubstr("different sweep"));
+}
+
+TEST(SweepCommandTest, AFailingCaseIsRecordedAndTheSweepGoesOn) {
+  testing::ScratchDir dir("sweep-fail");
+  // Custom jitter with min_px 5 > max_px 2 is a bad combination: case 1 fails.
+  testing::WriteFile(dir / "f.yaml",
+                     "base: " + kLibrary +
+                         "jitter_study_low.yaml\nset:\n  max_frames: 4\n  camera.width: 160\n"
+                         "  camera.height: 120\n  jitter.level: custom\n  jitter.max_px: 2\n"
+                         "grid:\n  jitter.min_px: [1, 5]\n");
+  Sweep((dir / "f.yaml") + " --out " + (dir / "out"));
+  const app::SweepResults r = app::ReadSweepResults(dir / "out", false);
+  ASSERT_EQ(r.rows.size(), 2u);
+  const auto ok = app::RowCells(r, r.rows.at(0)), failed = app::RowCells(r, r.rows.at(1));
+  EXPECT_EQ(ok.at("status"), "ok");
+  EXPECT_EQ(ok.at("frames"), "4");
+  EXPECT_EQ(failed.at("status"), "failed");
+  EXPECT_THAT(failed.at("error"), HasSubstr("must be >= min_px"));
+  EXPECT_EQ(failed.at("jitter.min_px"), "5");
+}
+
+TEST(SweepCommandTest, BadSweepFilesGiveFileLineErrors) {
+  testing::ScratchDir dir("sweep-bad");
+  testing::WriteFile(dir / "bad.yaml",
+                     "seed: 1\ngrid:\n  engagement.encounter.encounter_angel_deg: [0, 90]\n");
+  auto r = RunCommand(kExe + " sweep " + (dir / "bad.yaml") + " --out " + (dir / "out"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("bad.yaml:3:3"));
+  EXPECT_THAT(r.output, HasSubstr("did you mean 'engagement.encounter.encounter_angle_deg'"));
+  testing::WriteFile(dir / "range.yaml", "grid:\n  jitter.max_px: {start: 4, stop: 2, step: 1}\n");
+  r = RunCommand(kExe + " sweep " + (dir / "range.yaml") + " --out " + (dir / "out"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("range.yaml:2:"));
+  EXPECT_THAT(r.output, HasSubstr("empty range"));
+  testing::WriteFile(dir / "sigma.yaml",
+                     "random:\n  jitter.max_px: {normal: {mean: 2, sigma: -1}}\n");
+  r = RunCommand(kExe + " sweep " + (dir / "sigma.yaml") + " --out " + (dir / "out"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("sigma.yaml:2:"));
+  EXPECT_FALSE(fs::exists(dir / "out")) << "nothing is written for a bad file";
+}
+
+// `--case i --emit-scenario` gives a scenario that `daasim run` reruns to the same figures.
+TEST(SweepCommandTest, AnEmittedCaseRerunsAloneToTheSameFigures) {
+  testing::ScratchDir dir("sweep-emit");
+  const std::string sweep = dir / "small.yaml";
+  testing::WriteFile(sweep, SmallSweep());
+  Sweep(sweep + " --out " + (dir / "out"));
+  const app::SweepResults r = app::ReadSweepResults(dir / "out", false);
+  auto e =
+      RunCommand(kExe + " sweep " + sweep + " --case 3 --emit-scenario > " + (dir / "c3.yaml"));
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  e = RunCommand(kExe + " run " + (dir / "c3.yaml") + " --quiet --no-plots --out " + (dir / "run"));
+  ASSERT_EQ(e.exit_code, 0) << e.output;
+  const auto summary = nlohmann::json::parse(testing::ReadFile(dir / "run/summary.json"));
+  const auto row = app::RowCells(r, r.rows.at(3));
+  EXPECT_EQ(summary["scenario"]["seed"].get<uint64_t>(), std::stoull(row.at("seed")));
+  for (const char* algo : {"hmm", "viterbi"}) {
+    SCOPED_TRACE(algo);
+    const auto& s = summary["algorithms"][algo];
+    for (const char* f :
+         {"mean_tdsnr_db", "mean_fdsnr_db", "mean_delta_dsnr_db", "tracking_fraction"}) {
+      EXPECT_EQ(s[f].get<double>(), std::stod(row.at(std::string(algo) + "_" + f))) << f;
+    }
+    EXPECT_EQ(s["false_alarms"].get<int>(), std::stoi(row.at(std::string(algo) + "_false_alarms")));
+    EXPECT_EQ(s["consistent_detection"].get<bool>(),
+              row.at(std::string(algo) + "_consistent_detection") == "1");
+  }
+}
+
+// daasim report: the paper's table shape and the rule-of-thumb confusion matrix on
+// stdout, PNG plots, and one HTML page with the plots embedded (no external files).
+TEST(SweepCommandTest, ReportPrintsTablesAndWritesASelfContainedPage) {
+  testing::ScratchDir dir("sweep-report");
+  const std::string sweep = dir / "small.yaml";
+  testing::WriteFile(sweep, SmallSweep());
+  Sweep(sweep + " --out " + (dir / "out"));
+  const auto r = RunCommand(kExe + " report " + (dir / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("4 of 4 cases (4 ok, 0 failed)"));
+  EXPECT_THAT(r.output, HasSubstr("TDSNR [dB]"));
+  EXPECT_THAT(r.output, HasSubstr("extreme"));
+  EXPECT_THAT(r.output, HasSubstr("rule of thumb"));
+  EXPECT_THAT(r.output, HasSubstr("accuracy"));
+  EXPECT_TRUE(fs::exists(dir / "out/report/delta_dsnr_by_level.png")) << r.output;
+  const std::string html = testing::ReadFile(dir / "out/report/index.html");
+  EXPECT_THAT(html, HasSubstr("<img class=\"plot\" alt=\"delta_dsnr_by_level\" "
+                              "src=\"data:image/png;base64,iVBORw0KGgo"));
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(html.find(".png\""), std::string::npos) << "images are embedded, not linked";
+}
+
+// The report page in a real browser: every embedded plot decodes (the page's script counts
+// the images with a natural width into data-plots-loaded). Skipped without Chromium.
+TEST(SweepCommandTest, ReportPageShowsItsPlotsInHeadlessChromium) {
+  const std::string chromium = "/usr/bin/chromium";
+  if (!fs::exists(chromium)) GTEST_SKIP() << "no " << chromium << " (scripts/setup installs it)";
+  testing::ScratchDir dir("sweep-chromium");
+  const std::string sweep = dir / "small.yaml";
+  testing::WriteFile(sweep, SmallSweep(1));
+  Sweep(sweep + " --out " + (dir / "out"));
+  const auto rep = RunCommand(kExe + " report " + (dir / "out"));
+  ASSERT_EQ(rep.exit_code, 0) << rep.output;
+  const std::string html = testing::ReadFile(dir / "out/report/index.html");
+  size_t images = 0;
+  for (size_t p = 0; (p = html.find("<img class=\"plot\"", p)) != std::string::npos; ++p) ++images;
+  ASSERT_GE(images, 1u);
+  fs::create_directories(dir / "profile");
+  const auto r =
+      RunCommand(chromium +
+                 " --headless --no-sandbox --disable-gpu --disable-background-networking"
+                 " --disable-component-update --disable-sync --no-first-run --user-data-dir=" +
+                 (dir / "profile") + " --virtual-time-budget=10000 --dump-dom file://" +
+                 (dir / "out/report/index.html"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("data-plots-loaded=\"" + std::to_string(images) + "\""))
+      << r.output.substr(0, 2000);
+}
+
+}  // namespace
+}  // namespace daasim

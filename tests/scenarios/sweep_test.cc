@@ -1,0 +1,193 @@
+// Sweep files: expansion into cases (grids, ranges, draws, repetitions, parts, links),
+// seeds, the application of values to the base scenario, and file:line errors.
+
+#include "daasim/scenarios/sweep.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "daasim/core/error.h"
+#include "daasim/core/rng.h"
+
+namespace daasim::scenarios {
+namespace {
+
+using ::testing::HasSubstr;
+
+SweepSpec Load(const std::string& text) { return LoadSweepString(text, "t.yaml", "."); }
+
+// The message of the daasim::Error that loading `text` throws ("" when it loads).
+std::string LoadError(const std::string& text) {
+  try {
+    Load(text);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kGrid = R"(name: g
+seed: 42
+repetitions: 3
+base: {max_frames: 5, jitter: {level: low}}
+grid:
+  jitter.level: [low, moderate]
+  engagement.encounter.encounter_angle_deg: {start: 0, stop: 1, step: 0.25}
+)";
+
+TEST(SweepTest, GridTimesRepetitionsInRowMajorOrderWithDerivedSeeds) {
+  const SweepSpec s = Load(kGrid);
+  ASSERT_EQ(s.NumCases(), 2 * 5 * 3);
+  ASSERT_EQ(s.columns,
+            (std::vector<std::string>{"jitter.level", "engagement.encounter.encounter_angle_deg"}));
+  // Repetitions innermost, then the last grid key, the first grid key slowest.
+  const SweepCase c0 = ExpandCase(s, 0), c2 = ExpandCase(s, 2), c3 = ExpandCase(s, 3),
+                  c29 = ExpandCase(s, 29);
+  EXPECT_EQ(c0.values, (std::vector<std::string>{"low", "0"}));
+  EXPECT_EQ(c2.values, (std::vector<std::string>{"low", "0"}));
+  EXPECT_EQ(c3.values, (std::vector<std::string>{"low", "0.25"}));
+  EXPECT_EQ(c29.values, (std::vector<std::string>{"moderate", "1"}));
+  std::set<uint64_t> seeds;
+  for (int i = 0; i < s.NumCases(); ++i) {
+    const SweepCase c = ExpandCase(s, i);
+    EXPECT_EQ(c.seed, Rng::DeriveSeed(42, static_cast<uint64_t>(i)));
+    seeds.insert(c.seed);
+  }
+  EXPECT_EQ(seeds.size(), 30u);
+  EXPECT_THROW(ExpandCase(s, 30), Error);
+}
+
+TEST(SweepTest, RangeValuesAreExactDecimalsAndIncludeStop) {
+  const SweepSpec s = Load(R"(grid:
+  jitter.max_px: {start: 0, stop: 0.3, step: 0.1}
+)");
+  ASSERT_EQ(s.NumCases(), 4);
+  EXPECT_EQ(ExpandCase(s, 1).values[0], "0.1");
+  EXPECT_EQ(ExpandCase(s, 3).values[0], "0.3");
+}
+
+TEST(SweepTest, CaseScenarioAppliesTheValuesThroughTheLoader) {
+  const SweepSpec s = Load(kGrid);
+  const SweepCase c = ExpandCase(s, 29);
+  const ScenarioConfig config = CaseScenario(s, c);
+  EXPECT_EQ(config.sim.jitter.level, sim::JitterLevel::kModerate);
+  EXPECT_DOUBLE_EQ(config.sim.encounter.encounter_angle_deg, 1.0);
+  EXPECT_EQ(config.max_frames, 5);  // from the base
+  EXPECT_EQ(config.seed, c.seed);
+  EXPECT_EQ(config.name, "g_0029");
+  // The emitted scenario loads back to the same run.
+  const ScenarioConfig back = LoadScenarioString(EmitCaseScenario(s, c), "back.yaml");
+  EXPECT_EQ(EmitScenario(back), EmitScenario(config));
+}
+
+TEST(SweepTest, RandomDrawsAreDeterministicAndWithinTheirBounds) {
+  const char* text = R"(seed: 9
+repetitions: 200
+random:
+  engagement.encounter.intruder_speed_mps: {uniform: [20, 30]}
+  scene.atmosphere.visibility_km: {log_uniform: [5, 50]}
+  engagement.encounter.vertical_miss_m: {normal: {mean: 10, sigma: 0}}
+  intruder.airframe: {choice: [boomerang, cessna172]}
+  camera.width: {uniform: [100, 200]}
+)";
+  const SweepSpec s = Load(text), again = Load(text);
+  std::set<std::string> airframes;
+  double lo = 1e9, hi = -1e9;
+  for (int i = 0; i < s.NumCases(); ++i) {
+    const SweepCase c = ExpandCase(s, i);
+    EXPECT_EQ(c.values, ExpandCase(again, i).values);
+    const double speed = std::stod(c.values[0]), vis = std::stod(c.values[1]);
+    EXPECT_GE(speed, 20);
+    EXPECT_LT(speed, 30);
+    EXPECT_GE(vis, 5);
+    EXPECT_LT(vis, 50);
+    lo = std::min(lo, vis);
+    hi = std::max(hi, vis);
+    EXPECT_EQ(c.values[2], "10");
+    airframes.insert(c.values[3]);
+    EXPECT_EQ(c.values[4].find('.'), std::string::npos) << "integer keys get integer draws";
+  }
+  EXPECT_EQ(airframes, (std::set<std::string>{"boomerang", "cessna172"}));
+  EXPECT_LT(lo, 7);  // log-uniform: a fifth of the draws below 7.9 km
+  EXPECT_GT(hi, 35);
+}
+
+TEST(SweepTest, PartsConcatenateAndLinkCopiesAValue) {
+  const SweepSpec s = Load(R"(repetitions: 2
+set: {max_frames: 3}
+parts:
+  - name: levels
+    grid: {jitter.level: [low, extreme]}
+  - name: magnitude
+    repetitions: 1
+    set: {jitter.level: custom}
+    grid: {jitter.max_px: [1, 2, 3]}
+    link: {jitter.min_px: jitter.max_px}
+)");
+  ASSERT_EQ(s.NumCases(), 4 + 3);
+  EXPECT_EQ(s.parts[1].first_case, 4);
+  const SweepCase c = ExpandCase(s, 6);
+  EXPECT_EQ(c.part, 1);
+  const ScenarioConfig config = CaseScenario(s, c);
+  EXPECT_EQ(config.sim.jitter.level, sim::JitterLevel::kCustom);
+  EXPECT_DOUBLE_EQ(config.sim.jitter.min_px, 3);
+  EXPECT_DOUBLE_EQ(config.sim.jitter.max_px, 3);
+  EXPECT_EQ(config.max_frames, 3);
+  EXPECT_EQ(CaseScenario(s, ExpandCase(s, 3)).sim.jitter.level, sim::JitterLevel::kExtreme);
+}
+
+TEST(SweepTest, ListItemsAreAddressedByIndex) {
+  const SweepSpec s = Load(R"(base: {scene: {clouds: [{coverage: 0.1}, {coverage: 0.2}]}}
+grid:
+  scene.clouds[1].coverage: [0.7]
+)");
+  const ScenarioConfig c = CaseScenario(s, ExpandCase(s, 0));
+  ASSERT_EQ(c.scene.clouds.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.scene.clouds[0].coverage, 0.1);
+  EXPECT_DOUBLE_EQ(c.scene.clouds[1].coverage, 0.7);
+  const SweepSpec past = Load("grid:\n  scene.clouds[3].coverage: [0.7]\n");
+  EXPECT_THROW(CaseScenario(past, ExpandCase(past, 0)), Error);
+}
+
+TEST(SweepTest, BadFilesGiveFileLineErrors) {
+  EXPECT_THAT(LoadError("grid:\n  jitter.levle: [low]\n"),
+              AllOf(HasSubstr("t.yaml:2:3"), HasSubstr("unknown scenario key path"),
+                    HasSubstr("jitter.level")));
+  EXPECT_THAT(LoadError("grid:\n  jitter.max_px: {start: 3, stop: 1, step: 1}\n"),
+              AllOf(HasSubstr("t.yaml:2:"), HasSubstr("empty range")));
+  EXPECT_THAT(LoadError("grid:\n  jitter.max_px: []\n"),
+              AllOf(HasSubstr("t.yaml:2:"), HasSubstr("empty list")));
+  EXPECT_THAT(LoadError("grid:\n  jitter.max_px: {start: 0, stop: 1, step: 0}\n"),
+              AllOf(HasSubstr("t.yaml:2:"), HasSubstr("step must be > 0")));
+  EXPECT_THAT(LoadError("random:\n  jitter.max_px: {normal: {mean: 1, sigma: -2}}\n"),
+              AllOf(HasSubstr("t.yaml:2:"), HasSubstr("sigma must be >= 0")));
+  EXPECT_THAT(LoadError("random:\n  scene.atmosphere.visibility_km: {log_uniform: [0, 10]}\n"),
+              AllOf(HasSubstr("t.yaml:2:"), HasSubstr("must be > 0")));
+  EXPECT_THAT(LoadError("random:\n  jitter.max_px: {uniform: [3, 3]}\n"),
+              AllOf(HasSubstr("t.yaml:2:"), HasSubstr("empty interval")));
+  EXPECT_THAT(LoadError("random:\n  jitter.max_px: {gaussian: [3, 3]}\n"),
+              AllOf(HasSubstr("t.yaml:2:"), HasSubstr("unknown distribution")));
+  EXPECT_THAT(LoadError("grid:\n  jitter.level: [low,\n    moderat]\n"),
+              AllOf(HasSubstr("t.yaml:3:5"), HasSubstr("did you mean 'moderate'")));
+  EXPECT_THAT(LoadError("grid:\n  camera.width: [320, 2.5]\n"),
+              AllOf(HasSubstr("t.yaml:2:"), HasSubstr("expected an integer")));
+  EXPECT_THAT(LoadError("grid:\n  scene.clouds[0].coverage: [0.5, 1.5]\n"),
+              AllOf(HasSubstr("t.yaml:2:"), HasSubstr("[0, 1]")));
+  EXPECT_THAT(LoadError("repetitons: 3\n"),
+              AllOf(HasSubstr("t.yaml:1:1"), HasSubstr("did you mean 'repetitions'")));
+  EXPECT_THAT(LoadError("grid:\n  seed: [1, 2]\n"),
+              AllOf(HasSubstr("t.yaml:2:3"), HasSubstr("cannot be varied")));
+  EXPECT_THAT(LoadError("base: nowhere.yaml\n"),
+              AllOf(HasSubstr("t.yaml:1:7"), HasSubstr("not found")));
+  EXPECT_THAT(LoadError("link: {jitter.min_px: jitter.max_px}\n"), HasSubstr("link source"));
+}
+
+TEST(SweepTest, HashChangesWithTheFile) {
+  EXPECT_EQ(Load(kGrid).Hash(), Load(kGrid).Hash());
+  EXPECT_NE(Load(kGrid).Hash(), Load(std::string(kGrid) + "# changed\n").Hash());
+}
+
+}  // namespace
+}  // namespace daasim::scenarios
