@@ -85,17 +85,20 @@ class Schema {
       Access(member, obj) = ParseScalar<V>(n, ctx, path, range);
     };
     f->emit = [member](YAML::Emitter& out, const T& obj) { out << ScalarText(Access(member, obj)); };
-    f->document = [member, f](std::vector<DocRow>& rows, const T& defaults, const std::string& path) {
-      rows.push_back({path, f->type, f->unit, ScalarText(Access(member, defaults)),
-                      f->range.min == -std::numeric_limits<double>::infinity() &&
-                              f->range.max == std::numeric_limits<double>::infinity()
+    f->document = [member, fp = f.get()](std::vector<DocRow>& rows, const T& defaults, const std::string& path) {
+      rows.push_back({path, fp->type, fp->unit, ScalarText(Access(member, defaults)),
+                      fp->range.min == -std::numeric_limits<double>::infinity() &&
+                              fp->range.max == std::numeric_limits<double>::infinity()
                           ? ""
-                          : f->range.ToString(),
-                      f->doc});
+                          : fp->range.ToString(),
+                      fp->doc});
     };
     fields_.push_back(f);
     return *this;
   }
+
+  // (Document lambdas hold a raw Field pointer: the Field owns them, and a shared_ptr
+  // capture would be a reference cycle that never frees.)
 
   // A list of numbers (e.g. a 3-vector) of fixed length `size` (0: any length).
   template <class M>
@@ -125,10 +128,10 @@ class Schema {
       for (double x : Access(member, obj)) out << FormatDouble(x);
       out << YAML::EndSeq;
     };
-    f->document = [member, f](std::vector<DocRow>& rows, const T& d, const std::string& path) {
+    f->document = [member, fp = f.get()](std::vector<DocRow>& rows, const T& d, const std::string& path) {
       std::string s = "[";
       for (double x : Access(member, d)) s += (s.size() > 1 ? ", " : "") + FormatDouble(x);
-      rows.push_back({path, f->type, f->unit, s + "]", "", f->doc});
+      rows.push_back({path, fp->type, fp->unit, s + "]", "", fp->doc});
     };
     fields_.push_back(f);
     return *this;
@@ -165,8 +168,8 @@ class Schema {
       return std::string("?");
     };
     f->emit = [member, name_of](YAML::Emitter& out, const T& obj) { out << name_of(Access(member, obj)); };
-    f->document = [member, name_of, f](std::vector<DocRow>& rows, const T& d, const std::string& path) {
-      rows.push_back({path, f->type, "", name_of(Access(member, d)), "", f->doc});
+    f->document = [member, name_of, fp = f.get()](std::vector<DocRow>& rows, const T& d, const std::string& path) {
+      rows.push_back({path, fp->type, "", name_of(Access(member, d)), "", fp->doc});
     };
     fields_.push_back(f);
     return *this;
@@ -182,8 +185,8 @@ class Schema {
     f->load = [member, sub](const YAML::Node& n, T& obj, const LoadContext& ctx,
                             const std::string& path) { sub.Load(n, Access(member, obj), ctx, path); };
     f->emit = [member, sub](YAML::Emitter& out, const T& obj) { sub.Emit(out, Access(member, obj)); };
-    f->document = [member, sub, f](std::vector<DocRow>& rows, const T& d, const std::string& path) {
-      rows.push_back({path, "map", "", "", "", f->doc});
+    f->document = [member, sub, fp = f.get()](std::vector<DocRow>& rows, const T& d, const std::string& path) {
+      rows.push_back({path, "map", "", "", "", fp->doc});
       sub.Document(rows, Access(member, d), path);
     };
     fields_.push_back(f);
@@ -211,9 +214,9 @@ class Schema {
       for (const auto& item : Access(member, obj)) sub.Emit(out, item);
       out << YAML::EndSeq;
     };
-    f->document = [member, sub, f](std::vector<DocRow>& rows, const T& d, const std::string& path) {
+    f->document = [member, sub, fp = f.get()](std::vector<DocRow>& rows, const T& d, const std::string& path) {
       rows.push_back({path, "list of maps", "", std::to_string(Access(member, d).size()) + " items", "",
-                      f->doc});
+                      fp->doc});
       S item{};
       if (!Access(member, d).empty()) item = Access(member, d)[0];
       sub.Document(rows, item, path + "[]");
