@@ -1,10 +1,14 @@
-# The plotting script is embedded in the binary as a string.
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/plots/run_plots.py DAASIM_RUN_PLOTS_PY)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/run_plots_script.h.tmp
-  "#pragma once\ninline constexpr const char kRunPlotsScript[] = R\"DAASIM_PY(${DAASIM_RUN_PLOTS_PY})DAASIM_PY\";\n")
-configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/run_plots_script.h.tmp
-               ${CMAKE_CURRENT_BINARY_DIR}/generated/run_plots_script.h COPYONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS plots/run_plots.py)
+# Plotting scripts are embedded in the binary as strings, so daasim finds them anywhere.
+function(daasim_embed_script script symbol header)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${script} text)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/${header}.tmp
+    "#pragma once\ninline constexpr const char ${symbol}[] = R\"DAASIM_PY(${text})DAASIM_PY\";\n")
+  configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/${header}.tmp
+                 ${CMAKE_CURRENT_BINARY_DIR}/generated/${header} COPYONLY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${script})
+endfunction()
+daasim_embed_script(plots/run_plots.py kRunPlotsScript run_plots_script.h)
+daasim_embed_script(plots/report_plots.py kReportPlotsScript report_plots_script.h)
 
 daasim_add_module(app
   SOURCES src/cli.cc src/frame_source.cc src/synthetic_sequence.cc src/output_dir.cc
@@ -24,10 +28,3 @@ if(DAASIM_WITH_MPI AND MPI_C_FOUND)
   target_link_libraries(daasim_app PRIVATE MPI::MPI_C)
   target_compile_definitions(daasim_app PRIVATE DAASIM_WITH_MPI)
 endif()
-# daasim report's plotting script, embedded like run_plots.py.
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/plots/report_plots.py DAASIM_REPORT_PLOTS_PY)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/report_plots_script.h.tmp
-  "#pragma once\ninline constexpr const char kReportPlotsScript[] = R\"DAASIM_PY(${DAASIM_REPORT_PLOTS_PY})DAASIM_PY\";\n")
-configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/report_plots_script.h.tmp
-               ${CMAKE_CURRENT_BINARY_DIR}/generated/report_plots_script.h COPYONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS plots/report_plots.py)
