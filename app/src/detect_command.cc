@@ -59,15 +59,6 @@ struct AlgoStats {
   double seconds = 0;
 };
 
-void WriteMap(const StagedOutputDir& out, const std::string& name, int frame, const cv::Mat& m) {
-  char file[96];
-  std::snprintf(file, sizeof(file), "maps/%s_%06d.tiff", name.c_str(), frame);
-  cv::Mat f;
-  m.convertTo(f, CV_32F);
-  const std::string path = out.Path(file);
-  if (!cv::imwrite(path, f)) throw Error("cannot write TIFF map", "", path);
-}
-
 bool Within2px(int row, int col, const PixelPos& truth) {
   const double du = col - truth.u, dv = row - truth.v;
   return du * du + dv * dv <= 4.0;
@@ -181,13 +172,13 @@ int DetectCommand(const std::vector<std::string>& args) {
       truth_csv << line;
     }
     if (write_maps) {
-      WriteMap(out, "cmo", k, detector::AsMat(y));
+      WriteFloatMap(out, "cmo", k, detector::AsMat(y));
       if (hmm) {
         for (int f = 0; f < detector::kHmmNumFilters; ++f) {
-          WriteMap(out, "hmm" + std::to_string(f), k, detector::AsMat(hmm->posterior(f)));
+          WriteFloatMap(out, "hmm" + std::to_string(f), k, detector::AsMat(hmm->posterior(f)));
         }
       }
-      if (viterbi) WriteMap(out, "viterbi", k, detector::AsMat(viterbi->dmax()));
+      if (viterbi) WriteFloatMap(out, "viterbi", k, detector::AsMat(viterbi->dmax()));
     }
     ++k;
     progress.Update(k);

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 
 #include "daasim/core/error.h"
 
@@ -51,6 +52,15 @@ void StagedOutputDir::Commit() {
   if (ec) throw Error("cannot move outputs into place: " + ec.message(), "", final_dir_);
   fs::remove_all(old, ec);
   committed_ = true;
+}
+
+void WriteFloatMap(const StagedOutputDir& out, const std::string& name, int frame, const cv::Mat& map) {
+  char file[96];
+  std::snprintf(file, sizeof(file), "maps/%s_%06d.tiff", name.c_str(), frame);
+  cv::Mat f;
+  map.convertTo(f, CV_32F);
+  const std::string path = out.Path(file);
+  if (!cv::imwrite(path, f)) throw Error("cannot write TIFF map", "", path);
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& contents) {

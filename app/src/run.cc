@@ -80,7 +80,9 @@ class PacketRing {
   bool cancelled_ = false;
 };
 
-detector::LikelihoodTable LoadTable(const scenarios::ScenarioConfig& config) {
+}  // namespace
+
+detector::LikelihoodTable LoadLikelihoodTable(const scenarios::ScenarioConfig& config) {
   if (config.detector.likelihood_file.empty()) {
     return detector::LikelihoodTable::Load(scenarios::AssetDir() + "/likelihood/default.csv");
   }
@@ -88,6 +90,8 @@ detector::LikelihoodTable LoadTable(const scenarios::ScenarioConfig& config) {
   if (p.is_relative()) p = std::filesystem::path(config.source_dir) / p;
   return detector::LikelihoodTable::Load(p.string());
 }
+
+namespace {
 
 nlohmann::ordered_json SummaryJson(const AlgorithmResult& a, std::optional<double> baseline,
                                    double frame_rate_hz) {
@@ -158,14 +162,6 @@ void DrawOverlay(const FramePacket& p, const std::optional<eval::Estimate>& hmm,
   stat("Viterbi lambda", viterbi, cv::Scalar(0, 140, 255));
 }
 
-void WriteTiff(const StagedOutputDir& out, const char* name, int frame, const cv::Mat& m) {
-  char file[96];
-  std::snprintf(file, sizeof(file), "maps/%s_%06d.tiff", name, frame);
-  cv::Mat f;
-  m.convertTo(f, CV_32F);
-  if (!cv::imwrite(out.Path(file), f)) throw Error("cannot write TIFF map", "", out.Path(file));
-}
-
 }  // namespace
 
 RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions& options) {
@@ -184,7 +180,7 @@ RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions&
   hmm_config.num_threads = options.detector_threads;
   detector::ViterbiConfig viterbi_config = config.detector.viterbi;
   viterbi_config.num_threads = options.detector_threads;
-  if (run_hmm) hmm.emplace(hmm_config, LoadTable(config));
+  if (run_hmm) hmm.emplace(hmm_config, LoadLikelihoodTable(config));
   if (run_viterbi) viterbi.emplace(viterbi_config);
   render::LoadModel(scenarios::IntruderModelPath(config));
   FrameMaker maker(config);
@@ -310,9 +306,9 @@ RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions&
         }
       }
       if (out_cfg.maps) {
-        WriteTiff(*out, "cmo", p->truth.frame, detector::AsMat(p->cmo));
-        if (h) WriteTiff(*out, "hmm", p->truth.frame, detector::AsMat(hmm->posterior(h->dominant)));
-        if (v) WriteTiff(*out, "viterbi", p->truth.frame, detector::AsMat(viterbi->dmax()));
+        WriteFloatMap(*out, "cmo", p->truth.frame, detector::AsMat(p->cmo));
+        if (h) WriteFloatMap(*out, "hmm", p->truth.frame, detector::AsMat(hmm->posterior(h->dominant)));
+        if (v) WriteFloatMap(*out, "viterbi", p->truth.frame, detector::AsMat(viterbi->dmax()));
       }
       times.write_s += Since(t3);
       ring.Release(p);

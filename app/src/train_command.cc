@@ -18,6 +18,7 @@
 #include "daasim/app/interrupt.h"
 #include "daasim/app/output_dir.h"
 #include "daasim/app/progress.h"
+#include "daasim/app/run.h"
 #include "daasim/core/error.h"
 #include "daasim/detector/hmm_bank.h"
 #include "daasim/detector/likelihood.h"
@@ -141,10 +142,7 @@ int CalibrateCommand(const std::vector<std::string>& args) {
   const int settle = a.GetInt("--settle", 30, 0, 100000);
   const std::string out_path = a.GetString("--out", "calibration.json");
 
-  detector::HmmBank hmm(config.detector.hmm,
-                        config.detector.likelihood_file.empty()
-                            ? detector::LikelihoodTable::Load(scenarios::AssetDir() + "/likelihood/default.csv")
-                            : detector::LikelihoodTable::Load(config.detector.likelihood_file));
+  detector::HmmBank hmm(config.detector.hmm, LoadLikelihoodTable(config));
   detector::ViterbiFilter viterbi(config.detector.viterbi);
   FrameMaker maker(config, false);
   DAASIM_REQUIRE(maker.frames() > settle, "--settle", settle,

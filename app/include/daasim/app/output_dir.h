@@ -5,6 +5,10 @@
 
 #include <string>
 
+namespace cv {
+class Mat;
+}
+
 namespace daasim::app {
 
 class StagedOutputDir {
@@ -24,6 +28,9 @@ class StagedOutputDir {
   std::string final_dir_, staging_dir_;
   bool committed_ = false;
 };
+
+// Writes `map` as a 32-bit float TIFF at maps/<name>_<frame, 6 digits>.tiff in `out`.
+void WriteFloatMap(const StagedOutputDir& out, const std::string& name, int frame, const cv::Mat& map);
 
 // Writes `contents` to `path` through a temporary file and rename.
 void WriteFileAtomically(const std::string& path, const std::string& contents);

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "daasim/detector/likelihood.h"
 #include "daasim/eval/metrics.h"
 #include "daasim/scenarios/scenario.h"
 
@@ -50,6 +51,10 @@ struct RunResult {
 // Runs the scenario and writes truth.csv, detections.csv, summary.json (and the optional
 // outputs the scenario asks for) into options.out_dir. Throws daasim::Error.
 RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions& options);
+
+// The scenario's HMM likelihood table: detector.likelihood_file (relative to the
+// scenario's folder), or the shipped trained table.
+detector::LikelihoodTable LoadLikelihoodTable(const scenarios::ScenarioConfig& config);
 
 // summary.json: inputs echoed, seed, software version, every per-run figure.
 nlohmann::ordered_json RunSummaryJson(const scenarios::ScenarioConfig& config, const RunResult& result,
