@@ -61,6 +61,22 @@ BENCHMARK(BM_BareFrame)->Unit(benchmark::kMillisecond);
 void BM_FullFrame(benchmark::State& state) { Run(state, FullView()); }
 BENCHMARK(BM_FullFrame)->Unit(benchmark::kMillisecond);
 
+// The same frame with its rows shared by two threads (RendererOptions::threads). Wall
+// time is the figure (UseRealTime); it only drops when the second core is free.
+void BM_FullFrameTwoThreads(benchmark::State& state) {
+  static Renderer* r2 = new Renderer(RendererOptions{0, 2, nullptr});
+  Image8 img;
+  View v = FullView();
+  r2->Render(v, &img);
+  for (auto _ : state) {
+    r2->Render(v, &img);
+    benchmark::DoNotOptimize(img.data());
+    ++v.frame_index;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_FullFrameTwoThreads)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // Same without the cloud layer.
 void BM_FullFrameNoClouds(benchmark::State& state) {
   View v = FullView();

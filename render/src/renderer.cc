@@ -10,9 +10,11 @@
 #include <map>
 
 #include "daasim/core/error.h"
+#include "daasim/core/parallel.h"
 #include "daasim/core/rng.h"
 #include "daasim/core/units.h"
 #include "daasim/render/gl_context.h"
+#include "background.h"
 #include "procedural.h"
 #include "shaders.h"
 
@@ -24,10 +26,6 @@ using namespace internal;  // NOLINT: shader locations
 constexpr int kPointTile = 64;      // point-model tile, texels per side
 constexpr int kMaxInstances = 64;   // point instances per frame (reduce texture width)
 constexpr int kMinTileSide = 1024;  // mesh tile; grows on demand
-// Grid cell (px) for the per-vertex smooth terms. llvmpipe pays per triangle (setup,
-// partly covered 4×4 blocks along the diagonal): 16-px cells cost ~4 ms of a bare frame.
-constexpr int kGridCellW = 32;
-constexpr int kGridCellH = 32;
 
 GLuint Compile(GLenum type, const std::string& src) {
   GLuint s = glCreateShader(type);
@@ -140,11 +138,6 @@ glm::dmat3 Rodrigues(const glm::dvec3& w) {
   return glm::dmat3(1.0) + std::sin(th) * K + (1 - std::cos(th)) * (K * K);
 }
 
-glm::dvec3 SunDirection(const Sun& s) {
-  const double az = DegToRad(s.azimuth_deg), el = DegToRad(s.elevation_deg);
-  return {std::cos(el) * std::sin(az), std::cos(el) * std::cos(az), std::sin(el)};
-}
-
 struct Draw {  // one instance's work this frame
   const GpuMesh* mesh = nullptr;
   glm::mat3 R_CM;
@@ -168,20 +161,12 @@ struct Draw {  // one instance's work this frame
 
 struct Renderer::Impl {
   explicit Impl(const RendererOptions& o)
-      : ctx(o.llvmpipe_threads), cache(o.models ? o.models : std::make_shared<ModelCache>()) {
+      : ctx(o.llvmpipe_threads),
+        cache(o.models ? o.models : std::make_shared<ModelCache>()),
+        pool(o.threads) {
     down_prog = Link("", kFullscreenVs, kDownsampleFs);
     reduce_prog = Link("", kFullscreenVs, kReduceFs);
     glGenVertexArrays(1, &empty_vao);
-    glGenVertexArrays(1, &grid_vao);
-    glGenBuffers(1, &cell_vbo);
-    glBindVertexArray(grid_vao);
-    glBindBuffer(GL_ARRAY_BUFFER, cell_vbo);
-    glEnableVertexAttribArray(0);
-    glVertexAttribIPointer(0, 1, GL_INT, sizeof(int), nullptr);
-    glVertexAttribDivisor(0, 1);
-    glBindVertexArray(0);
-    bgc_tex.Create(GL_R32F, GL_RED, GL_FLOAT, kMaxInstances, 1, GL_NEAREST, GL_CLAMP_TO_EDGE);
-    bgc_fb.Attach(bgc_tex, false);
     reduce_tex.Create(GL_RG32F, GL_RG, GL_FLOAT, kMaxInstances, 1, GL_NEAREST, GL_CLAMP_TO_EDGE);
     reduce_fb.Attach(reduce_tex, false);
     point_tile.Create(GL_RG32F, GL_RG, GL_FLOAT, kPointTile, kPointTile, GL_NEAREST,
@@ -200,64 +185,19 @@ struct Renderer::Impl {
       glDeleteVertexArrays(1, &m.vao);
     }
     glDeleteVertexArrays(1, &empty_vao);
-    glDeleteVertexArrays(1, &grid_vao);
-    glDeleteBuffers(1, &cell_vbo);
-    for (auto& [k, v] : variants)
-      for (GLuint p : {v.frame, v.roi, v.mesh, v.centre})
-        if (p) glDeleteProgram(p);
+    for (auto& [k, p] : mesh_progs) glDeleteProgram(p);
     for (GLuint p : {down_prog, reduce_prog}) glDeleteProgram(p);
   }
 
-  // Programs specialised to the view's features (compiled once per feature set).
-  struct Variant {
-    GLuint frame = 0, roi = 0, mesh = 0, centre = 0;
-  };
-  // region: 0 any pixel, 1 sky cells (no terrain, layers above the camera), 2 ground
-  // cells (terrain covers them, layers below the camera). llvmpipe runs every branch, so
-  // splitting the grid this way drops the other half's code.
-  const Variant& Programs(const View& v, bool raw, int region = 0) {
-    const Sensor& s = v.sensor;
-    int terrain = v.terrain.enabled ? (v.terrain.curved_earth ? 2 : 1) : 0;
-    if (region == 1) terrain = 0;
-    const int clouds = CloudLayers(v, region, nullptr);
-    const bool haze = v.atmosphere.haze, noise = s.noise;
-    const bool fpn = noise && (s.prnu_sigma > 0 || s.dsnu_sigma_dn > 0);
-    const bool gamma = s.gamma != 1.0, vig = s.vignetting > 0, motion = motion_n > 0;
-    const uint32_t key = terrain | clouds << 2 | haze << 5 | noise << 6 | fpn << 7 | gamma << 8 |
-                         vig << 9 | motion << 10 | raw << 11 | region << 12;
-    auto it = variants.find(key);
-    if (it != variants.end()) return it->second;
-    char def[320];
-    std::snprintf(def, sizeof def,
-                  "#define TERRAIN %d\n#define NUM_CLOUDS %d\n#define HAZE %d\n#define NOISE %d\n"
-                  "#define FPN %d\n#define GAMMA %d\n#define VIGNETTE %d\n#define MOTION %d\n"
-                  "#define RAW %d\n#define REGION %d\n",
-                  terrain, clouds, haze, noise, fpn, gamma, vig, motion, raw, region);
-    const std::string common = kCommonGlsl;
-    const std::string scene = common + kSceneGlsl;
-    Variant var;
-    var.frame = Link(def, scene + kGridVs, scene + kFrameFs);
-    var.roi = Link(def, scene + kGridVs, scene + kRoiFs);
-    var.mesh = Link(def, kMeshVs, common + kMeshFs);
-    if (region == 0)
-      var.centre = Link(def, kFullscreenVs, "#define CENTRE_PASS 1\n" + scene + kCentreFs);
-    return variants.emplace(key, var).first->second;
-  }
-
-  // The cloud layers a region can see, far from the camera first; returns their count.
-  static int CloudLayers(const View& view, int region, std::array<int, 4>* out) {
-    std::array<int, View::kMaxCloudLayers> order{};
-    int n = 0;
-    for (int i = 0; i < static_cast<int>(view.clouds.size()); ++i) {
-      const bool above = view.clouds[i].altitude_m > view.p_WC.z;
-      if (region == 0 || (region == 1) == above) order[n++] = i;
-    }
-    auto far_of = [&](int i) { return std::abs(view.clouds[i].altitude_m - view.p_WC.z); };
-    for (int i = 1; i < n; ++i)  // insertion sort, at most 4 layers
-      for (int j = i; j > 0 && far_of(order[j]) > far_of(order[j - 1]); --j)
-        std::swap(order[j], order[j - 1]);
-    if (out) *out = order;
-    return n;
+  // The target mesh program, compiled once per haze setting (llvmpipe runs every branch
+  // of a shader, so unused features are compiled out, not skipped).
+  GLuint MeshProgram(const View& v) {
+    const int haze = v.atmosphere.haze ? 1 : 0;
+    auto it = mesh_progs.find(haze);
+    if (it != mesh_progs.end()) return it->second;
+    const std::string def = "#define HAZE " + std::to_string(haze) + "\n";
+    return mesh_progs.emplace(haze, Link(def, kMeshVs, std::string(kCommonGlsl) + kMeshFs))
+        .first->second;
   }
 
   void EnsureMeshTile(int w, int h) {
@@ -276,23 +216,9 @@ struct Renderer::Impl {
     atlas_fb.Attach(atlas, false);
   }
 
-  void EnsureFrame(int w, int h, bool raw) {
-    Texture& t = raw ? outf : out8;
-    Framebuffer& fb = raw ? outf_fb : out8_fb;
-    if (t.w == w && t.h == h) return;
-    if (raw) {
-      t.Create(GL_R32F, GL_RED, GL_FLOAT, w, h, GL_NEAREST, GL_CLAMP_TO_EDGE);
-    } else {
-      t.Create(GL_R8, GL_RED, GL_UNSIGNED_BYTE, w, h, GL_NEAREST, GL_CLAMP_TO_EDGE);
-    }
-    fb.Attach(t, false);
-  }
-
   void EnsureScene(uint64_t seed) {
     if (have_scene && scene_seed == seed) return;
-    const std::vector<uint8_t> c = MakeCloudTexture(seed);
-    cloud_tex.Create(GL_RG8, GL_RG, GL_UNSIGNED_BYTE, kCloudTexSize, kCloudTexSize, GL_LINEAR,
-                     GL_REPEAT, c.data(), false);
+    cloud_tex = PackCloudTexture(MakeCloudTexture(seed), kCloudTexSize);
     scene_seed = seed;
     have_scene = true;
   }
@@ -335,65 +261,6 @@ struct Renderer::Impl {
     glUniform1f(kLocBeta, float(beta));
   }
 
-  // Uniforms of the background + sensor code shared by the frame and ROI programs.
-  void SetScene(const View& view, bool raw, int region = 0) {
-    SetCommon(view);
-    const Intrinsics& k = view.intrinsics;
-    const glm::mat3 R(view.R_WC);
-    glUniformMatrix3fv(kScR, 1, GL_FALSE, &R[0][0]);
-    const glm::vec3 cam(view.p_WC);
-    glUniform3fv(kScCam, 1, &cam.x);
-    glUniform4f(kScK, float(k.fx), float(k.fy), float(k.cx), float(k.cy));
-    const Terrain& t = view.terrain;
-    glUniform2f(kScGround, float(t.ground_z_m), float(t.earth_radius_m));
-    const double sun_z = std::max(0.0, SunDirection(view.sun).z);
-    glUniform4f(kScTerrain, float(t.field_size_m), float(t.mean_albedo), float(t.field_contrast),
-                float(view.sun.ambient + view.sun.irradiance * sun_z));
-    const double f = std::sqrt(k.fx * k.fy);
-    glUniform1f(kScPixAngle, float(1.0 / f));
-    glUniform1ui(kScSeed, uint32_t(Rng::DeriveSeed(view.scene_seed, 7)));
-    const double h = std::max(view.p_WC.z - t.ground_z_m, 1e-3);
-    double sin_h = 0, dist_h = 1e12;
-    if (t.curved_earth) {
-      const double R_e = t.earth_radius_m;
-      sin_h = -std::sqrt(1.0 - std::pow(R_e / (R_e + h), 2));
-      dist_h = std::sqrt(h * (2 * R_e + h));
-    }
-
-    // Edge ramp width: pixel box (variance 1/12) plus the PSF, as a ramp of equal variance.
-    const double sg = view.sensor.psf_sigma_px;
-    const double width = std::sqrt(12.0 * (1.0 / 12.0 + sg * sg));
-    glUniform4f(kScHorizon, float(sin_h), float(dist_h), float(width), float(f));
-    std::array<int, View::kMaxCloudLayers> order{};
-    const int n = CloudLayers(view, region, &order);
-    std::array<glm::vec4, 4> ca{}, cb{};
-    for (int j = 0; j < n; ++j) {
-      const CloudLayer& c = view.clouds[order[j]];
-      const double tile = c.feature_size_m * kCloudCells;
-      Rng r(Rng::DeriveSeed(view.scene_seed, 100 + order[j]));
-      ca[j] = glm::vec4(float(c.altitude_m), float(1.0 / tile), float(1.0 - c.coverage),
-                        float(c.softness));
-      cb[j] = glm::vec4(float(r.Uniform()), float(r.Uniform()), float(c.contrast),
-                        float(c.feature_size_m));
-    }
-    glUniform4fv(kScCloudA, 4, &ca[0].x);
-    glUniform4fv(kScCloudB, 4, &cb[0].x);
-    const Sensor& s = view.sensor;
-    glUniform1f(kScVig, float(s.vignetting));
-    glUniform4f(kScGain, float(s.exposure * s.gain_dn), float(s.black_level_dn),
-                float(s.shot_noise_dn_per_e), float(s.read_noise_dn * s.read_noise_dn));
-    glUniform4f(kScFpn, float(s.prnu_sigma), float(s.dsnu_sigma_dn), float(1.0 / s.gamma),
-                s.noise ? 1.f : 0.f);
-    const uint64_t fk = Rng::DeriveSeed(view.noise_seed, view.frame_index);
-    const uint64_t pk = Rng::DeriveSeed(view.noise_seed ^ 0x9e3779b97f4a7c15ull, 0xf1bull);
-    glUniform2ui(kScKeys, uint32_t(fk ^ (fk >> 32)), uint32_t(pk ^ (pk >> 32)));
-    glUniform1i(kScRaw, raw ? 1 : 0);
-    glUniform1i(kScNumH, motion_n);
-    if (motion_n > 0) glUniformMatrix3fv(kScH, motion_n, GL_FALSE, &motion_H[0][0][0]);
-    glActiveTexture(GL_TEXTURE1);
-    glBindTexture(GL_TEXTURE_2D, cloud_tex.id);
-  }
-
   // Pixel homographies H_k = K·ΔR_k·K⁻¹ over the exposure (camera rotation ω in C).
   void PlanMotion(const View& view) {
     const Sensor& s = view.sensor;
@@ -406,7 +273,8 @@ struct Renderer::Impl {
     for (int j = 0; j < motion_n; ++j) {
       const double tau = ((j + 0.5) / motion_n - 0.5) * s.exposure_time_s;
       const glm::dmat3 dR = Rodrigues(s.omega_C_radps * tau);
-      motion_H[j] = glm::mat3(K * dR * Ki);
+      motion_R[j] = dR;  // the background of sample j: camera rotation R_WC·dR
+      motion_H[j] = K * dR * Ki;
       motion_G[j] = K * glm::transpose(dR) * Ki;
     }
   }
@@ -542,11 +410,13 @@ struct Renderer::Impl {
       ++draws_n;
     }
     EnsureAtlas(atlas_x, atlas_h);
+    atlas_used_w = atlas_x;
+    atlas_used_h = atlas_x > 0 ? atlas_h : 0;
     reduce_used = reduce_next;
   }
 
   void DrawMesh(const Draw& d, const View& view, const glm::mat4& proj) {
-    glUseProgram(cur->mesh);
+    glUseProgram(MeshProgram(view));
     SetCommon(view);
     glUniformMatrix4fv(kMeshProj, 1, GL_FALSE, &proj[0][0]);
     glUniformMatrix3fv(kMeshRot, 1, GL_FALSE, &d.R_CM[0][0]);
@@ -612,303 +482,220 @@ struct Renderer::Impl {
     }
   }
 
-  // Groups targets whose redrawn rectangles overlap (up to kRoiMax per group, far to
-  // near), so one ROI pass composites all of them; a group beyond kRoiMax overwrites.
-  void Cluster() {
-    clusters_n = 0;
-    std::array<int, kMaxInstances> order{};
-    for (int i = 0; i < draws_n; ++i) order[i] = i;
-    std::sort(order.begin(), order.begin() + draws_n,
-              [&](int a, int b) { return glm::length(draws[a].t_C) > glm::length(draws[b].t_C); });
-    for (int oi = 0; oi < draws_n; ++oi) {
-      const Draw& d = draws[order[oi]];
-      if (d.rect_x1 <= d.rect_x0 || d.rect_y1 <= d.rect_y0) continue;
-      ClusterRect r{d.rect_x0, d.rect_y0, d.rect_x1, d.rect_y1, 1, {order[oi]}};
-      bool merged = true;
-      while (merged) {  // absorb every group this one touches
-        merged = false;
-        for (int c = 0; c < clusters_n; ++c) {
-          ClusterRect& o = clusters[c];
-          const bool touch = r.x0 < o.x1 && o.x0 < r.x1 && r.y0 < o.y1 && o.y0 < r.y1;
-          if (!touch || o.n + r.n > kRoiMax) continue;
-          // Keep far-to-near order: the earlier group's members are farther.
-          for (int m = 0; m < r.n; ++m) o.members[o.n + m] = r.members[m];
-          o.n += r.n;
-          o.x0 = std::min(o.x0, r.x0);
-          o.y0 = std::min(o.y0, r.y0);
-          o.x1 = std::max(o.x1, r.x1);
-          o.y1 = std::max(o.y1, r.y1);
-          r = o;
-          clusters[c] = clusters[--clusters_n];
-          merged = true;
-          break;
-        }
-      }
-      clusters[clusters_n++] = r;
+  // The target tiles' results back on the CPU: per point instance (Σ L·α, Σ α)·texel
+  // area, and the mesh atlas of pixel-averaged (radiance·coverage, coverage).
+  void ReadTargets() {
+    if (reduce_used > 0) {
+      reduce_cpu.resize(static_cast<size_t>(reduce_used) * 2);
+      glBindFramebuffer(GL_FRAMEBUFFER, reduce_fb.id);
+      glReadPixels(0, 0, reduce_used, 1, GL_RG, GL_FLOAT, reduce_cpu.data());
     }
-    for (int c = 0; c < clusters_n; ++c) {
-      ClusterRect& cl = clusters[c];
-      std::sort(cl.members.begin(), cl.members.begin() + cl.n, [&](int a, int b) {
-        return glm::length(draws[a].t_C) > glm::length(draws[b].t_C);
-      });
+    if (atlas_used_w > 0) {
+      atlas_cpu.resize(static_cast<size_t>(atlas_used_w) * atlas_used_h * 2);
+      glBindFramebuffer(GL_FRAMEBUFFER, atlas_fb.id);
+      glReadPixels(0, 0, atlas_used_w, atlas_used_h, GL_RG, GL_FLOAT, atlas_cpu.data());
     }
   }
 
-  void SetGrid(const Intrinsics& k) {
-    glUniform2i(kGridCells, grid_cx, grid_cy);
-    glUniform2f(kGridCell, float(kGridCellW), float(kGridCellH));
-    glUniform2f(kGridSize, float(k.width), float(k.height));
-  }
-
-  // Sorts the grid cells into sky (1), ground (2) and mixed (0) regions from the ray
-  // elevation at their corners, with margins beyond the horizon ramp; uploads the lists.
-  void ClassifyCells(const View& view) {
-    const Intrinsics& k = view.intrinsics;
-    grid_cx = (k.width + kGridCellW - 1) / kGridCellW;
-    grid_cy = (k.height + kGridCellH - 1) / kGridCellH;
-    const int n = grid_cx * grid_cy;
-    corner_z.resize(static_cast<size_t>(grid_cx + 1) * (grid_cy + 1));
-    for (int j = 0; j <= grid_cy; ++j)
-      for (int i = 0; i <= grid_cx; ++i) {
-        const double u = std::min(i * kGridCellW, k.width) - 0.5;
-        const double v = std::min(j * kGridCellH, k.height) - 0.5;
-        const glm::dvec3 d = view.R_WC * glm::dvec3((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
-        corner_z[j * (grid_cx + 1) + i] = d.z / glm::length(d);
-      }
-    const Terrain& t = view.terrain;
-    const double f = std::sqrt(k.fx * k.fy), margin = 2.0 / f;
-    const bool ground = t.enabled && view.p_WC.z > t.ground_z_m;
-    double up = margin, down = -margin;
-    if (ground) {
-      const double sg = view.sensor.psf_sigma_px;
-      const double ramp = 0.5 * std::sqrt(12.0 * (1.0 / 12.0 + sg * sg)) / f;
-      double sin_h = 0;
-      if (t.curved_earth) {
-        const double h = view.p_WC.z - t.ground_z_m, R_e = t.earth_radius_m;
-        sin_h = -std::sqrt(1.0 - std::pow(R_e / (R_e + h), 2));
-      }
-      up = std::max(0.0, sin_h + ramp) + margin;
-      down = sin_h - ramp - margin;
-    }
-    cells.resize(n);
-    region_count = {0, 0, 0};
-    std::array<int, 3> fill{};
-    std::vector<uint8_t>& reg = cell_region;
-    reg.resize(n);
-    for (int c = 0; c < n; ++c) {
-      const int i = c % grid_cx, j = c / grid_cx;
-      double zmin = 1e9, zmax = -1e9;
-      for (int dj = 0; dj < 2; ++dj)
-        for (int di = 0; di < 2; ++di) {
-          const double z = corner_z[(j + dj) * (grid_cx + 1) + i + di];
-          zmin = std::min(zmin, z);
-          zmax = std::max(zmax, z);
-        }
-      reg[c] = motion_n > 0 ? 0 : zmin > up ? 1 : zmax < down ? 2 : 0;
-      ++region_count[reg[c]];
-    }
-    region_base = {0, region_count[0], region_count[0] + region_count[1]};
-    fill = region_base;
-    for (int c = 0; c < n; ++c) cells[fill[reg[c]]++] = c;
-    cells_n = n;
-  }
-
-  // The cells of each region that a cluster's rectangle touches, appended after the
-  // frame's lists (a scissored pass over every cell still pays each cell's vertices and
-  // triangle setup); then the whole list is uploaded once.
-  void ClusterCells() {
-    cells.resize(cells_n);
-    for (int c = 0; c < clusters_n; ++c) {
-      const ClusterRect& cl = clusters[c];
-      const int i0 = cl.x0 / kGridCellW, i1 = std::min((cl.x1 - 1) / kGridCellW, grid_cx - 1);
-      const int j0 = cl.y0 / kGridCellH, j1 = std::min((cl.y1 - 1) / kGridCellH, grid_cy - 1);
-      for (int region = 0; region < 3; ++region) {
-        cluster_base[c][region] = static_cast<int>(cells.size());
-        for (int j = j0; j <= j1; ++j)
-          for (int i = i0; i <= i1; ++i)
-            if (cell_region[j * grid_cx + i] == region) cells.push_back(j * grid_cx + i);
-        cluster_count[c][region] = static_cast<int>(cells.size()) - cluster_base[c][region];
-      }
-    }
-    const int total = static_cast<int>(cells.size());
-    glBindBuffer(GL_ARRAY_BUFFER, cell_vbo);
-    if (total > cell_capacity) {
-      cell_capacity = std::max(total, 2 * cell_capacity);
-      glBufferData(GL_ARRAY_BUFFER, sizeof(int) * cell_capacity, nullptr, GL_DYNAMIC_DRAW);
-    }
-    glBufferSubData(GL_ARRAY_BUFFER, 0, sizeof(int) * total, cells.data());
-  }
-
-  void DrawCellRange(int base, int count) {
-    if (count == 0) return;
-    glBindVertexArray(grid_vao);
-    glDrawArraysInstancedBaseInstance(GL_TRIANGLES, 0, 6, count, base);
-  }
-  void DrawCells(int region) { DrawCellRange(region_base[region], region_count[region]); }
-
-  void CentrePass(const View& view) {
-    if (reduce_used == 0) return;
-    glBindFramebuffer(GL_FRAMEBUFFER, bgc_fb.id);
-    glViewport(0, 0, reduce_used, 1);
-    glUseProgram(Programs(view, false, 0).centre);
-    SetScene(view, false, 0);
-    glUniform4f(kRectNdc, 0, 0, 0, 0);
-    std::array<glm::vec2, kMaxInstances> c{};
-    for (int i = 0; i < draws_n; ++i)
-      if (draws[i].point)
-        c[draws[i].reduce_index] = glm::vec2(float(draws[i].u), float(draws[i].v));
-    glUniform2fv(kCentrePos, kMaxInstances, &c[0].x);
-    glBindVertexArray(empty_vao);
-    glDrawArrays(GL_TRIANGLES, 0, 3);
-  }
-
-  void FramePass(const View& view, bool raw) {
-    const Intrinsics& k = view.intrinsics;
-    ClassifyCells(view);
-    Cluster();
-    ClusterCells();
-    CentrePass(view);
-    glBindFramebuffer(GL_FRAMEBUFFER, raw ? outf_fb.id : out8_fb.id);
-    glViewport(0, 0, k.width, k.height);
-    for (int region = 0; region < 3; ++region) {
-      if (region_count[region] == 0) continue;
-      glUseProgram(Programs(view, raw, region).frame);
-      SetScene(view, raw, region);
-      SetGrid(k);
-      DrawCells(region);
-    }
+  // Each target becomes an affine map L ← a·L + b over its pixel rectangle: the mesh
+  // (PSF-blurred coverage A and premultiplied radiance P: a = 1 − A, b = P) and the point
+  // source (b += E · pixel-integrated Gaussian). Maps are applied far to near.
+  void BuildComposites(const View& view) {
+    ops.clear();
+    op_a.clear();
+    op_b.clear();
     if (draws_n == 0) return;
-    // Target pixels are drawn again (same grid cells, same programs, scissored): the
-    // background and the noise come out identical.
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, atlas.id);
-    glActiveTexture(GL_TEXTURE2);
-    glBindTexture(GL_TEXTURE_2D, reduce_tex.id);
-    glActiveTexture(GL_TEXTURE3);
-    glBindTexture(GL_TEXTURE_2D, bgc_tex.id);
-    glEnable(GL_SCISSOR_TEST);
     const double sg = view.sensor.psf_sigma_px;
-    std::array<float, 24> w{};
+    std::array<double, 24> w{};
     int psf_r = 0;
     if (sg > 0) {
       psf_r = std::min(23, int(std::ceil(3 * sg)));
       double sum = 0;
       for (int j = -psf_r; j <= psf_r; ++j) sum += std::exp(-0.5 * j * j / (sg * sg));
-      for (int j = 0; j <= psf_r; ++j) w[j] = float(std::exp(-0.5 * j * j / (sg * sg)) / sum);
+      for (int j = 0; j <= psf_r; ++j) w[j] = std::exp(-0.5 * j * j / (sg * sg)) / sum;
     } else {
       w[0] = 1;
     }
-    for (int c = 0; c < clusters_n; ++c) {
-      const ClusterRect& cl = clusters[c];
-      std::array<glm::ivec2, kRoiMax> origin{}, size{}, atlas_o{};
-      std::array<int, kRoiMax> has_mesh{}, has_point{}, index{};
-      std::array<glm::vec2, kRoiMax> centre{};
-      std::array<float, kRoiMax> sigma{}, pweight{};
-      std::array<glm::vec2, kRoiMax * 32> pos{};
-      for (int m = 0; m < cl.n; ++m) {
-        const Draw& d = draws[cl.members[m]];
-        has_mesh[m] = d.meshpart;
-        origin[m] = {d.c0, d.r0};
-        size[m] = {d.cw, d.rh};
-        atlas_o[m] = {d.atlas_x, 0};
-        has_point[m] = d.point;
-        index[m] = d.reduce_index;
-        centre[m] = glm::vec2(float(d.u), float(d.v));
-        sigma[m] = float(d.sigma);
-        pweight[m] = float(1.0 - d.weight);
-        for (int j = 0; j < 32; ++j) pos[m * 32 + j] = d.pos[j];
+    std::array<int, kMaxInstances> order{};
+    for (int i = 0; i < draws_n; ++i) order[i] = i;
+    std::sort(order.begin(), order.begin() + draws_n,
+              [&](int a, int b) { return glm::length(draws[a].t_C) > glm::length(draws[b].t_C); });
+    const int nm = std::max(motion_n, 1);
+    for (int oi = 0; oi < draws_n; ++oi) {
+      const Draw& d = draws[order[oi]];
+      const int rw = d.rect_x1 - d.rect_x0, rh = d.rect_y1 - d.rect_y0;
+      if (rw <= 0 || rh <= 0) continue;
+      Composite op{d.rect_x0, d.rect_y0, d.rect_x1, d.rect_y1, op_a.size()};
+      op_a.resize(op.offset + static_cast<size_t>(rw) * rh, 1.0f);
+      op_b.resize(op.offset + static_cast<size_t>(rw) * rh, 0.0f);
+      float* a = &op_a[op.offset];
+      float* b = &op_b[op.offset];
+      if (d.meshpart) {
+        // The atlas ROI blurred by the separable PSF over the ROI grown by its radius.
+        const int ex0 = d.c0 - psf_r, ey0 = d.r0 - psf_r;
+        const int ew = d.cw + 2 * psf_r, eh = d.rh + 2 * psf_r;
+        blur_h.assign(static_cast<size_t>(ew) * d.rh * 2, 0.0);
+        for (int y = 0; y < d.rh; ++y)
+          for (int x = 0; x < d.cw; ++x) {
+            const float* src = &atlas_cpu[(static_cast<size_t>(y) * atlas_used_w + d.atlas_x + x) * 2];
+            for (int i = -psf_r; i <= psf_r; ++i) {
+              double* dst = &blur_h[(static_cast<size_t>(y) * ew + x + psf_r + i) * 2];
+              dst[0] += w[std::abs(i)] * src[0];
+              dst[1] += w[std::abs(i)] * src[1];
+            }
+          }
+        blur.assign(static_cast<size_t>(ew) * eh * 2, 0.0);
+        for (int y = 0; y < d.rh; ++y)
+          for (int j = -psf_r; j <= psf_r; ++j)
+            for (int x = 0; x < ew; ++x) {
+              const double* src = &blur_h[(static_cast<size_t>(y) * ew + x) * 2];
+              double* dst = &blur[(static_cast<size_t>(y + psf_r + j) * ew + x) * 2];
+              dst[0] += w[std::abs(j)] * src[0];
+              dst[1] += w[std::abs(j)] * src[1];
+            }
+        auto at = [&](int x, int y, double* pa) {
+          const int bx = x - ex0, by = y - ey0;
+          if (bx < 0 || by < 0 || bx >= ew || by >= eh) return;
+          pa[0] += blur[(static_cast<size_t>(by) * ew + bx) * 2];
+          pa[1] += blur[(static_cast<size_t>(by) * ew + bx) * 2 + 1];
+        };
+        for (int y = op.y0; y < op.y1; ++y)
+          for (int x = op.x0; x < op.x1; ++x) {
+            double pa[2] = {0, 0};
+            if (motion_n > 0) {
+              for (int k = 0; k < motion_n; ++k) {
+                const glm::dvec3 q = motion_H[k] * glm::dvec3(x, y, 1.0);
+                at(int(std::floor(q.x / q.z + 0.5)), int(std::floor(q.y / q.z + 0.5)), pa);
+              }
+              pa[0] /= motion_n;
+              pa[1] /= motion_n;
+            } else {
+              at(x, y, pa);
+            }
+            const size_t i = static_cast<size_t>(y - op.y0) * rw + (x - op.x0);
+            a[i] = float(1.0 - pa[1]);
+            b[i] = float(pa[0]);
+          }
       }
-      glScissor(cl.x0, cl.y0, cl.x1 - cl.x0, cl.y1 - cl.y0);
-      for (int region = 0; region < 3; ++region) {
-        if (cluster_count[c][region] == 0) continue;
-        glUseProgram(Programs(view, raw, region).roi);
-        SetScene(view, raw, region);
-        SetGrid(k);
-        glUniform1i(kRoiPsfR, psf_r);
-        glUniform1fv(kRoiPsfW, 24, w.data());
-        glUniform1i(kRoiNumPos, std::max(motion_n, 1));
-        glUniform1i(kRoiNum, cl.n);
-        glUniform2iv(kRoiOrigin, kRoiMax, &origin[0].x);
-        glUniform2iv(kRoiSize, kRoiMax, &size[0].x);
-        glUniform2iv(kRoiAtlas, kRoiMax, &atlas_o[0].x);
-        glUniform1iv(kRoiHasMesh, kRoiMax, has_mesh.data());
-        glUniform1iv(kRoiHasPoint, kRoiMax, has_point.data());
-        glUniform1iv(kRoiIndex, kRoiMax, index.data());
-        glUniform2fv(kRoiCentre, kRoiMax, &centre[0].x);
-        glUniform1fv(kRoiSigma, kRoiMax, sigma.data());
-        glUniform1fv(kRoiWeight, kRoiMax, pweight.data());
-        glUniform2fv(kRoiPos, kRoiMax * 32, &pos[0].x);
-        DrawCellRange(cluster_base[c][region], cluster_count[c][region]);
+      if (d.point) {
+        const double sx = reduce_cpu[d.reduce_index * 2], sa = reduce_cpu[d.reduce_index * 2 + 1];
+        const double energy = (sx - sa * bg_centre.At(d.u, d.v)) * (1.0 - d.weight);
+        const double kk = M_SQRT1_2 / d.sigma;
+        for (int y = op.y0; y < op.y1; ++y)
+          for (int x = op.x0; x < op.x1; ++x) {
+            double acc = 0;
+            for (int j = 0; j < nm; ++j) {
+              const double dx = x - d.pos[j].x, dy = y - d.pos[j].y;
+              acc += 0.25 * (std::erf((dx + 0.5) * kk) - std::erf((dx - 0.5) * kk)) *
+                     (std::erf((dy + 0.5) * kk) - std::erf((dy - 0.5) * kk));
+            }
+            b[static_cast<size_t>(y - op.y0) * rw + (x - op.x0)] += float(energy * acc / nm);
+          }
       }
+      ops.push_back(op);
     }
-    glDisable(GL_SCISSOR_TEST);
   }
 
-  void Frame(const View& view, bool raw) {
+  // One row of linear radiance: background (averaged over the exposure's orientations)
+  // with the targets composited.
+  void RadianceRow(int y, float* L, float* tmp) const {
+    const int W = bg[0].width();
+    if (samples_n == 1) {
+      bg[0].Row(y, L);
+    } else {
+      std::fill(L, L + W, 0.0f);
+      for (int k = 0; k < samples_n; ++k) {
+        bg[k].Row(y, tmp);
+        for (int x = 0; x < W; ++x) L[x] += tmp[x];
+      }
+      const float inv = 1.0f / float(samples_n);
+      for (int x = 0; x < W; ++x) L[x] *= inv;
+    }
+    for (const Composite& op : ops) {
+      if (y < op.y0 || y >= op.y1) continue;
+      const int rw = op.x1 - op.x0;
+      const float* a = &op_a[op.offset + static_cast<size_t>(y - op.y0) * rw];
+      const float* b = &op_b[op.offset + static_cast<size_t>(y - op.y0) * rw];
+      for (int x = 0; x < rw; ++x) L[op.x0 + x] = a[x] * L[op.x0 + x] + b[x];
+    }
+  }
+
+  // Everything up to the radiance rows: validation, target tiles on GL, the background's
+  // per-frame set-up.
+  void Frame(const View& view) {
     view.Validate();
     ctx.MakeCurrent();
-    const Intrinsics& k = view.intrinsics;
-    EnsureFrame(k.width, k.height, raw);
     EnsureScene(view.scene_seed);
     PlanMotion(view);
-    cur = &Programs(view, raw);
     Plan(view);  // may load models: throws before any drawing on bad input
-    Tiles(view);
-    FramePass(view, raw);
+    if (draws_n > 0) {
+      Tiles(view);
+      ReadTargets();
+    }
+    samples_n = std::max(motion_n, 1);
+    if (static_cast<int>(bg.size()) < samples_n) bg.resize(samples_n);
+    for (int k = 0; k < samples_n; ++k)
+      bg[k].Prepare(view, motion_n > 0 ? view.R_WC * motion_R[k] : view.R_WC, cloud_tex);
+    if (reduce_used > 0) bg_centre.Prepare(view, view.R_WC, cloud_tex);
+    BuildComposites(view);
+    sensor.From(view);
   }
 
   GlContext ctx;
   std::shared_ptr<ModelCache> cache;
+  WorkerPool pool;
   GLuint down_prog = 0, reduce_prog = 0, empty_vao = 0;
-  std::map<uint32_t, Variant> variants;
-  const Variant* cur = nullptr;
-  Texture out8, outf, reduce_tex, point_tile, mesh_tile, atlas, cloud_tex;
-  Framebuffer out8_fb, outf_fb, reduce_fb, point_fb, mesh_fb, atlas_fb;
+  std::map<int, GLuint> mesh_progs;
+  Texture reduce_tex, point_tile, mesh_tile, atlas;
+  Framebuffer reduce_fb, point_fb, mesh_fb, atlas_fb;
   bool have_scene = false;
   uint64_t scene_seed = 0;
+  std::vector<uint32_t> cloud_tex;
   std::map<const Model*, GpuMesh> meshes;
   std::array<Draw, kMaxInstances> draws;
   int draws_n = 0;
-  struct ClusterRect {
-    int x0, y0, x1, y1, n;
-    std::array<int, kRoiMax> members;
-  };
-  std::array<ClusterRect, kMaxInstances> clusters;
-  int clusters_n = 0;
-  int motion_n = 0;
-  int grid_cx = 0, grid_cy = 0;
-  GLuint grid_vao = 0, cell_vbo = 0;
-  int cell_capacity = 0, cells_n = 0;
-  std::array<std::array<int, 3>, kMaxInstances> cluster_base{}, cluster_count{};
-  std::vector<int> cells;
-  std::vector<uint8_t> cell_region;
-  std::vector<double> corner_z;
-  std::array<int, 3> region_count{}, region_base{};
-  int reduce_used = 0;
-  Texture bgc_tex;
-  Framebuffer bgc_fb;
-  std::array<glm::mat3, 32> motion_H;
-  std::array<glm::dmat3, 32> motion_G;
+  int motion_n = 0, samples_n = 1;
+  int reduce_used = 0, atlas_used_w = 0, atlas_used_h = 0;
+  std::array<glm::dmat3, 32> motion_R, motion_H, motion_G;
   std::vector<InstanceStats> stats;
+  std::vector<float> reduce_cpu, atlas_cpu, op_a, op_b;
+  std::vector<double> blur_h, blur;
+  struct Composite {
+    int x0, y0, x1, y1;
+    size_t offset;
+  };
+  std::vector<Composite> ops;
+  std::vector<internal::BackgroundSample> bg;
+  internal::BackgroundSample bg_centre;
+  internal::SensorParams sensor;
 };
 
 Renderer::Renderer(RendererOptions options) : impl_(std::make_unique<Impl>(options)) {}
 Renderer::~Renderer() = default;
 
 void Renderer::Render(const View& view, Image8* out) {
-  impl_->Frame(view, false);
+  Impl& m = *impl_;
+  m.Frame(view);
   const Intrinsics& k = view.intrinsics;
   if (!out->SameSize(k.width, k.height)) out->Resize(k.width, k.height);
-  glBindFramebuffer(GL_FRAMEBUFFER, impl_->out8_fb.id);
-  glReadPixels(0, 0, k.width, k.height, GL_RED, GL_UNSIGNED_BYTE, out->data());
+  m.pool.ParallelFor(k.height, [&](int begin, int end) {
+    alignas(64) float L[kMaxImageSide], tmp[kMaxImageSide];
+    for (int y = begin; y < end; ++y) {
+      m.RadianceRow(y, L, tmp);
+      internal::SensorRow(m.sensor, y, L, k.width, out->row(y));
+    }
+  });
 }
 
 void Renderer::RenderRadiance(const View& view, ImageF* out) {
-  impl_->Frame(view, true);
+  Impl& m = *impl_;
+  m.Frame(view);
   const Intrinsics& k = view.intrinsics;
   if (!out->SameSize(k.width, k.height)) out->Resize(k.width, k.height);
-  glBindFramebuffer(GL_FRAMEBUFFER, impl_->outf_fb.id);
-  glReadPixels(0, 0, k.width, k.height, GL_RED, GL_FLOAT, out->data());
+  m.pool.ParallelFor(k.height, [&](int begin, int end) {
+    alignas(64) float tmp[kMaxImageSide];
+    for (int y = begin; y < end; ++y) m.RadianceRow(y, out->row(y), tmp);
+  });
 }
 
 const std::vector<InstanceStats>& Renderer::last_instance_stats() const { return impl_->stats; }

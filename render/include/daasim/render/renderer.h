@@ -19,6 +19,9 @@ struct RendererOptions {
   // when that variable is unset. 0: rasterise on the calling thread (fastest for a
   // plain frame on 2 cores); -1: leave Mesa's default.
   int llvmpipe_threads = 0;
+  // Threads sharing the rows of the CPU part (background, compositing, sensor); the
+  // caller is one of them. 1: everything on the calling thread.
+  int threads = 1;
   std::shared_ptr<ModelCache> models;  // null: a private cache
 };
 
