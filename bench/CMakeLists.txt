@@ -4,3 +4,4 @@ daasim_add_bench(detector_bench
   DEPS daasim::detector)
 add_subdirectory(sim)
 add_subdirectory(render)
+add_subdirectory(app)

@@ -1,0 +1,42 @@
+// The whole loop of `daasim run` (sim → render → CMO → HMM bank + Viterbi → eval, no
+// outputs) on the embedded default scenario at 1024×768: frames per second of wall time.
+// Baseline in the same run: the same frames with every stage on the calling thread.
+#include <benchmark/benchmark.h>
+
+#include "daasim/app/run.h"
+#include "daasim/scenarios/scenario.h"
+
+namespace daasim::app {
+namespace {
+
+constexpr int kFrames = 300;
+
+void RunLoop(benchmark::State& state, bool pipelined) {
+  scenarios::ScenarioConfig config = scenarios::DefaultScenario();
+  config.max_frames = kFrames;
+  config.output.plots = false;
+  RunOptions options;  // empty out_dir: nothing written
+  options.quiet = true;
+  options.pipelined = pipelined;
+  StageTimes last;
+  for (auto _ : state) {
+    const RunResult r = RunScenario(config, options);
+    benchmark::DoNotOptimize(r.frames);
+    last = r.times;
+  }
+  state.SetItemsProcessed(state.iterations() * kFrames);  // items/s = frames per second
+  const double n = last.frames > 0 ? last.frames : 1;
+  state.counters["render_ms"] = 1e3 * last.render_s / n;
+  state.counters["hmm_ms"] = 1e3 * last.hmm_s / n;
+  state.counters["viterbi_ms"] = 1e3 * last.viterbi_s / n;
+  state.counters["eval_ms"] = 1e3 * last.eval_s / n;
+}
+
+void BM_WholeLoopPipelined(benchmark::State& state) { RunLoop(state, true); }
+BENCHMARK(BM_WholeLoopPipelined)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5);
+
+void BM_WholeLoopSerial(benchmark::State& state) { RunLoop(state, false); }
+BENCHMARK(BM_WholeLoopSerial)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5);
+
+}  // namespace
+}  // namespace daasim::app
