@@ -21,3 +21,8 @@ jitter:
 scene:
   clouds:
     - {altitude_m: 1500, coverage: 0.3, contrast: 0.2}
+  # Sensor noise is the one value chosen against the paper's outcome (docs/validation.md):
+  # read noise 3.5 DN (default 1) makes both filters lose the target at extreme jitter,
+  # as in the paper, while both still track it at low jitter.
+  sensor:
+    read_noise_dn: 3.5

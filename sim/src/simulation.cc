@@ -315,16 +315,27 @@ SimConfig PresetEngagement(std::string_view name) {
     e.ownship_heading_deg = 240;
     e.time_to_cpa_s = 37.7;
   } else if (name == "paper3_right_angle") {
-    // A fixed forward camera (25.7 deg half-angle) cannot see a right-angle collision
-    // course target (constant bearing atan(25/26) ~ 40 deg); the target crosses 400 m
-    // ahead instead, in view from ~1.35 km to ~0.45 km range.
+    // Paper §4.2.1-4.2.2, Fig. 9, Table III: the aircraft converge at right angles on a
+    // near-collision course ("adequate height and time separation"), the target emerging
+    // gradually (not entering the field of view suddenly), detected at 881 m (HMM) /
+    // 893 m (Viterbi) and seen from the side (0.25 m2). The paper gives no speeds or miss
+    // distances for it; these are ours (docs/sim.md, "Engagement 3"):
+    // - The fixed forward camera (half-angle 25.7 deg) sees a right-angle intruder from
+    //   far away only if its asymptotic bearing atan(v_i / v_o) is inside the field of
+    //   view, so the intruder flies 12 m/s against the ownship's 26 m/s (engagement 1's
+    //   speed): bearing atan(12/26) = 24.8 deg. At 25 m/s it would sit at 43.9 deg and
+    //   enter the image only once close, crossing it at > 1 px/frame.
+    // - It crosses the ownship's track 8.3 s ahead of it: 90 m horizontal miss (passes
+    //   ahead), 20 m above. Image rate = miss x |v_rel| / r^2 = 90 x 28.6 / r^2 rad/s, i.e.
+    //   <= 1 px/frame (the filters' design limit) for r >= 427 m, 0.23 px/frame at the
+    //   paper's ~890 m; in view from the start (2 km, bearing 22.2 deg) down to ~120 m.
     e.encounter_angle_deg = 90;
     e.ownship_speed_mps = 26;
-    e.intruder_speed_mps = 22;
-    e.horizontal_miss_m = -400;
+    e.intruder_speed_mps = 12;
+    e.horizontal_miss_m = -90;
     e.vertical_miss_m = 20;
     e.ownship_heading_deg = 0;
-    e.time_to_cpa_s = 57.5;
+    e.time_to_cpa_s = 69.9;  // |v_rel| = 28.64 m/s: 2001 m apart at t = 0
   } else {
     std::string valid;
     for (const auto& n : PresetEngagementNames()) valid += (valid.empty() ? "" : ", ") + n;

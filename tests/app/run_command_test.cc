@@ -85,14 +85,13 @@ TEST(RunCommandTest, HeadOnLowJitterDetectsInTheDerivedBandAndOutputsAgree) {
   EXPECT_EQ(o.truth.size(), static_cast<size_t>(o.summary["frames"].get<int>()));
 }
 
-// The paper's jitter study (Tables I-II): the HMM bank's tracking collapses at extreme
-// jitter (its 5x5 motion model cannot follow 4-8 px jumps); the Viterbi filter degrades.
-// The paper has the Viterbi filter failing too; in our study it keeps ~80 % because the
-// current frame's CMO response of this distinct target alone outweighs the background in
-// D_k (0.25·Y_k > max D of clutter) — see docs/validation.md. The test holds what we
-// measure, with margin, and fails if the HMM stops collapsing or the Viterbi filter stops
-// degrading.
-TEST(RunCommandTest, ExtremeJitterCollapsesHmmTrackingAndDegradesViterbi) {
+// The paper's jitter study (Tables I-II): both algorithms track at low jitter and both
+// lose the target at extreme jitter (4-8 px/frame jumps: outside the HMM's 5x5 patch and
+// the Viterbi filter's 1 px/frame cells). The scenario's sensor noise (3.5 DN) was chosen
+// so that this happens (docs/validation.md); the bands hold the paper's outcome: success
+// (> 90 %) at low jitter, and at extreme jitter less than half the low-jitter fraction
+// for each algorithm (measured: HMM ~8 %, Viterbi ~26 %).
+TEST(RunCommandTest, ExtremeJitterCollapsesBothAlgorithmsTracking) {
   testing::ScratchDir dir("jitter");
   const RunOutput low = RunScenarioFile(kLibrary + "jitter_study_low.yaml", dir / "low");
   const RunOutput extreme = RunScenarioFile(kLibrary + "jitter_study_extreme.yaml", dir / "extreme");
@@ -101,8 +100,8 @@ TEST(RunCommandTest, ExtremeJitterCollapsesHmmTrackingAndDegradesViterbi) {
   };
   EXPECT_GT(fraction(low, "hmm"), 0.9);
   EXPECT_GT(fraction(low, "viterbi"), 0.9);
-  EXPECT_LT(fraction(extreme, "hmm"), 0.6 * fraction(low, "hmm"));
-  EXPECT_LT(fraction(extreme, "viterbi"), 0.9 * fraction(low, "viterbi"));
+  EXPECT_LT(fraction(extreme, "hmm"), 0.5 * fraction(low, "hmm"));
+  EXPECT_LT(fraction(extreme, "viterbi"), 0.5 * fraction(low, "viterbi"));
 }
 
 TEST(RunCommandTest, SameSeedSameBytesDifferentSeedDifferentTruth) {

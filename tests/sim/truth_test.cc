@@ -116,7 +116,18 @@ TEST(TruthTest, CollisionCourseCrossingAlsoStaysStill) {
 }
 
 TEST(TruthTest, NonCollisionCrossingMovesAcrossTheImage) {
-  SimConfig c = PresetEngagement("paper3_right_angle");
+  // A right-angle crossing 400 m ahead at 22 m/s (the old paper3_right_angle preset):
+  // its asymptotic bearing atan(22/26) = 40 deg is outside the field of view, so it
+  // enters at the right edge and sweeps across the image.
+  SimConfig c;
+  c.encounter.encounter_angle_deg = 90;
+  c.encounter.ownship_speed_mps = 26;
+  c.encounter.intruder_speed_mps = 22;
+  c.encounter.horizontal_miss_m = -400;
+  c.encounter.vertical_miss_m = 20;
+  c.encounter.ownship_heading_deg = 0;
+  c.encounter.time_to_cpa_s = 57.5;
+  c.duration_s = 60.5;
   c.jitter.level = JitterLevel::kNone;
   Simulation sim(c, 1);
   FrameTruth f;
