@@ -12,32 +12,41 @@ void ViterbiConfig::Validate() const {
   DAASIM_REQUIRE(num_threads >= 1, "ViterbiConfig.num_threads", num_threads, "must be >= 1");
 }
 
+uint32_t ViterbiBetaQ16(double beta) {
+  return static_cast<uint32_t>(std::clamp(std::lround(beta * 65536.0), 1L, 65535L));
+}
+
 namespace {
 
-// The row kernels below are element-wise over contiguous floats so gcc vectorises them
+// The row kernels below are element-wise over contiguous pixels so gcc vectorises them
 // (-fopenmp-simd; check with -fopt-info-vec). Each old D row is read once into an
 // L1-resident line buffer before the row is overwritten in place, so the D images are
 // read once and written once per frame.
 //
-// One rounding rule for D = (1-β)·Y + β·m, shared by the fast path and the reference:
-// gcc 12 contracts a·y + b·m into an FMA even with -std=c++20 (its C++ default is
-// -ffp-contract=fast), and which product it fuses depends on the code around it, so a
-// vector loop and a scalar loop could round differently. Spelling it out fixes the
-// result: a·y rounded (Scaled), then b·m + a·y with one rounding (Blend). Where the
-// target has no FMA instruction gcc cannot contract, and the plain expression is used.
-inline float Scaled(float a, uint8_t y) { return a * static_cast<float>(y); }
-inline float Blend(float ay, float b, float m) {
-#if defined(__FMA__) || defined(__ARM_FEATURE_FMA)
-  return std::fma(b, m, ay);
-#else
-  return ay + b * m;
-#endif
+// The fixed-point rule, shared by the fast path and the reference (viterbi.h): with
+// A = 2^16 - B, D = (A·256·Y + 2^15 + B·m) >> 16. A·256·Y + B·m <= 2^16·255·256, so
+// uint32 holds it and D <= 255·256 again. Integer arithmetic: nothing to contract.
+inline uint32_t Scaled(uint32_t a, uint8_t y) { return ((a * y) << 8) + 0x8000u; }
+inline uint16_t Blend(uint32_t ay, uint32_t b, uint16_t m) {
+  return static_cast<uint16_t>((ay + b * m) >> 16);
+}
+
+inline float GreyLevel(uint16_t d) { return static_cast<float>(d) * kViterbiStateScale; }
+
+ImageF GreyLevels(const ViterbiState& d) {
+  ImageF out(d.width(), d.height());
+  for (size_t n = 0; n < d.size(); ++n) out.data()[n] = GreyLevel(d.data()[n]);
+  return out;
 }
 
 // By value: std::max returns a reference, which can stop gcc vectorising a loop.
-inline float Max(float x, float y) { return x > y ? x : y; }
+template <class T>
+inline T Max(T x, T y) {
+  return x > y ? x : y;
+}
 
-void MaxPairs(const float* __restrict x, const float* __restrict y, float* __restrict dst, int n) {
+void MaxPairs(const uint16_t* __restrict x, const uint16_t* __restrict y, uint16_t* __restrict dst,
+              int n) {
 #pragma omp simd
   for (int j = 0; j < n; ++j) dst[j] = Max(x[j], y[j]);
 }
@@ -45,7 +54,7 @@ void MaxPairs(const float* __restrict x, const float* __restrict y, float* __res
 // dst[j] = max(src[j], src[j - dcol]) over the in-image neighbours: the horizontal half
 // of a cell's 2×2 backward set, taken from an old row before it is overwritten. The
 // loop is split at `lead` so that the second part's image accesses are 64-byte aligned.
-void HorizontalMax(const float* src, int dcol, float* dst, int n, int lead) {
+void HorizontalMax(const uint16_t* src, int dcol, uint16_t* dst, int n, int lead) {
   const int j0 = dcol > 0 ? 1 : 0, j1 = dcol > 0 ? n : n - 1;
   const int mid = std::clamp(lead, j0, std::max(j0, j1));
   MaxPairs(src + j0, src + j0 - dcol, dst + j0, mid - j0);
@@ -58,31 +67,32 @@ void HorizontalMax(const float* src, int dcol, float* dst, int n, int lead) {
 }
 
 // One row of all four cells from the horizontal maxima h of their old rows (row i, and
-// the row i-drow it also looks back to): d = Blend(a·y, b, max(h_row_i, h_other)); the
-// new rows go to d0..d3 in the images and their max to dmax. Returns the row's maximum
-// of dmax. Not inlined: inlined into the sweep, gcc 12 loses the restrict guarantees
-// and runs the loop scalar.
-[[gnu::noinline]] float UpdateRow(const uint8_t* __restrict y, float a, float b,
-                                  const float* __restrict h0, const float* __restrict o0,
-                                  const float* __restrict h1, const float* __restrict o1,
-                                  const float* __restrict h2, const float* __restrict o2,
-                                  const float* __restrict h3, const float* __restrict o3,
-                                  float* __restrict d0, float* __restrict d1, float* __restrict d2,
-                                  float* __restrict d3, float* __restrict dmax, int n) {
-  float row_max = -1;
+// the row i-drow it also looks back to): d = Blend(Scaled(a, y), b, max(h_row_i, h_other));
+// the new rows go to d0..d3 in the images and their max, in grey levels, to dmax.
+// Returns the row's maximum of D_max as state. Not inlined: inlined into the sweep,
+// gcc 12 loses the restrict guarantees and runs the loop scalar.
+[[gnu::noinline]] uint16_t UpdateRow(const uint8_t* __restrict y, uint32_t a, uint32_t b,
+                                     const uint16_t* __restrict h0, const uint16_t* __restrict o0,
+                                     const uint16_t* __restrict h1, const uint16_t* __restrict o1,
+                                     const uint16_t* __restrict h2, const uint16_t* __restrict o2,
+                                     const uint16_t* __restrict h3, const uint16_t* __restrict o3,
+                                     uint16_t* __restrict d0, uint16_t* __restrict d1,
+                                     uint16_t* __restrict d2, uint16_t* __restrict d3,
+                                     float* __restrict dmax, int n) {
+  uint16_t row_max = 0;
 #pragma omp simd reduction(max : row_max)
   for (int j = 0; j < n; ++j) {
-    const float ay = Scaled(a, y[j]);
-    const float v0 = Blend(ay, b, Max(h0[j], o0[j]));
-    const float v1 = Blend(ay, b, Max(h1[j], o1[j]));
-    const float v2 = Blend(ay, b, Max(h2[j], o2[j]));
-    const float v3 = Blend(ay, b, Max(h3[j], o3[j]));
+    const uint32_t ay = Scaled(a, y[j]);
+    const uint16_t v0 = Blend(ay, b, Max(h0[j], o0[j]));
+    const uint16_t v1 = Blend(ay, b, Max(h1[j], o1[j]));
+    const uint16_t v2 = Blend(ay, b, Max(h2[j], o2[j]));
+    const uint16_t v3 = Blend(ay, b, Max(h3[j], o3[j]));
     d0[j] = v0;
     d1[j] = v1;
     d2[j] = v2;
     d3[j] = v3;
-    const float m = Max(Max(v0, v1), Max(v2, v3));
-    dmax[j] = m;
+    const uint16_t m = Max(Max(v0, v1), Max(v2, v3));
+    dmax[j] = GreyLevel(m);
     row_max = Max(row_max, m);
   }
   return row_max;
@@ -102,7 +112,7 @@ static_assert(kViterbiCells[0].drow == 1 && kViterbiCells[0].dcol == 1 &&
 // Radius known at compile time: one pass over the rows, one over the columns.
 template <int R>
 void SuppressRowFixed(const ImageF& dmax, int q, float* __restrict column_max,
-                      float* __restrict out) {
+                      uint8_t* __restrict out) {
   const int w = dmax.width(), h = dmax.height();
   const float* rows[2 * R + 1];
   for (int t = 0; t <= 2 * R; ++t) rows[t] = dmax.row(std::clamp(q - R + t, 0, h - 1));
@@ -121,7 +131,7 @@ void SuppressRowFixed(const ImageF& dmax, int q, float* __restrict column_max,
   for (int j = 0; j < w; ++j) {
     float m = column_max[j - R];
     for (int t = 1; t <= 2 * R; ++t) m = Max(m, column_max[j - R + t]);
-    out[j] = center[j] >= m ? center[j] : 0.0f;
+    out[j] = center[j] >= m;
   }
 }
 
@@ -132,7 +142,7 @@ void MaxIntoF(float* __restrict dst, const float* __restrict src, int n) {
 
 // Any radius: one pass per tap.
 void SuppressRowAny(const ImageF& dmax, int q, int r, float* __restrict column_max,
-                    float* __restrict window_max, float* __restrict out) {
+                    float* __restrict window_max, uint8_t* __restrict out) {
   const int w = dmax.width(), h = dmax.height();
   const int r0 = std::max(0, q - r), r1 = std::min(h - 1, q + r);
   std::memcpy(column_max, dmax.row(r0), sizeof(float) * w);
@@ -143,7 +153,7 @@ void SuppressRowAny(const ImageF& dmax, int q, int r, float* __restrict column_m
   for (int t = 1; t <= 2 * r; ++t) MaxIntoF(window_max, column_max - r + t, w);
   const float* center = dmax.row(q);
 #pragma omp simd
-  for (int j = 0; j < w; ++j) out[j] = center[j] >= window_max[j] ? center[j] : 0.0f;
+  for (int j = 0; j < w; ++j) out[j] = center[j] >= window_max[j];
 }
 
 int StripBegin(int rows, int strips, int s) {
@@ -159,24 +169,34 @@ void RequireFrame(const Image8& y, const ImageF& previous, long frame, const cha
                  "frame size differs from the previous frame (call Reset() first)");
 }
 
-// Line-buffer layout inside StripState::line: rows at a fixed stride, each with kGuard
-// floats of room on both sides.
-constexpr size_t kAlignFloats = 16;
+// Line-buffer layout (StripState::saved and ::line): rows at a fixed stride, each with
+// kGuard pixels of room on both sides.
 constexpr size_t kGuard = 16;  // >= 1 for the sweep; NMS radii above this use their own
+template <class T>
+constexpr size_t kAlignPixels = 64 / sizeof(T);
+template <class T>
 size_t RowStride(int w) {
-  return (static_cast<size_t>(w) + 2 * kGuard + kAlignFloats - 1) / kAlignFloats * kAlignFloats;
+  constexpr size_t align = kAlignPixels<T>;
+  return (static_cast<size_t>(w) + 2 * kGuard + align - 1) / align * align;
 }
-// `skew` floats past a 64-byte boundary: the line rows share the image rows' offset
+// Room for `rows` rows of width w (and `extra` pixels) after aligning the start.
+template <class T>
+size_t LineSize(int w, int rows, int extra) {
+  return rows * RowStride<T>(w) + extra + 2 * kAlignPixels<T>;
+}
+// `skew` pixels past a 64-byte boundary: the line rows share the image rows' offset
 // within a cache line, so one split point aligns both.
-float* AlignedRow(std::vector<float>& line, int w, int index, int skew) {
+template <class T>
+T* AlignedRow(std::vector<T>& line, int w, int index, int skew) {
   auto base = reinterpret_cast<uintptr_t>(line.data());
   const uintptr_t aligned = (base + 63) & ~uintptr_t{63};
-  return reinterpret_cast<float*>(aligned) + kGuard + static_cast<size_t>(index) * RowStride(w) +
+  return reinterpret_cast<T*>(aligned) + kGuard + static_cast<size_t>(index) * RowStride<T>(w) +
          skew;
 }
-// Rows: 0..7 old D rows (cell c, row parity p at 2c + p), 8 column max, 9 window max.
-constexpr int kLineRows = 10;
-enum LineRow { kSaved = 0, kColumnMax = 8, kWindowMax = 9 };
+// saved: old D rows' horizontal maxima, cell c and row parity p at row 2c + p.
+constexpr int kSavedRows = 2 * 4;
+// line (NMS): column max, window max, and one spare row for radii wider than the guards.
+enum LineRow { kColumnMax = 0, kWindowMax = 1, kWideRow = 2, kLineRows = 3 };
 
 }  // namespace
 
@@ -184,15 +204,23 @@ enum LineRow { kSaved = 0, kColumnMax = 8, kWindowMax = 9 };
 
 ViterbiFilter::ViterbiFilter(const ViterbiConfig& config)
     : config_((config.Validate(), config)),
-      a_(static_cast<float>(1.0 - config.beta)),
-      b_(static_cast<float>(config.beta)),
+      a_(65536u - ViterbiBetaQ16(config.beta)),
+      b_(ViterbiBetaQ16(config.beta)),
       pool_(config.num_threads) {}
 
 void ViterbiFilter::Reset() { output_ = ViterbiOutput{}; }
 
-const ImageF& ViterbiFilter::cell(int i) const {
-  DAASIM_REQUIRE(i >= 0 && i < kNumCells, "ViterbiFilter::cell", i, "cell index must be 0..3");
+const ViterbiState& ViterbiFilter::state(int i) const {
+  DAASIM_REQUIRE(i >= 0 && i < kNumCells, "ViterbiFilter::state", i, "cell index must be 0..3");
   return cells_[i];
+}
+
+ImageF ViterbiFilter::cell(int i) const { return GreyLevels(state(i)); }
+
+ImageF ViterbiFilter::suppressed() const {
+  ImageF out(dmax_.width(), dmax_.height());
+  for (size_t n = 0; n < out.size(); ++n) out.data()[n] = keep_.data()[n] ? dmax_.data()[n] : 0.0f;
+  return out;
 }
 
 const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
@@ -200,21 +228,22 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
   const int w = y.width(), h = y.height();
   if (output_.frame == 0) {
     // D_1 = 0. All allocation happens here (Resize keeps capacity for later frames).
-    for (ImageF& d : cells_) d.Resize(w, h, 0.0f);
+    for (ViterbiState& d : cells_) d.Resize(w, h, 0);
     dmax_.Resize(w, h, 0.0f);
-    suppressed_.Resize(w, h, 0.0f);
+    keep_.Resize(w, h, 1);
     strips_ = std::min(config_.num_threads, h);
     strip_state_.resize(strips_);
     for (StripState& st : strip_state_) {
-      st.above.assign(static_cast<size_t>(kNumCells) * w, 0.0f);
-      st.below.assign(static_cast<size_t>(kNumCells) * w, 0.0f);
-      // One spare row (and 2·radius) for radii wider than the guards.
-      st.line.assign((kLineRows + 1) * RowStride(w) + 2 * config_.nms_radius + 64 + kAlignFloats,
-                     0.0f);
+      st.above.assign(static_cast<size_t>(kNumCells) * w, 0);
+      st.below.assign(static_cast<size_t>(kNumCells) * w, 0);
+      st.saved.assign(LineSize<uint16_t>(w, kSavedRows, 0), 0);
+      st.line.assign(LineSize<float>(w, kLineRows, 2 * config_.nms_radius), 0.0f);
     }
     const auto offset = reinterpret_cast<uintptr_t>(cells_[0].data()) % 64;
-    skew_ = static_cast<int>(offset / sizeof(float));
-    lead_ = std::min(w, static_cast<int>((kAlignFloats - skew_) % kAlignFloats));
+    skew_ = static_cast<int>(offset / sizeof(uint16_t));
+    dmax_skew_ = static_cast<int>(reinterpret_cast<uintptr_t>(dmax_.data()) % 64 / sizeof(float));
+    constexpr int align = kAlignPixels<uint16_t>;
+    lead_ = std::min(w, (align - skew_) % align);
     output_ = ViterbiOutput{1, 0.0f, 0, 0};
     return output_;
   }
@@ -225,8 +254,8 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
     const int begin = StripBegin(h, strips_, s), end = StripBegin(h, strips_, s + 1);
     StripState& st = strip_state_[s];
     for (int c = 0; c < kNumCells; ++c) {
-      if (begin > 0) std::memcpy(&st.above[c * w], cells_[c].row(begin - 1), sizeof(float) * w);
-      if (end < h) std::memcpy(&st.below[c * w], cells_[c].row(end), sizeof(float) * w);
+      if (begin > 0) std::copy_n(cells_[c].row(begin - 1), w, &st.above[c * w]);
+      if (end < h) std::copy_n(cells_[c].row(end), w, &st.below[c * w]);
     }
   }
   frame_ = &y;
@@ -249,7 +278,7 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
     }
   }
 
-  float best = -1;
+  int best = -1;
   int best_row = 0, best_col = 0;
   for (const StripState& st : strip_state_) {
     if (st.best > best) {  // strict: the earliest strip wins ties (row-major order)
@@ -258,7 +287,7 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
       best_col = st.best_col;
     }
   }
-  output_ = ViterbiOutput{output_.frame + 1, best, best_row, best_col};
+  output_ = ViterbiOutput{output_.frame + 1, best < 0 ? 0.0f : GreyLevel(best), best_row, best_col};
   return output_;
 }
 
@@ -269,11 +298,11 @@ bool ViterbiFilter::NmsInsideStrip(int q, int begin, int end) const {
 
 void ViterbiFilter::SuppressRow(int q, StripState& st) {
   const int w = dmax_.width();
-  float* out = suppressed_.row(q);
-  float* column_max = AlignedRow(st.line, w, kColumnMax, skew_);
+  uint8_t* out = keep_.row(q);
+  float* column_max = AlignedRow(st.line, w, kColumnMax, dmax_skew_);
   switch (config_.nms_radius) {
     case 0:
-      std::memcpy(out, dmax_.row(q), sizeof(float) * w);
+      std::memset(out, 1, w);
       break;
     case 1:
       SuppressRowFixed<1>(dmax_, q, column_max, out);
@@ -287,9 +316,10 @@ void ViterbiFilter::SuppressRow(int q, StripState& st) {
     default: {
       // Radii above the guard width get room after the last line row.
       const int r = config_.nms_radius;
-      float* wide =
-          r <= static_cast<int>(kGuard) ? column_max : AlignedRow(st.line, w, kLineRows, skew_) + r;
-      SuppressRowAny(dmax_, q, r, wide, AlignedRow(st.line, w, kWindowMax, skew_), out);
+      float* wide = r <= static_cast<int>(kGuard)
+                        ? column_max
+                        : AlignedRow(st.line, w, kWideRow, dmax_skew_) + r;
+      SuppressRowAny(dmax_, q, r, wide, AlignedRow(st.line, w, kWindowMax, dmax_skew_), out);
     }
   }
 }
@@ -301,9 +331,7 @@ void ViterbiFilter::SweepStrip(int strip) {
   // Two line buffers per cell, by row parity, holding the horizontal maxima of old rows:
   // cells 0, 1 (drow = +1) those of rows i-1 and i, cells 2, 3 (drow = -1) those of
   // rows i and i+1. Each old row is read once, before the sweep overwrites it in place.
-  auto line = [&](int c, int row) {
-    return AlignedRow(st.line, w, kSaved + 2 * c + (row & 1), skew_);
-  };
+  auto line = [&](int c, int row) { return AlignedRow(st.saved, w, 2 * c + (row & 1), skew_); };
   auto dcol = [](int c) { return kViterbiCells[c].dcol; };
   if (begin > 0) {
     for (int c : {0, 1}) HorizontalMax(&st.above[c * w], dcol(c), line(c, begin - 1), w, lead_);
@@ -311,10 +339,10 @@ void ViterbiFilter::SweepStrip(int strip) {
   for (int c : {2, 3}) HorizontalMax(cells_[c].row(begin), dcol(c), line(c, begin), w, lead_);
   st.best = -1;
   for (int i = begin; i < end; ++i) {
-    const float* current[kNumCells];  // from old row i
-    const float* other[kNumCells];    // from old row i - drow; row i where that is outside
+    const uint16_t* current[kNumCells];  // from old row i
+    const uint16_t* other[kNumCells];    // from old row i - drow; row i where outside
     for (int c : {0, 1}) {
-      float* row = line(c, i);
+      uint16_t* row = line(c, i);
       HorizontalMax(cells_[c].row(i), dcol(c), row, w, lead_);
       current[c] = row;
       other[c] = i > 0 ? line(c, i - 1) : row;
@@ -325,7 +353,7 @@ void ViterbiFilter::SweepStrip(int strip) {
       if (i + 1 < h) {
         // Row i+1 is still frame k-1 inside the strip (rows go top-down); past the
         // strip's end a neighbour may have overwritten it, so use the copy from Step.
-        float* row = line(c, i + 1);
+        uint16_t* row = line(c, i + 1);
         HorizontalMax(i + 1 < end ? cells_[c].row(i + 1) : &st.below[c * w], dcol(c), row, w,
                       lead_);
         other[c] = row;
@@ -334,17 +362,17 @@ void ViterbiFilter::SweepStrip(int strip) {
     float* dmax = dmax_.row(i);
     // Split at lead_ so that the long part's image accesses are 64-byte aligned.
     auto update = [&](int j0, int j1) {
-      if (j1 <= j0) return -1.0f;
+      if (j1 <= j0) return uint16_t{0};
       return UpdateRow(frame_->row(i) + j0, a_, b_, current[0] + j0, other[0] + j0, current[1] + j0,
                        other[1] + j0, current[2] + j0, other[2] + j0, current[3] + j0,
                        other[3] + j0, cells_[0].row(i) + j0, cells_[1].row(i) + j0,
                        cells_[2].row(i) + j0, cells_[3].row(i) + j0, dmax + j0, j1 - j0);
     };
-    const float row_max = Max(update(0, lead_), update(lead_, w));
+    const uint16_t row_max = Max(update(0, lead_), update(lead_, w));
     if (row_max > st.best) {  // strict: the earliest row wins ties
       st.best = row_max;
       st.best_row = i;
-      st.best_col = static_cast<int>(std::find(dmax, dmax + w, row_max) - dmax);
+      st.best_col = static_cast<int>(std::find(dmax, dmax + w, GreyLevel(row_max)) - dmax);
     }
     // NMS lags `r` rows behind, while its window is still in cache; rows whose window
     // reaches into another strip wait for Step.
@@ -360,10 +388,11 @@ void ViterbiFilter::Peaks(float min_value, int max_count, std::vector<ViterbiPea
   DAASIM_REQUIRE(peaks != nullptr, "ViterbiFilter::Peaks", "null", "peaks must not be null");
   peaks->clear();
   if (max_count <= 0) return;
-  for (int i = 0; i < suppressed_.height(); ++i) {
-    const float* row = suppressed_.row(i);
-    for (int j = 0; j < suppressed_.width(); ++j) {
-      if (row[j] > 0 && row[j] >= min_value) peaks->push_back({row[j], i, j});
+  for (int i = 0; i < dmax_.height(); ++i) {
+    const float* row = dmax_.row(i);
+    const uint8_t* keep = keep_.row(i);
+    for (int j = 0; j < dmax_.width(); ++j) {
+      if (keep[j] && row[j] > 0 && row[j] >= min_value) peaks->push_back({row[j], i, j});
     }
   }
   // Stable: equal values keep their row-major order.
@@ -379,31 +408,32 @@ ViterbiReference::ViterbiReference(const ViterbiConfig& config)
 
 void ViterbiReference::Reset() { output_ = ViterbiOutput{}; }
 
-const ImageF& ViterbiReference::cell(int i) const {
-  DAASIM_REQUIRE(i >= 0 && i < 4, "ViterbiReference::cell", i, "cell index must be 0..3");
+const ViterbiState& ViterbiReference::state(int i) const {
+  DAASIM_REQUIRE(i >= 0 && i < 4, "ViterbiReference::state", i, "cell index must be 0..3");
   return cells_[i];
 }
+
+ImageF ViterbiReference::cell(int i) const { return GreyLevels(state(i)); }
 
 const ViterbiOutput& ViterbiReference::Step(const Image8& y) {
   RequireFrame(y, dmax_, output_.frame, "ViterbiReference::Step");
   const int w = y.width(), h = y.height();
   if (output_.frame == 0) {
-    for (ImageF& d : cells_) d = ImageF(w, h, 0.0f);
+    for (ViterbiState& d : cells_) d = ViterbiState(w, h, 0);
     dmax_ = ImageF(w, h, 0.0f);
     suppressed_ = ImageF(w, h, 0.0f);
     output_ = ViterbiOutput{1, 0.0f, 0, 0};
     return output_;
   }
-  const float a = static_cast<float>(1.0 - config_.beta);
-  const float b = static_cast<float>(config_.beta);
+  const uint32_t b = ViterbiBetaQ16(config_.beta), a = 65536u - b;
   auto inside = [&](int i, int j) { return i >= 0 && i < h && j >= 0 && j < w; };
   for (int c = 0; c < 4; ++c) {
-    const ImageF prev = cells_[c];
+    const ViterbiState prev = cells_[c];
     const int dr = kViterbiCells[c].drow, dc = kViterbiCells[c].dcol;
     for (int i = 0; i < h; ++i) {
       for (int j = 0; j < w; ++j) {
         // Backward set {(i,j), (i-dr,j), (i,j-dc), (i-dr,j-dc)}, outside pixels left out.
-        float m = prev.at(i, j);
+        uint16_t m = prev.at(i, j);
         const int is[3] = {i - dr, i, i - dr}, js[3] = {j, j - dc, j - dc};
         for (int n = 0; n < 3; ++n) {
           if (inside(is[n], js[n])) m = std::max(m, prev.at(is[n], js[n]));
@@ -416,8 +446,8 @@ const ViterbiOutput& ViterbiReference::Step(const Image8& y) {
   int best_row = 0, best_col = 0;
   for (int i = 0; i < h; ++i) {
     for (int j = 0; j < w; ++j) {
-      float m = cells_[0].at(i, j);
-      for (int c = 1; c < 4; ++c) m = std::max(m, cells_[c].at(i, j));
+      float m = GreyLevel(cells_[0].at(i, j));
+      for (int c = 1; c < 4; ++c) m = std::max(m, GreyLevel(cells_[c].at(i, j)));
       dmax_.at(i, j) = m;
       if (m > best) {
         best = m;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -15,7 +16,8 @@ namespace {
 
 // With β = 0.75 and a point of value 64 that the matching cell follows, the statistic
 // at frame k >= 2 is S_k = 16 + 0.75·S_{k-1} = 64·(1 - 0.75^(k-1)); every value below is
-// exact in float (sums of a few powers of two).
+// a multiple of 1/256, so the Q8.8 arithmetic (β_q = 0.75 exactly) holds it without
+// rounding and the goldens are exact, as in real arithmetic.
 const float kTrack[] = {0.0f, 16.0f, 28.0f, 37.0f, 43.75f, 48.8125f};
 
 Image8 PointFrame(int w, int h, int row, int col, uint8_t value = 64) {
@@ -153,6 +155,9 @@ TEST(ViterbiTest, NonMaximalSuppressionAndPeaks) {
   EXPECT_EQ(s.at(1, 2), 0.0f);
   EXPECT_EQ(s.at(4, 4), 8.0f);
   EXPECT_EQ(s.at(6, 0), 1.0f);
+  EXPECT_EQ(filter.nms_keep().at(1, 1), 1);
+  EXPECT_EQ(filter.nms_keep().at(1, 2), 0);
+  EXPECT_EQ(filter.nms_keep().at(6, 6), 1);  // zeros in a zero window are kept (value 0)
   std::vector<ViterbiPeak> peaks;
   filter.Peaks(0.5f, 10, &peaks);
   ASSERT_EQ(peaks.size(), 3u);
@@ -207,10 +212,87 @@ TEST(ViterbiTest, FastEqualsReferenceExactly) {
       ASSERT_EQ(a.statistic, b.statistic);
       ASSERT_EQ(a.row, b.row);
       ASSERT_EQ(a.col, b.col);
-      for (int i = 0; i < 4; ++i) ASSERT_EQ(fast.cell(i), ref.cell(i)) << "cell " << i;
+      for (int i = 0; i < 4; ++i) ASSERT_EQ(fast.state(i), ref.state(i)) << "cell " << i;
       ASSERT_EQ(fast.dmax(), ref.dmax());
       ASSERT_EQ(fast.suppressed(), ref.suppressed());
     }
+  }
+}
+
+TEST(ViterbiTest, BetaQuantisation) {
+  EXPECT_EQ(ViterbiBetaQ16(0.75), 49152u);  // exact
+  EXPECT_EQ(ViterbiBetaQ16(0.5), 32768u);
+  EXPECT_EQ(ViterbiBetaQ16(0.3), 19661u);       // 0.3·2^16 = 19660.8
+  EXPECT_EQ(ViterbiBetaQ16(1e-9), 1u);          // clamped: β_q > 0 ...
+  EXPECT_EQ(ViterbiBetaQ16(1 - 1e-9), 65535u);  // ... and < 1
+  for (double beta : {0.01, 0.3, 0.6, 0.75, 0.9, 0.99}) {
+    EXPECT_LE(std::abs(ViterbiBetaQ16(beta) / 65536.0 - beta), 0x1p-17) << beta;
+  }
+}
+
+// The paper's recursion in double precision, cell by cell, with the same backward sets
+// and D_1 = 0.
+class ExactViterbi {
+ public:
+  explicit ExactViterbi(double beta) : beta_(beta) {}
+  void Step(const Image8& y) {
+    const int w = y.width(), h = y.height();
+    if (frame_++ == 0) {
+      for (auto& d : cells_) d.assign(static_cast<size_t>(w) * h, 0.0);
+      return;
+    }
+    for (int c = 0; c < 4; ++c) {
+      const std::vector<double> prev = cells_[c];
+      const int dr = kViterbiCells[c].drow, dc = kViterbiCells[c].dcol;
+      for (int i = 0; i < h; ++i) {
+        for (int j = 0; j < w; ++j) {
+          double m = prev[i * w + j];
+          const int ii = i - dr, jj = j - dc;
+          if (ii >= 0 && ii < h) m = std::max(m, prev[ii * w + j]);
+          if (jj >= 0 && jj < w) m = std::max(m, prev[i * w + jj]);
+          if (ii >= 0 && ii < h && jj >= 0 && jj < w) m = std::max(m, prev[ii * w + jj]);
+          cells_[c][i * w + j] = (1 - beta_) * y.at(i, j) + beta_ * m;
+        }
+      }
+    }
+  }
+  double at(int c, size_t n) const { return cells_[c][n]; }
+
+ private:
+  double beta_;
+  long frame_ = 0;
+  std::array<std::vector<double>, 4> cells_;
+};
+
+// Each step rounds to the nearest 1/256 (error <= 1/512) and the max is 1-Lipschitz, so
+// with β_q = B/2^16 the error obeys e_k <= β_q·e_{k-1} + 1/512, e_1 = 0: e_k <
+// 1/(512·(1-β_q)) for every k. Against the recursion with the real β it grows by the
+// quantisation of β: D_k(β) - D_k(β_q) = (β_q-β)·(Y - m_q) + β·(m - m_q), m and m_q the
+// two recursions' backward-set maxima, |Y - m_q| <= 255: it adds 255·|β - β_q|/(1-β).
+TEST(ViterbiTest, FixedPointWithinBoundOfExactRecursion) {
+  for (double beta : {0.3, 0.75, 0.9, 0.97}) {
+    SCOPED_TRACE("beta " + std::to_string(beta));
+    const double beta_q = ViterbiBetaQ16(beta) / 65536.0;
+    const double bound_q = 1 / (512 * (1 - beta_q));
+    const double bound = bound_q + 255 * std::abs(beta - beta_q) / (1 - beta);
+    ViterbiFilter fast(ViterbiConfig{beta, 2, 1});
+    ExactViterbi exact(beta), exact_q(beta_q);
+    double worst_q = 0, worst = 0;
+    for (const Image8& y : NoiseSequence(41, 23, 200, 5)) {
+      fast.Step(y);
+      exact.Step(y);
+      exact_q.Step(y);
+      for (int c = 0; c < 4; ++c) {
+        const ImageF d = fast.cell(c);
+        for (size_t n = 0; n < d.size(); ++n) {
+          worst_q = std::max(worst_q, std::abs(d.data()[n] - exact_q.at(c, n)));
+          worst = std::max(worst, std::abs(d.data()[n] - exact.at(c, n)));
+        }
+      }
+    }
+    EXPECT_LT(worst_q, bound_q);
+    EXPECT_LE(worst, bound);
+    EXPECT_GT(worst_q, 0.0);  // the test does exercise rounding
   }
 }
 
@@ -223,6 +305,7 @@ TEST(ViterbiTest, FullFrameTwoThreadsEqualsReference) {
     EXPECT_EQ(a.statistic, b.statistic);
     EXPECT_EQ(a.row, b.row);
     EXPECT_EQ(a.col, b.col);
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(fast.state(i), ref.state(i)) << "cell " << i;
     EXPECT_EQ(fast.dmax(), ref.dmax());
     EXPECT_EQ(fast.suppressed(), ref.suppressed());
   }
@@ -271,6 +354,7 @@ TEST(ViterbiTest, ValidateNamesTheField) {
   EXPECT_THROW(ViterbiFilter(ViterbiConfig{1.5}), Error);
   ViterbiFilter filter;
   EXPECT_THROW(filter.cell(4), Error);
+  EXPECT_THROW(filter.state(-1), Error);
 }
 
 }  // namespace

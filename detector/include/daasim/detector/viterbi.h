@@ -12,9 +12,17 @@
 // - Neighbours outside the image are not in Q̄ (the max runs over those inside).
 // - ς ties: the first maximum in row-major order.
 // - A frame whose size differs from the previous one throws daasim::Error; Reset() first.
-// - Arithmetic in float with a = float(1-β), b = float(β): D = fma(b, m, a·Y), a·Y
-//   rounded first (where the target has FMA; else a·Y + b·m). Spelled out so that gcc's
-//   FMA contraction cannot make the fast path and the reference round differently.
+// - Arithmetic in fixed point (docs/detector_cmo_viterbi.md, "Arithmetic"): D is kept as
+//   uint16 in Q8.8 (units of 1/256 grey level; 0 <= D <= 255 since D is a convex
+//   combination of 8-bit Y values), β as B = ViterbiBetaQ16(β) = round(β·2^16) in
+//   [1, 2^16 - 1], and, with A = 2^16 - B and m the max of the backward set (D and m
+//   as state, in units of 1/256),
+//     D_k = floor((A·256·Y + B·m + 2^15) / 2^16)     (exact in uint32)
+//   i.e. the recursion with β_q = B/2^16, rounded to the nearest 1/256 (halves up).
+//   Against the recursion in exact arithmetic, after any number of frames:
+//   |D_fixed − D_exact(β_q)| < 1/(512·(1 − β_q)) (1/128 for β = 0.75, where β_q = β),
+//   and |D_fixed − D_exact(β)| adds at most 255·|β − β_q|/(1 − β). Integer arithmetic,
+//   so the vectorised path and the reference agree exactly.
 // - Non-maximal suppression: suppressed()[i,j] = D_max[i,j] where D_max[i,j] is the
 //   maximum of D_max over the in-image (2r+1)×(2r+1) window around (i,j), else 0. Tied
 //   maxima all survive. Peaks() lists the surviving pixels.
@@ -27,6 +35,12 @@
 #include "daasim/core/parallel.h"
 
 namespace daasim::detector {
+
+// D in Q8.8: state value v means v/256 grey levels.
+using ViterbiState = ImageT<uint16_t>;
+inline constexpr float kViterbiStateScale = 1.0f / 256;  // exact in float
+// β as used: round(β·2^16), clamped to [1, 2^16 - 1]; β_q = ViterbiBetaQ16(β) / 2^16.
+uint32_t ViterbiBetaQ16(double beta);
 
 struct ViterbiConfig {
   double beta = 0.75;   // memory factor β, 0 < β < 1 (paper: 0.75)
@@ -69,9 +83,14 @@ class ViterbiFilter {
   const ViterbiOutput& Step(const Image8& y);
 
   const ViterbiOutput& output() const { return output_; }
-  const ImageF& dmax() const { return dmax_; }
-  const ImageF& cell(int i) const;  // D_k of cell i (0..3), see kViterbiCells
-  const ImageF& suppressed() const { return suppressed_; }  // NMS of dmax()
+  const ImageF& dmax() const { return dmax_; }  // D_max,k in grey levels (= state/256)
+  // D_k of cell i (0..3, see kViterbiCells): the state itself, and as grey levels (a
+  // float copy made on each call).
+  const ViterbiState& state(int i) const;
+  ImageF cell(int i) const;
+  // NMS of dmax() (a float image made on each call from dmax() and the NMS mask).
+  ImageF suppressed() const;
+  const Image8& nms_keep() const { return keep_; }  // 1 where NMS keeps dmax(), else 0
   // The pixels of suppressed() with value >= min_value, strongest first (ties in
   // row-major order), at most max_count of them, into *peaks (reuses its capacity).
   void Peaks(float min_value, int max_count, std::vector<ViterbiPeak>* peaks) const;
@@ -85,29 +104,32 @@ class ViterbiFilter {
   void SuppressRow(int q, StripState& st);
 
   ViterbiConfig config_;
-  float a_, b_;  // 1-β and β in the arithmetic's own precision
+  uint32_t a_, b_;  // 2^16 - B and B = ViterbiBetaQ16(β)
   WorkerPool pool_;
   int strips_ = 1;
-  int skew_ = 0;  // floats from a 64-byte boundary to an image row's start
-  int lead_ = 0;  // the first lead_ columns run apart, so the rest are aligned
-  std::array<ImageF, kNumCells> cells_;
-  ImageF dmax_, suppressed_;
+  int skew_ = 0;       // pixels from a 64-byte boundary to a state row's start
+  int dmax_skew_ = 0;  // the same for dmax_ (NMS line rows)
+  int lead_ = 0;       // the first lead_ columns run apart, so the rest are aligned
+  std::array<ViterbiState, kNumCells> cells_;
+  ImageF dmax_;
+  Image8 keep_;  // 1 where NMS keeps the pixel of dmax_
   ViterbiOutput output_;
   const Image8* frame_ = nullptr;  // the frame being integrated, during Step only
   // Per strip: copies of the D rows just outside it (taken before the strips run, since a
   // neighbouring strip overwrites them in place), line buffers, and its best pixel.
   struct StripState {
-    std::vector<float> above, below;  // kNumCells rows each
-    std::vector<float> line;          // scratch rows for the sweep and for NMS
-    float best = -1;
+    std::vector<uint16_t> above, below;  // kNumCells rows each
+    std::vector<uint16_t> saved;         // horizontal maxima of old rows, for the sweep
+    std::vector<float> line;             // scratch rows for NMS
+    int best = -1;                       // the strip's largest D_max, as state
     int best_row = 0, best_col = 0;
   };
   std::vector<StripState> strip_state_;
 };
 
-// Plain scalar reference: double-buffered D images, per-pixel neighbour checks, the
-// same float rounding, every pixel's window checked for NMS. The tests hold ViterbiFilter to it bit
-// for bit.
+// Plain scalar reference: double-buffered D images, per-pixel neighbour checks, the same
+// fixed-point arithmetic, every pixel's window checked for NMS. The tests hold
+// ViterbiFilter to it exactly.
 class ViterbiReference {
  public:
   explicit ViterbiReference(const ViterbiConfig& config = {});
@@ -115,12 +137,13 @@ class ViterbiReference {
   const ViterbiOutput& Step(const Image8& y);
   const ViterbiOutput& output() const { return output_; }
   const ImageF& dmax() const { return dmax_; }
-  const ImageF& cell(int i) const;
+  const ViterbiState& state(int i) const;
+  ImageF cell(int i) const;
   const ImageF& suppressed() const { return suppressed_; }
 
  private:
   ViterbiConfig config_;
-  std::array<ImageF, 4> cells_;
+  std::array<ViterbiState, 4> cells_;
   ImageF dmax_, suppressed_;
   ViterbiOutput output_;
 };
