@@ -220,9 +220,10 @@ void BackgroundSample::Terms(const glm::dvec3& d, float* out) const {
 
 // n ≤ kCellPx pixels whose camera ray (any length) is r0 + k·dr and whose smooth terms
 // are t0 + k·dt (k = 0 .. n−1).
-template <int kRegion, bool kCurved>
+template <int kRegion, bool kCurved, int kN>
 void BackgroundSample::Span(const float* r0, const float* dr, const float* t0, const float* dt,
-                            int n, float* L) const {
+                            int n_any, float* L) const {
+  const int n = kN > 0 ? kN : n_any;  // a constant trip count for whole cells
   alignas(64) float Ls[kCellPx], Lg[kCellPx], sg[kCellPx], cov[kCellPx], sky[kCellPx];
   constexpr bool kTerrain = kRegion != kSky;
   // Everything the loops read, as locals: gcc vectorises only what it can prove
@@ -365,20 +366,34 @@ void BackgroundSample::Span(const float* r0, const float* dr, const float* t0, c
   for (int k = 0; k < n; ++k) L[k] = kTerrain ? Mixf(Ls[k], Lg[k], cov[k]) : Ls[k];
 }
 
+template <int kRegion, bool kCurved>
+void BackgroundSample::SpanAny(const float* r0, const float* dr, const float* t0,
+                               const float* dt, int n, float* L) const {
+  if (n == kCellPx)
+    Span<kRegion, kCurved, kCellPx>(r0, dr, t0, dt, n, L);
+  else
+    Span<kRegion, kCurved, 0>(r0, dr, t0, dt, n, L);
+}
+
 void BackgroundSample::Row(int y, float* L) const {
   const int nt = NumTerms();
   const int j = y / kCellPx;
   const float v0 = float(j * kCellPx) - 0.5f, v1 = float(std::min((j + 1) * kCellPx, height_)) - 0.5f;
   const float wv = (float(y) - v0) / (v1 - v0);
-  const float* g0 = &grid_[static_cast<size_t>(j) * (gx_ + 1) * nt];
-  const float* g1 = g0 + static_cast<size_t>(gx_ + 1) * nt;
+  // The terms at this row's crossings of the vertex columns.
+  const size_t nv = static_cast<size_t>(gx_ + 1) * nt;
+  const float* g0 = &grid_[static_cast<size_t>(j) * nv];
+  const float* g1 = g0 + nv;
+  alignas(64) float rowv[(kMaxImageSide / kCellPx + 2) * kMaxTerms];
+#pragma omp simd
+  for (size_t t = 0; t < nv; ++t) rowv[t] = Mixf(g0[t], g1[t], wv);
   const glm::vec3 dr = R_[0] / fx_;
   const glm::vec3 rrow = R_ * glm::vec3(-cx_ / fx_, (float(y) - cy_) / fy_, 1.0f);
   const float drv[3] = {dr.x, dr.y, dr.z};
-  float a[64], b[64], t0[64], dt[64];
-  for (int t = 0; t < nt; ++t) a[t] = Mixf(g0[t], g1[t], wv);
+  float t0[kMaxTerms], dt[kMaxTerms];
   for (int i = 0; i < gx_; ++i) {
-    for (int t = 0; t < nt; ++t) b[t] = Mixf(g0[(i + 1) * nt + t], g1[(i + 1) * nt + t], wv);
+    const float* a = rowv + static_cast<size_t>(i) * nt;
+    const float* b = a + nt;
     const int x0 = i * kCellPx, n = std::min(kCellPx, width_ - x0);
     const float u0 = float(x0) - 0.5f, u1 = float(std::min(x0 + kCellPx, width_)) - 0.5f;
     const float inv = 1.0f / (u1 - u0);
@@ -388,38 +403,38 @@ void BackgroundSample::Row(int y, float* L) const {
     }
     const glm::vec3 r0 = rrow + float(x0) * dr;
     const float r0v[3] = {r0.x, r0.y, r0.z};
+    float* out = L + x0;
     switch (region_[static_cast<size_t>(j) * gx_ + i]) {
-      case kSky: Span<kSky, false>(r0v, drv, t0, dt, n, L + x0); break;
+      case kSky: SpanAny<kSky, false>(r0v, drv, t0, dt, n, out); break;
       case kGround:
         if (terrain_ == 2)
-          Span<kGround, true>(r0v, drv, t0, dt, n, L + x0);
+          SpanAny<kGround, true>(r0v, drv, t0, dt, n, out);
         else
-          Span<kGround, false>(r0v, drv, t0, dt, n, L + x0);
+          SpanAny<kGround, false>(r0v, drv, t0, dt, n, out);
         break;
       default:
         if (terrain_ == 2)
-          Span<kMixed, true>(r0v, drv, t0, dt, n, L + x0);
+          SpanAny<kMixed, true>(r0v, drv, t0, dt, n, out);
         else
-          Span<kMixed, false>(r0v, drv, t0, dt, n, L + x0);
+          SpanAny<kMixed, false>(r0v, drv, t0, dt, n, out);
         break;
     }
-    std::copy(b, b + nt, a);
   }
 }
 
 float BackgroundSample::At(double u, double v) const {
   const glm::dmat3 R(R_);
   const glm::dvec3 r = R * glm::dvec3((u - cx_) / fx_, (v - cy_) / fy_, 1.0);
-  float t0[64], dt[64] = {};
+  float t0[kMaxTerms], dt[kMaxTerms] = {};
   Terms(glm::normalize(r), t0);
   const float r0[3] = {float(r.x), float(r.y), float(r.z)}, dr[3] = {0, 0, 0};
   float L = 0;
   if (terrain_ == 2 && above_ground_)
-    Span<kMixed, true>(r0, dr, t0, dt, 1, &L);
+    Span<kMixed, true, 0>(r0, dr, t0, dt, 1, &L);
   else if (terrain_ == 1 && above_ground_)
-    Span<kMixed, false>(r0, dr, t0, dt, 1, &L);
+    Span<kMixed, false, 0>(r0, dr, t0, dt, 1, &L);
   else
-    Span<kSky, false>(r0, dr, t0, dt, 1, &L);
+    Span<kSky, false, 0>(r0, dr, t0, dt, 1, &L);
   return L;
 }
 

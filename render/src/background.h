@@ -40,11 +40,15 @@ class BackgroundSample {
   // Term indices per vertex: sky, airlight, terrain (t, air·(1 − t), footprint fp, far
   // fade, 1/(2·fp)), then per layer (t, air·(1 − t), sub-pixel fade).
   static constexpr int kTerrainTerms = 2, kLayerTerms0 = 7, kPerLayer = 3;
+  static constexpr int kMaxTerms = kLayerTerms0 + kPerLayer * View::kMaxCloudLayers;
   int NumTerms() const { return kLayerTerms0 + kPerLayer * num_layers_; }
   void Terms(const glm::dvec3& d_unit, float* out) const;
-  template <int kRegion, bool kCurved>
+  template <int kRegion, bool kCurved, int kN>
   void Span(const float* r0, const float* dr, const float* t0, const float* dt, int n,
             float* L) const;
+  template <int kRegion, bool kCurved>
+  void SpanAny(const float* r0, const float* dr, const float* t0, const float* dt, int n,
+               float* L) const;
 
   // Camera and scene constants.
   int width_ = 0, height_ = 0;
