@@ -29,7 +29,11 @@ FrameScore ScoreFrame(const ImageF& output, const TruthSample& truth, const Esti
   const double du = estimate.col - truth.centre.u, dv = estimate.row - truth.centre.v;
   s.error_px = std::sqrt(du * du + dv * dv);
   s.tracked = truth.in_view && s.error_px <= config.track_radius_px;
-  s.false_alarm = s.declared && !s.tracked;
+  // A declaration on the aircraft is not a false alarm even where it is more than the
+  // tracking radius from the reference point (a 15 px wide target at close range).
+  s.on_target = truth.in_view &&
+                s.error_px <= std::max(config.track_radius_px, truth.half_extent_px);
+  s.false_alarm = s.declared && !s.on_target;
 
   // One vectorised pass for the sum and the maximum of every row; only the few rows that
   // cross the target disc's bounding box are looked at pixel by pixel.
@@ -122,7 +126,7 @@ void RunScorer::Add(const TruthSample& truth, const FrameScore& score) {
       s.meets_12_5s_rule = truth.time_to_impact_s >= kRequiredTimeToImpact_s;
     }
   }
-  operational_streak_ = (score.declared && score.tracked) ? operational_streak_ + 1 : 0;
+  operational_streak_ = (score.declared && score.on_target) ? operational_streak_ + 1 : 0;
   if (s.operational_detection_frame < 0 && operational_streak_ >= w) {
     s.operational_detection_frame = truth.frame;
     s.operational_range_m = truth.range_m;

@@ -77,11 +77,13 @@ class ExportScoreTest : public ::testing::Test {
     auto run = RunCommand(kExe + " run " + *dir_ / "s.yaml" + n +
                           " --quiet --no-plots --frames-png --maps --out " + *dir_ / "run");
     ASSERT_EQ(run.exit_code, 0) << run.output;
-    // The same run with every frame declared (thresholds 0) and a tracking radius of
-    // 0.7 px, so that false alarms and operational detection depend on each frame.
+    // The same engagement (same truth) with a noisier sensor, every frame declared
+    // (thresholds 0) and a tracking radius of 0.7 px, so that tracking, false alarms
+    // (estimates off the target) and operational detection depend on each frame.
     testing::WriteFile(*dir_ / "cal.json", R"({"thresholds": {"hmm": 0, "viterbi": 0}})");
-    testing::WriteFile(*dir_ / "s_low.yaml",
-                       std::string(kScenario) + "eval:\n  track_radius_px: 0.7\n");
+    testing::WriteFile(*dir_ / "s_low.yaml", std::string(kScenario) +
+                                                 "  sensor:\n    read_noise_dn: 4\n"
+                                                 "eval:\n  track_radius_px: 0.7\n");
     auto low = RunCommand(kExe + " run " + *dir_ / "s_low.yaml" + n +
                           " --quiet --no-plots --calibration " + *dir_ / "cal.json" + " --out " +
                           *dir_ / "run_low");
@@ -254,8 +256,9 @@ TEST_F(ExportScoreTest, ScoreOfTheFilterMapsReproducesRunsConsistentDetection) {
 
 // Operational detection, false alarms and tracking as daasim run defines them, from its
 // own detections.csv: the per-frame estimate (col, row) with its statistic as the one
-// detection of each frame, scored at run's threshold with --match centre --radius 2 (the
-// paper's 2 px tracking radius).
+// detection of each frame, scored at run's threshold. Declarations count as on the
+// target within max(2 px, half-extent): --match extent --radius 2; tracking is the
+// paper's 2 px rule: --match centre --radius 2.
 TEST_F(ExportScoreTest, ScoreOfRunsDetectionsReproducesRunsOperationalFigures) {
   int false_alarms = 0;
   for (const std::string run : {"run", "run_low"}) {
@@ -275,11 +278,19 @@ TEST_F(ExportScoreTest, ScoreOfRunsDetectionsReproducesRunsOperationalFigures) {
       const std::string json = D(run + "_" + algo + ".json");
       char threshold[64];
       std::snprintf(threshold, sizeof(threshold), "%.17g", s["threshold"].get<double>());
-      auto r = RunCommand(kExe + " score --truth " + D("exp") + " --detections " + det +
-                          " --match centre --radius " + (run == "run" ? "2" : "0.7") +
-                          " --window 10 --threshold " + threshold + " --json " + json);
+      const std::string radius = run == "run" ? "2" : "0.7";
+      auto score = [&](const std::string& match, const std::string& out) {
+        return RunCommand(kExe + " score --truth " + D("exp") + " --detections " + det +
+                          " --match " + match + " --radius " + radius +
+                          " --window 10 --threshold " + threshold + " --json " + out);
+      };
+      auto r = score("extent", json);
       ASSERT_EQ(r.exit_code, 0) << r.output;
       const auto j = ReadJson(json);
+      const std::string json_centre = D(run + "_" + algo + "_centre.json");
+      r = score("centre", json_centre);
+      ASSERT_EQ(r.exit_code, 0) << r.output;
+      const auto jc = ReadJson(json_centre);
       EXPECT_EQ(j["operational_detection_frame"].get<int>(),
                 s["operational_detection_frame"].get<int>());
       if (s["operational_detection_frame"].get<int>() >= 0) {
@@ -292,14 +303,14 @@ TEST_F(ExportScoreTest, ScoreOfRunsDetectionsReproducesRunsOperationalFigures) {
       EXPECT_NEAR(j["false_alarms_per_hour"].get<double>(),
                   s["false_alarms_per_hour"].get<double>(),
                   1e-9 * (1 + s["false_alarms_per_hour"].get<double>()));
-      EXPECT_NEAR(j["tracking_fraction"].get<double>(), s["tracking_fraction"].get<double>(),
+      EXPECT_NEAR(jc["tracking_fraction"].get<double>(), s["tracking_fraction"].get<double>(),
                   1e-12);
       false_alarms += j["false_alarms"].get<int>();
       std::printf(
           "[   info   ] %s %s at threshold %s: operational frame %d, false alarms %d, "
           "tracking %.3f (run and score)\n",
           run.c_str(), algo, threshold, j["operational_detection_frame"].get<int>(),
-          j["false_alarms"].get<int>(), j["tracking_fraction"].get<double>());
+          j["false_alarms"].get<int>(), jc["tracking_fraction"].get<double>());
     }
   }
   EXPECT_GT(false_alarms, 0) << "the comparison should include false alarms";

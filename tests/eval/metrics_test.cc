@@ -51,6 +51,23 @@ TEST(ScoreFrameTest, FarEstimateIsAFalseAlarmAndZeroMapIsFinite) {
   EXPECT_DOUBLE_EQ(s.delta_dsnr_db, 0.0);
 }
 
+TEST(ScoreFrameTest, DeclarationOnALargeTargetIsNotAFalseAlarm) {
+  ImageF map(40, 40, 0.0f);
+  TruthSample t = TruthAt(20, 20);
+  t.half_extent_px = 8;  // a 16 px aircraft: the estimate lands on its wing, 6 px out
+  const FrameScore on_wing = ScoreFrame(map, t, {9.0, 20, 26}, 1.0, {});
+  EXPECT_FALSE(on_wing.tracked);  // the paper's 2 px rule
+  EXPECT_TRUE(on_wing.on_target);
+  EXPECT_FALSE(on_wing.false_alarm);
+  const FrameScore beside = ScoreFrame(map, t, {9.0, 20, 29}, 1.0, {});  // 9 px: off it
+  EXPECT_FALSE(beside.on_target);
+  EXPECT_TRUE(beside.false_alarm);
+  t.half_extent_px = 0.5;  // a point target: the 2 px radius still applies
+  EXPECT_TRUE(ScoreFrame(map, t, {9.0, 21, 21}, 1.0, {}).on_target);
+  t.in_view = false;
+  EXPECT_TRUE(ScoreFrame(map, t, {9.0, 20, 20}, 1.0, {}).false_alarm);
+}
+
 TEST(ScoreFrameTest, TargetFootprintGrowsWithProjectedExtent) {
   ImageF map(20, 20, 1.0f);
   map.at(10, 14) = 50;  // 4 px from the centre
@@ -72,8 +89,9 @@ TEST(RunScorerTest, ConsistentDetectionNeedsTheFullWindowWithoutFalseAlarms) {
     s.p_f = 4.0;
     s.delta_dsnr_db = 20 * std::log10(s.target_peak / s.p_f);
     s.tracked = k >= 15;
+    s.on_target = s.tracked;
     s.declared = k >= 12;
-    s.false_alarm = s.declared && !s.tracked;
+    s.false_alarm = s.declared && !s.on_target;
     scorer.Add(TruthAt(0, 0, k), s);
   }
   const RunSummary& r = scorer.summary();

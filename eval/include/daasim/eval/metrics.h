@@ -45,9 +45,10 @@ struct FrameScore {
   double tdsnr_db = 0, fdsnr_db = 0, delta_dsnr_db = 0;
   double error_px = 0;       // estimate to truth
   bool in_view = false;
-  bool tracked = false;      // in view and error <= track_radius_px
+  bool tracked = false;      // in view and error <= track_radius_px (the paper's rule)
+  bool on_target = false;    // in view and error <= max(track_radius_px, half_extent_px)
   bool declared = false;     // statistic > operational threshold
-  bool false_alarm = false;  // declared but not tracked
+  bool false_alarm = false;  // declared but not on the target
 };
 
 // Scores one frame. `output` is the filter's output map (HMM: the dominant filter's
@@ -67,8 +68,8 @@ struct RunSummary {
   double detection_time_s = 0, detection_range_m = 0, detection_tti_s = 0;
   double detection_delta_dsnr_db = 0;  // ΔDSNR averaged over the window
   bool meets_12_5s_rule = false;       // time to impact at detection >= 12.5 s (AC 90-48C)
-  // At the operational threshold: the first frame ending W successive declared and
-  // tracked frames, and the false alarms over the whole run.
+  // At the operational threshold: the first frame ending W successive frames declared
+  // on the target, and the false alarms (declared, not on the target) over the run.
   int operational_detection_frame = -1;
   double operational_range_m = 0, operational_tti_s = 0;
   int false_alarms = 0;
