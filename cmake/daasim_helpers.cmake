@@ -10,6 +10,14 @@ endif()
 if(DAASIM_SANITIZE)
   target_compile_options(daasim_options INTERFACE -fsanitize=address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  # -O1 (the ASan authors' recommendation) instead of the build type's -O2, and no
+  # variable-tracking assignments: under ASan, GCC 12 takes ~175 s CPU for
+  # scenarios/src/scenario.cc (hundreds of Schema<T> lambdas in std::function) at -O2 -g,
+  # ~104 s with these. Reports keep full file:line stacks; Debug builds keep -O0.
+  target_compile_options(daasim_options INTERFACE $<$<NOT:$<CONFIG:Debug>>:-O1>)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(daasim_options INTERFACE -fno-var-tracking-assignments)
+  endif()
   target_link_options(daasim_options INTERFACE -fsanitize=address,undefined)
 endif()
 

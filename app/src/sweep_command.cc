@@ -33,6 +33,9 @@
 #define OMPI_SKIP_MPICXX 1
 #define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 #endif
 
 namespace daasim::app {
@@ -381,17 +384,39 @@ bool LaunchedByMpi() {
   return false;
 }
 
+// Open MPI never frees what its start-up allocates (MCA variable registry, PMIx,
+// plugins), MPI_Finalize included; under AddressSanitizer those allocations are kept out
+// of LeakSanitizer's report, which still covers everything daasim allocates. (A
+// suppression file cannot do it: the plugins' frames have no module names.)
+class LsanIgnoreScope {
+ public:
+  LsanIgnoreScope() {
+#if defined(__SANITIZE_ADDRESS__)
+    __lsan_disable();
+#endif
+  }
+  ~LsanIgnoreScope() {
+#if defined(__SANITIZE_ADDRESS__)
+    __lsan_enable();
+#endif
+  }
+  LsanIgnoreScope(const LsanIgnoreScope&) = delete;
+  LsanIgnoreScope& operator=(const LsanIgnoreScope&) = delete;
+};
+
 class MpiSession {
  public:
   MpiSession() {
     if (!LaunchedByMpi()) return;
     int provided = 0;
+    LsanIgnoreScope ignore;
     MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);
     active_ = true;
   }
   ~MpiSession() {
+    LsanIgnoreScope ignore;
     if (active_) MPI_Finalize();
   }
   MpiSession(const MpiSession&) = delete;

@@ -91,7 +91,15 @@ TEST(SweepCommandTest, SameResultsWithOneAndTwoWorkersMpiRanksAndMergedShards) {
   EXPECT_EQ(SortedRows(dir / "m"), reference);
 
 #ifdef DAASIM_MPIEXEC
-  const auto mpi = RunCommand("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
+#if defined(__SANITIZE_ADDRESS__)
+  // Open MPI leaks 32 bytes per rank from a plugin it has unloaded by the time
+  // LeakSanitizer runs, so no suppression can name it: the ranks run without the leak
+  // check (the worker and shard runs above check the same sweep code with it on).
+  const std::string env = "ASAN_OPTIONS=\"$ASAN_OPTIONS:detect_leaks=0\" ";
+#else
+  const std::string env;
+#endif
+  const auto mpi = RunCommand(env + "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
                               std::string(DAASIM_MPIEXEC) + " --oversubscribe -n 2 " + kExe +
                               " sweep " + sweep + " --quiet --out " + (dir / "mpi"));
   ASSERT_EQ(mpi.exit_code, 0) << mpi.output;
