@@ -1,17 +1,34 @@
 #include "daasim/render/gl_context.h"
 
 #include <cstdlib>
+#include <mutex>
 #include <string>
 
 #include "daasim/core/error.h"
 
 namespace daasim::render {
+namespace {
+
+// Sweeps make and destroy contexts on several threads at once. Context creation and
+// destruction go through one lock (Mesa's screen and LLVM set-up is process-wide), and
+// the environment is written once, before any context: setenv while another thread is
+// inside Mesa's getenv is a data race.
+std::mutex& ContextLifetimeMutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
 
 GlContext::GlContext(int llvmpipe_threads) {
+  std::lock_guard<std::mutex> lock(ContextLifetimeMutex());
   // Mesa reads LP_NUM_THREADS when the first context is made; a user's setting wins.
-  if (llvmpipe_threads >= 0 && std::getenv("LP_NUM_THREADS") == nullptr) {
-    setenv("LP_NUM_THREADS", std::to_string(llvmpipe_threads).c_str(), 0);
-  }
+  static std::once_flag env_once;
+  std::call_once(env_once, [&] {
+    if (llvmpipe_threads >= 0 && std::getenv("LP_NUM_THREADS") == nullptr) {
+      setenv("LP_NUM_THREADS", std::to_string(llvmpipe_threads).c_str(), 0);
+    }
+  });
   const int attribs[] = {OSMESA_FORMAT,
                          OSMESA_RGBA,
                          OSMESA_DEPTH_BITS,
@@ -36,7 +53,10 @@ GlContext::GlContext(int llvmpipe_threads) {
 }
 
 GlContext::~GlContext() {
-  if (ctx_ != nullptr) OSMesaDestroyContext(ctx_);
+  if (ctx_ == nullptr) return;
+  std::lock_guard<std::mutex> lock(ContextLifetimeMutex());
+  if (OSMesaGetCurrentContext() == ctx_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+  OSMesaDestroyContext(ctx_);
 }
 
 void GlContext::MakeCurrent() {
