@@ -1,6 +1,7 @@
 // The whole loop of `daasim run` (sim → render → CMO → HMM bank + Viterbi → eval, no
-// outputs) on the embedded default scenario at 1024×768: frames per second of wall time.
-// Baseline in the same run: the same frames with every stage on the calling thread.
+// outputs) on the embedded default scenario at 1024×768 — the whole engagement, run's
+// own start-up (GL context, cloud texture, likelihood table) included: frames per second
+// of wall time. Baseline in the same run: every stage on the calling thread.
 #include <benchmark/benchmark.h>
 
 #include "daasim/app/run.h"
@@ -9,22 +10,20 @@
 namespace daasim::app {
 namespace {
 
-constexpr int kFrames = 300;
-
 void RunLoop(benchmark::State& state, bool pipelined) {
   scenarios::ScenarioConfig config = scenarios::DefaultScenario();
-  config.max_frames = kFrames;
   config.output.plots = false;
   RunOptions options;  // empty out_dir: nothing written
   options.quiet = true;
   options.pipelined = pipelined;
   StageTimes last;
+  int64_t frames = 0;
   for (auto _ : state) {
     const RunResult r = RunScenario(config, options);
-    benchmark::DoNotOptimize(r.frames);
+    frames += r.frames;
     last = r.times;
   }
-  state.SetItemsProcessed(state.iterations() * kFrames);  // items/s = frames per second
+  state.SetItemsProcessed(frames);  // items/s = frames per second
   const double n = last.frames > 0 ? last.frames : 1;
   state.counters["render_ms"] = 1e3 * last.render_s / n;
   state.counters["hmm_ms"] = 1e3 * last.hmm_s / n;
@@ -33,10 +32,10 @@ void RunLoop(benchmark::State& state, bool pipelined) {
 }
 
 void BM_WholeLoopPipelined(benchmark::State& state) { RunLoop(state, true); }
-BENCHMARK(BM_WholeLoopPipelined)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5);
+BENCHMARK(BM_WholeLoopPipelined)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 void BM_WholeLoopSerial(benchmark::State& state) { RunLoop(state, false); }
-BENCHMARK(BM_WholeLoopSerial)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(5);
+BENCHMARK(BM_WholeLoopSerial)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 }  // namespace daasim::app
