@@ -83,6 +83,8 @@ TEST(DetectCommandTest, FolderInputRuns) {
 struct BadCase {
   std::string name, args, message;
 };
+// ctest lists the case by its flags, not by the struct's bytes.
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name << ": " << c.args; }
 
 class DetectBadInputTest : public ::testing::TestWithParam<BadCase> {};
 
