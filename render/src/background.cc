@@ -134,7 +134,8 @@ void BackgroundSample::Prepare(const View& view, const glm::dmat3& R_WC,
   gy_ = (height_ + kCellPx - 1) / kCellPx;
   const int nt = NumTerms();
   grid_.resize(static_cast<size_t>(gx_ + 1) * (gy_ + 1) * nt);
-  std::vector<double> corner_z(static_cast<size_t>(gx_ + 1) * (gy_ + 1));
+  std::vector<double>& corner_z = corner_z_;
+  corner_z.resize(static_cast<size_t>(gx_ + 1) * (gy_ + 1));
   for (int j = 0; j <= gy_; ++j)
     for (int i = 0; i <= gx_; ++i) {
       const double u = std::min(i * kCellPx, width_) - 0.5;
@@ -468,22 +469,27 @@ template <bool kVignette, bool kNoise, bool kFpn>
 void SensorRowT(const SensorParams& p, int y, const float* L, int width, float* dn_out) {
   const float yn = (float(y) - p.cy) / p.fy;
   const uint32_t row = uint32_t(y) << 13;
+  // Locals, so that gcc can prove them loop-invariant (see Span).
+  const float gain = p.gain, black = p.black, shot = p.shot, read2 = p.read2;
+  const float prnu = p.prnu, dsnu = p.dsnu, vignetting = p.vignetting;
+  const float cx = p.cx, inv_fx = 1.0f / p.fx;
+  const uint32_t frame_key = p.frame_key, pattern_key = p.pattern_key;
 #pragma omp simd
   for (int x = 0; x < width; ++x) {
-    float S = std::max(L[x] * p.gain, 0.0f);
+    float S = std::max(L[x] * gain, 0.0f);
     if constexpr (kVignette) {
-      const float xn = (float(x) - p.cx) / p.fx;
+      const float xn = (float(x) - cx) * inv_fx;
       const float c2 = 1.0f / (1.0f + xn * xn + yn * yn);
-      S *= 1.0f - p.vignetting * (1.0f - c2 * c2);
+      S *= 1.0f - vignetting * (1.0f - c2 * c2);
     }
-    float dn = S + p.black;
+    float dn = S + black;
     if constexpr (kNoise) {
       const uint32_t q = row | uint32_t(x);
       if constexpr (kFpn) {
-        S *= std::max(1.0f + p.prnu * Noise(q, p.pattern_key), 0.0f);
-        dn = S + p.black + p.dsnu * Noise(q, p.pattern_key ^ 0x5bd1e995u);
+        S *= std::max(1.0f + prnu * Noise(q, pattern_key), 0.0f);
+        dn = S + black + dsnu * Noise(q, pattern_key ^ 0x5bd1e995u);
       }
-      dn += std::sqrt(p.shot * S + p.read2) * Noise(q, p.frame_key);
+      dn += std::sqrt(shot * S + read2) * Noise(q, frame_key);
     }
     dn_out[x] = Clamp01(dn * (1.0f / 255.0f));
   }

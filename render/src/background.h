@@ -70,6 +70,7 @@ class BackgroundSample {
   int gx_ = 0, gy_ = 0;
   std::vector<float> grid_;
   std::vector<uint8_t> region_;
+  std::vector<double> corner_z_;  // set-up scratch (kept: no allocation per frame)
 };
 
 // Unit vector towards the sun in the world frame.

@@ -180,6 +180,7 @@ struct Renderer::Impl {
     glPixelStorei(GL_PACK_ALIGNMENT, 1);
   }
   ~Impl() {
+    ctx.MakeCurrent();  // the deletes below must reach this renderer's context
     for (auto& [k, m] : meshes) {
       glDeleteBuffers(1, &m.vbo);
       glDeleteVertexArrays(1, &m.vao);
@@ -579,7 +580,9 @@ struct Renderer::Impl {
       }
       if (d.point) {
         const double sx = reduce_cpu[d.reduce_index * 2], sa = reduce_cpu[d.reduce_index * 2 + 1];
-        const double energy = (sx - sa * bg_centre.At(d.u, d.v)) * (1.0 - d.weight);
+        // The background behind the point, for the unrotated camera.
+        const internal::BackgroundSample& centre = motion_n > 0 ? bg_centre : bg[0];
+        const double energy = (sx - sa * centre.At(d.u, d.v)) * (1.0 - d.weight);
         const double kk = M_SQRT1_2 / d.sigma;
         for (int y = op.y0; y < op.y1; ++y)
           for (int x = op.x0; x < op.x1; ++x) {
@@ -636,7 +639,7 @@ struct Renderer::Impl {
     if (static_cast<int>(bg.size()) < samples_n) bg.resize(samples_n);
     for (int k = 0; k < samples_n; ++k)
       bg[k].Prepare(view, motion_n > 0 ? view.R_WC * motion_R[k] : view.R_WC, cloud_tex);
-    if (reduce_used > 0) bg_centre.Prepare(view, view.R_WC, cloud_tex);
+    if (reduce_used > 0 && motion_n > 0) bg_centre.Prepare(view, view.R_WC, cloud_tex);
     BuildComposites(view);
     sensor.From(view);
   }
@@ -678,11 +681,17 @@ void Renderer::Render(const View& view, Image8* out) {
   m.Frame(view);
   const Intrinsics& k = view.intrinsics;
   if (!out->SameSize(k.width, k.height)) out->Resize(k.width, k.height);
-  m.pool.ParallelFor(k.height, [&](int begin, int end) {
+  // One pointer captured: std::function stores it inline (no allocation per frame).
+  struct Job {
+    Impl* m;
+    Image8* out;
+  } job{&m, out};
+  m.pool.ParallelFor(k.height, [&job](int begin, int end) {
     alignas(64) float L[kMaxImageSide], tmp[kMaxImageSide];
+    const int w = job.out->width();
     for (int y = begin; y < end; ++y) {
-      m.RadianceRow(y, L, tmp);
-      internal::SensorRow(m.sensor, y, L, k.width, out->row(y));
+      job.m->RadianceRow(y, L, tmp);
+      internal::SensorRow(job.m->sensor, y, L, w, job.out->row(y));
     }
   });
 }
@@ -692,9 +701,13 @@ void Renderer::RenderRadiance(const View& view, ImageF* out) {
   m.Frame(view);
   const Intrinsics& k = view.intrinsics;
   if (!out->SameSize(k.width, k.height)) out->Resize(k.width, k.height);
-  m.pool.ParallelFor(k.height, [&](int begin, int end) {
+  struct Job {
+    Impl* m;
+    ImageF* out;
+  } job{&m, out};
+  m.pool.ParallelFor(k.height, [&job](int begin, int end) {
     alignas(64) float tmp[kMaxImageSide];
-    for (int y = begin; y < end; ++y) m.RadianceRow(y, out->row(y), tmp);
+    for (int y = begin; y < end; ++y) job.m->RadianceRow(y, job.out->row(y), tmp);
   });
 }
 

@@ -106,6 +106,18 @@ TEST(RenderScene, SameSeedSameBytesOtherSeedDiffers) {
   EXPECT_FALSE(a == c);  // new noise per frame
 }
 
+TEST(RenderScene, RowsSharedByTwoThreadsGiveTheSameBytes) {
+  View v = PaperView();
+  v.clouds = {CloudLayer{}};
+  v.instances.push_back(
+      {testing::AssetPath("uav_boomerang.glb"), LookRotation({1, 0, 0}), {0, 300, 450}, 1.0, 0.0});
+  Image8 one, two;
+  SharedRenderer().Render(v, &one);
+  Renderer r2(RendererOptions{0, 2, nullptr});
+  r2.Render(v, &two);
+  EXPECT_TRUE(one == two);
+}
+
 // Pictures for people: a full scene at 450 m, and close views of the three models.
 TEST(RenderScene, WritesPictures) {
   View v = PaperView();
