@@ -644,6 +644,25 @@ struct Renderer::Impl {
     sensor.From(view);
   }
 
+  // The frame's set-up, then every row y through write_row(*this, y, L, tmp, out row) on
+  // the pool; L and tmp are per-thread scratch rows.
+  template <class T, class WriteRow>
+  void RenderRows(const View& view, ImageT<T>* out, WriteRow write_row) {
+    Frame(view);
+    const Intrinsics& k = view.intrinsics;
+    if (!out->SameSize(k.width, k.height)) out->Resize(k.width, k.height);
+    // One pointer captured: std::function stores it inline (no allocation per frame).
+    struct Job {
+      const Impl* m;
+      ImageT<T>* out;
+      WriteRow* write_row;
+    } job{this, out, &write_row};
+    pool.ParallelFor(k.height, [&job](int begin, int end) {
+      alignas(64) float L[kMaxImageSide], tmp[kMaxImageSide];
+      for (int y = begin; y < end; ++y) (*job.write_row)(*job.m, y, L, tmp, job.out->row(y));
+    });
+  }
+
   GlContext ctx;
   std::shared_ptr<ModelCache> cache;
   WorkerPool pool;
@@ -677,37 +696,15 @@ Renderer::Renderer(RendererOptions options) : impl_(std::make_unique<Impl>(optio
 Renderer::~Renderer() = default;
 
 void Renderer::Render(const View& view, Image8* out) {
-  Impl& m = *impl_;
-  m.Frame(view);
-  const Intrinsics& k = view.intrinsics;
-  if (!out->SameSize(k.width, k.height)) out->Resize(k.width, k.height);
-  // One pointer captured: std::function stores it inline (no allocation per frame).
-  struct Job {
-    Impl* m;
-    Image8* out;
-  } job{&m, out};
-  m.pool.ParallelFor(k.height, [&job](int begin, int end) {
-    alignas(64) float L[kMaxImageSide], tmp[kMaxImageSide];
-    const int w = job.out->width();
-    for (int y = begin; y < end; ++y) {
-      job.m->RadianceRow(y, L, tmp);
-      internal::SensorRow(job.m->sensor, y, L, w, job.out->row(y));
-    }
+  impl_->RenderRows(view, out, [](const Impl& m, int y, float* L, float* tmp, uint8_t* row) {
+    m.RadianceRow(y, L, tmp);
+    internal::SensorRow(m.sensor, y, L, m.bg[0].width(), row);
   });
 }
 
 void Renderer::RenderRadiance(const View& view, ImageF* out) {
-  Impl& m = *impl_;
-  m.Frame(view);
-  const Intrinsics& k = view.intrinsics;
-  if (!out->SameSize(k.width, k.height)) out->Resize(k.width, k.height);
-  struct Job {
-    Impl* m;
-    ImageF* out;
-  } job{&m, out};
-  m.pool.ParallelFor(k.height, [&job](int begin, int end) {
-    alignas(64) float tmp[kMaxImageSide];
-    for (int y = begin; y < end; ++y) job.m->RadianceRow(y, job.out->row(y), tmp);
+  impl_->RenderRows(view, out, [](const Impl& m, int y, float*, float* tmp, float* row) {
+    m.RadianceRow(y, row, tmp);
   });
 }
 
