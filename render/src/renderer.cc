@@ -27,6 +27,16 @@ constexpr int kPointTile = 64;      // point-model tile, texels per side
 constexpr int kMaxInstances = 64;   // point instances per frame (reduce texture width)
 constexpr int kMinTileSide = 1024;  // mesh tile; grows on demand
 
+// One line on stderr with GL's log, then an internal error (shaders are ours).
+template <class GetLog>
+void CheckGl(GLint ok, const char* what, GetLog get_log) {
+  if (ok) return;
+  char log[4096];
+  get_log(static_cast<GLsizei>(sizeof(log)), log);
+  std::fprintf(stderr, "daasim render: %s failed:\n%s\n", what, log);
+  DAASIM_CHECK(false && "shader program");
+}
+
 GLuint Compile(GLenum type, const std::string& src) {
   GLuint s = glCreateShader(type);
   const char* p = src.c_str();
@@ -34,12 +44,7 @@ GLuint Compile(GLenum type, const std::string& src) {
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetShaderInfoLog(s, sizeof(log), nullptr, log);
-    std::fprintf(stderr, "daasim render: shader compile failed:\n%s\n", log);
-    DAASIM_CHECK(false && "shader compile");
-  }
+  CheckGl(ok, "shader compile", [&](GLsizei n, char* log) { glGetShaderInfoLog(s, n, nullptr, log); });
   return s;
 }
 
@@ -53,12 +58,7 @@ GLuint Link(const std::string& defines, const std::string& vs, const std::string
   glLinkProgram(p);
   GLint ok = 0;
   glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetProgramInfoLog(p, sizeof(log), nullptr, log);
-    std::fprintf(stderr, "daasim render: program link failed:\n%s\n", log);
-    DAASIM_CHECK(false && "program link");
-  }
+  CheckGl(ok, "program link", [&](GLsizei n, char* log) { glGetProgramInfoLog(p, n, nullptr, log); });
   glDeleteShader(a);
   glDeleteShader(b);
   return p;
@@ -67,20 +67,16 @@ GLuint Link(const std::string& defines, const std::string& vs, const std::string
 struct Texture {
   GLuint id = 0;
   int w = 0, h = 0;
-  void Create(GLenum internal, GLenum format, GLenum type, int width, int height, GLenum filter,
-              GLenum wrap, const void* data = nullptr, bool mip = false) {
+  void Create(GLenum internal, GLenum format, GLenum type, int width, int height) {
     if (id == 0) glGenTextures(1, &id);
     w = width;
     h = height;
     glBindTexture(GL_TEXTURE_2D, id);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, internal, width, height, 0, format, type, data);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
-                    mip ? GL_LINEAR_MIPMAP_LINEAR : static_cast<GLint>(filter));
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap);
-    if (mip) glGenerateMipmap(GL_TEXTURE_2D);
+    glTexImage2D(GL_TEXTURE_2D, 0, internal, width, height, 0, format, type, nullptr);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   }
   ~Texture() {
     if (id) glDeleteTextures(1, &id);
@@ -153,7 +149,7 @@ struct Draw {  // one instance's work this frame
   int reduce_index = 0;
   int pos_n = 1;
   int rect_x0 = 0, rect_y0 = 0, rect_x1 = 0, rect_y1 = 0;  // pixels redrawn
-  int atlas_x = 0, psf_r = 0;
+  int atlas_x = 0;
   std::array<glm::vec2, 32> pos;
 };
 
@@ -167,10 +163,9 @@ struct Renderer::Impl {
     down_prog = Link("", kFullscreenVs, kDownsampleFs);
     reduce_prog = Link("", kFullscreenVs, kReduceFs);
     glGenVertexArrays(1, &empty_vao);
-    reduce_tex.Create(GL_RG32F, GL_RG, GL_FLOAT, kMaxInstances, 1, GL_NEAREST, GL_CLAMP_TO_EDGE);
+    reduce_tex.Create(GL_RG32F, GL_RG, GL_FLOAT, kMaxInstances, 1);
     reduce_fb.Attach(reduce_tex, false);
-    point_tile.Create(GL_RG32F, GL_RG, GL_FLOAT, kPointTile, kPointTile, GL_NEAREST,
-                      GL_CLAMP_TO_EDGE);
+    point_tile.Create(GL_RG32F, GL_RG, GL_FLOAT, kPointTile, kPointTile);
     point_fb.Attach(point_tile, true);
     EnsureMeshTile(kMinTileSide, kMinTileSide);
     EnsureAtlas(256, 256);
@@ -205,7 +200,7 @@ struct Renderer::Impl {
     if (mesh_tile.w >= w && mesh_tile.h >= h) return;
     w = std::max(w, mesh_tile.w);
     h = std::max(h, mesh_tile.h);
-    mesh_tile.Create(GL_RG32F, GL_RG, GL_FLOAT, w, h, GL_NEAREST, GL_CLAMP_TO_EDGE);
+    mesh_tile.Create(GL_RG32F, GL_RG, GL_FLOAT, w, h);
     mesh_fb.Attach(mesh_tile, true);
   }
 
@@ -213,7 +208,7 @@ struct Renderer::Impl {
     if (atlas.w >= w && atlas.h >= h) return;
     w = std::max(w, atlas.w);
     h = std::max(h, atlas.h);
-    atlas.Create(GL_RG32F, GL_RG, GL_FLOAT, w, h, GL_NEAREST, GL_CLAMP_TO_EDGE);
+    atlas.Create(GL_RG32F, GL_RG, GL_FLOAT, w, h);
     atlas_fb.Attach(atlas, false);
   }
 
@@ -282,6 +277,7 @@ struct Renderer::Impl {
 
   // Decides per instance: point source, mesh, or both (blend band).
   void Plan(const View& view) {
+    psf.Set(view.sensor.psf_sigma_px);
     const Intrinsics& k = view.intrinsics;
     const Sensor& s = view.sensor;
     const double f = std::sqrt(k.fx * k.fy);
@@ -355,7 +351,7 @@ struct Renderer::Impl {
       d.pos_n = nm;
       const double sig_geo = 0.25 * std::min(st.extent_px, hi);
       d.sigma = std::max(std::sqrt(s.psf_sigma_px * s.psf_sigma_px + sig_geo * sig_geo), 1e-3);
-      const int psf_r = s.psf_sigma_px > 0 ? std::min(23, int(std::ceil(3 * s.psf_sigma_px))) : 0;
+      const int psf_r = psf.radius;
       const double margin = std::max(4 * d.sigma, double(psf_r)) + 2 + motion;
       if (umax + margin < -0.5 || umin - margin > k.width - 0.5 || vmax + margin < -0.5 ||
           vmin - margin > k.height - 0.5)
@@ -402,7 +398,6 @@ struct Renderer::Impl {
           atlas_h = std::max(atlas_h, d.rh);
         }
       }
-      d.psf_r = psf_r;
       const double mg = std::max(4 * d.sigma, double(psf_r)) + 1 + motion;
       d.rect_x0 = std::clamp(int(std::floor(x0 - mg)), 0, k.width);
       d.rect_x1 = std::clamp(int(std::ceil(x1 + mg)) + 1, 0, k.width);
@@ -452,7 +447,6 @@ struct Renderer::Impl {
         glBindFramebuffer(GL_FRAMEBUFFER, reduce_fb.id);
         glViewport(d.reduce_index, 0, 1, 1);
         glUseProgram(reduce_prog);
-        glUniform4f(kRectNdc, 0, 0, 0, 0);
         glUniform2i(kRedN, kPointTile, kPointTile);
         const double area = (d.u1 - d.u0) * (d.v1 - d.v0) / double(kPointTile * kPointTile);
         glUniform1f(kRedArea, float(area));
@@ -472,7 +466,6 @@ struct Renderer::Impl {
         glBindFramebuffer(GL_FRAMEBUFFER, atlas_fb.id);
         glViewport(d.atlas_x, 0, d.cw, d.rh);
         glUseProgram(down_prog);
-        glUniform4f(kRectNdc, 0, 0, 0, 0);
         glUniform2i(kDownOrigin, d.atlas_x, 0);
         glUniform1i(kDownSS, d.ss);
         glUniform1f(kDownWeight, float(d.weight));
@@ -501,22 +494,13 @@ struct Renderer::Impl {
   // Each target becomes an affine map L ← a·L + b over its pixel rectangle: the mesh
   // (PSF-blurred coverage A and premultiplied radiance P: a = 1 − A, b = P) and the point
   // source (b += E · pixel-integrated Gaussian). Maps are applied far to near.
-  void BuildComposites(const View& view) {
+  void BuildComposites() {
     ops.clear();
     op_a.clear();
     op_b.clear();
     if (draws_n == 0) return;
-    const double sg = view.sensor.psf_sigma_px;
-    std::array<double, 24> w{};
-    int psf_r = 0;
-    if (sg > 0) {
-      psf_r = std::min(23, int(std::ceil(3 * sg)));
-      double sum = 0;
-      for (int j = -psf_r; j <= psf_r; ++j) sum += std::exp(-0.5 * j * j / (sg * sg));
-      for (int j = 0; j <= psf_r; ++j) w[j] = std::exp(-0.5 * j * j / (sg * sg)) / sum;
-    } else {
-      w[0] = 1;
-    }
+    const int psf_r = psf.radius;
+    const std::array<double, 24>& w = psf.weights;
     std::array<int, kMaxInstances> order{};
     for (int i = 0; i < draws_n; ++i) order[i] = i;
     std::sort(order.begin(), order.begin() + draws_n,
@@ -640,7 +624,7 @@ struct Renderer::Impl {
     for (int k = 0; k < samples_n; ++k)
       bg[k].Prepare(view, motion_n > 0 ? view.R_WC * motion_R[k] : view.R_WC, cloud_tex);
     if (reduce_used > 0 && motion_n > 0) bg_centre.Prepare(view, view.R_WC, cloud_tex);
-    BuildComposites(view);
+    BuildComposites();
     sensor.From(view);
   }
 
@@ -687,6 +671,22 @@ struct Renderer::Impl {
     size_t offset;
   };
   std::vector<Composite> ops;
+  // The optics PSF as a discrete normalised kernel (radius ⌈3σ⌉ ≤ 23; σ = 0: identity).
+  struct PsfKernel {
+    int radius = 0;
+    std::array<double, 24> weights{};
+    void Set(double sigma) {
+      weights = {};
+      radius = sigma > 0 ? std::min(23, int(std::ceil(3 * sigma))) : 0;
+      if (radius == 0) {
+        weights[0] = 1;
+        return;
+      }
+      double sum = 0;
+      for (int j = -radius; j <= radius; ++j) sum += std::exp(-0.5 * j * j / (sigma * sigma));
+      for (int j = 0; j <= radius; ++j) weights[j] = std::exp(-0.5 * j * j / (sigma * sigma)) / sum;
+    }
+  } psf;
   std::vector<internal::BackgroundSample> bg;
   internal::BackgroundSample bg_centre;
   internal::SensorParams sensor;

@@ -12,16 +12,10 @@ enum CommonLoc { kLocSunW = 0, kLocSkyA = 1, kLocSkyB = 2, kLocBeta = 3 };
 
 inline constexpr const char* kCommonGlsl = R"(
 layout(location = 0) uniform vec3 uSunW;   // unit vector towards the sun, world
-layout(location = 1) uniform vec4 uSkyA;   // horizon L, zenith L, 1/sin(e0), glow
+layout(location = 1) uniform vec4 uSkyA;   // horizon L, (unused), (unused), glow
 layout(location = 2) uniform vec4 uSkyB;   // 1/(1 − cos γ0), sun-side brightening
 layout(location = 3) uniform float uBeta;  // haze extinction 3.912/V per metre
 
-// Sky radiance; written with sin(e) = d.z and 1 − cos γ so it needs no asin/acos.
-float SkyRadiance(vec3 d) {
-  float cg = dot(d, uSunW);
-  return uSkyA.y + (uSkyA.x - uSkyA.y) * exp(-max(d.z, 0.0) * uSkyA.z) +
-         uSkyA.w * exp(-(1.0 - cg) * uSkyB.x) + uSkyB.y * 0.5 * (1.0 + cg);
-}
 // In-scattered airlight limit: the horizon sky in the ray's azimuth.
 float Airlight(vec3 d) {
   float l2 = dot(d.xy, d.xy);
@@ -39,18 +33,11 @@ float HazeA(float L, float dist, float air) {
 float Haze(float L, float dist, vec3 d) { return HazeA(L, dist, Airlight(d)); }
 )";
 
-// Full-screen triangle, and a rectangle given in NDC.
-enum FullscreenLoc { kRectNdc = 200 };
+// Full-screen triangle (the reduce and downsample passes draw into small viewports).
 inline constexpr const char* kFullscreenVs = R"(
-layout(location = 200) uniform vec4 uRectNdc;  // x0, y0, x1, y1; zero = full screen
 void main() {
-  if (uRectNdc == vec4(0.0)) {
-    vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
-    gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
-  } else {
-    vec2 p = vec2(gl_VertexID & 1, (gl_VertexID >> 1) & 1);
-    gl_Position = vec4(mix(uRectNdc.xy, uRectNdc.zw, p), 0.0, 1.0);
-  }
+  vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2);
+  gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);
 }
 )";
 
