@@ -148,14 +148,23 @@ void RequireMap(const YAML::Node& n, const std::string& file, const std::string&
   if (!n.IsMap()) throw Error("expected a map of " + what, NodeText(n), Where(file, n));
 }
 
-// grid: {key: [values] | {start, stop, step}}.
-SweepParameter ParseGridAxis(const std::string& key, const YAML::Node& v, const std::string& file,
-                             const YAML::Node& key_node) {
+// A parameter for scenario key `key` (checked against the schema), its type and place.
+SweepParameter NewParameter(const std::string& key, const std::string& file,
+                            const YAML::Node& key_node, const DocRow** row) {
   SweepParameter p;
   p.key = key;
   p.where = Where(file, key_node);
-  const DocRow& row = CheckKey(key, p.where);
-  p.integer = row.type == "integer";
+  *row = &CheckKey(key, p.where);
+  p.integer = (*row)->type == "integer";
+  return p;
+}
+
+// grid: {key: [values] | {start, stop, step}}.
+SweepParameter ParseGridAxis(const std::string& key, const YAML::Node& v, const std::string& file,
+                             const YAML::Node& key_node) {
+  const DocRow* row_ptr = nullptr;
+  SweepParameter p = NewParameter(key, file, key_node, &row_ptr);
+  const DocRow& row = *row_ptr;
   if (v.IsSequence()) {
     if (v.size() == 0) throw Error("empty list of values", "[]", Where(file, v) + ": grid." + key);
     for (const auto& item : v) {
@@ -204,11 +213,9 @@ SweepParameter ParseGridAxis(const std::string& key, const YAML::Node& v, const 
 // [..]}}.
 SweepParameter ParseRandom(const std::string& key, const YAML::Node& v, const std::string& file,
                            const YAML::Node& key_node) {
-  SweepParameter p;
-  p.key = key;
-  p.where = Where(file, key_node);
-  const DocRow& row = CheckKey(key, p.where);
-  p.integer = row.type == "integer";
+  const DocRow* row_ptr = nullptr;
+  SweepParameter p = NewParameter(key, file, key_node, &row_ptr);
+  const DocRow& row = *row_ptr;
   const std::string ctx = ": random." + key;
   if (!v.IsMap() || v.size() != 1) {
     throw Error(
