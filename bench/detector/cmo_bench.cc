@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "bench_stats.h"
 #include "daasim/core/rng.h"
 #include "daasim/detector/cmo.h"
 #include "daasim/detector/cv_interop.h"
@@ -55,12 +56,7 @@ void BM_CmoOpenCv(benchmark::State& state) {
   }
   cv::setNumThreads(-1);
 }
-BENCHMARK(BM_CmoOpenCv)
-    ->Arg(1)
-    ->Arg(2)
-    ->ArgName("threads")
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CmoOpenCv)->Arg(1)->Arg(2)->ArgName("threads")->Apply(bench::PerFrame);
 
 void BM_Cmo(benchmark::State& state) {
   const Image8 in = RealisticFrame();
@@ -72,7 +68,7 @@ void BM_Cmo(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_Cmo)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Cmo)->Arg(1)->Arg(2)->ArgName("threads")->Apply(bench::PerFrame);
 
 }  // namespace
 }  // namespace daasim::detector

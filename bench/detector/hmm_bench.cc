@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "bench_stats.h"
 #include "daasim/core/image.h"
 #include "daasim/core/rng.h"
 #include "daasim/detector/hmm_bank.h"
@@ -58,8 +59,7 @@ BENCHMARK(BM_HmmBank)
     ->Args({1, 2})
     ->Args({3, 1})
     ->Args({3, 2})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->Apply(bench::PerFrame);
 
 void BM_HmmBankReference(benchmark::State& state) {
   HmmConfig config;
@@ -72,12 +72,7 @@ void BM_HmmBankReference(benchmark::State& state) {
     benchmark::DoNotOptimize(out.eta);
   }
 }
-BENCHMARK(BM_HmmBankReference)
-    ->ArgNames({"radius"})
-    ->Arg(2)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MinTime(1.0);
+BENCHMARK(BM_HmmBankReference)->ArgNames({"radius"})->Arg(2)->Apply(bench::PerFrame)->MinTime(1.0);
 
 }  // namespace
 }  // namespace daasim::detector

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "bench_stats.h"
 #include "daasim/core/rng.h"
 #include "daasim/detector/viterbi.h"
 
@@ -50,8 +51,7 @@ void BM_Viterbi(benchmark::State& state) {
 BENCHMARK(BM_Viterbi)
     ->ArgsProduct({{1, 2}, {2, 0}})
     ->ArgNames({"threads", "nms_radius"})
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond);
+    ->Apply(bench::PerFrame);
 
 }  // namespace
 }  // namespace daasim::detector
