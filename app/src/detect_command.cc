@@ -178,7 +178,10 @@ int DetectCommand(const std::vector<std::string>& args) {
           WriteFloatMap(out, "hmm" + std::to_string(f), k, detector::AsMat(hmm->posterior(f)));
         }
       }
-      if (viterbi) WriteFloatMap(out, "viterbi", k, detector::AsMat(viterbi->dmax()));
+      if (viterbi) {
+        const ImageF dmax = viterbi->dmax();
+        WriteFloatMap(out, "viterbi", k, detector::AsMat(dmax));
+      }
     }
     ++k;
     progress.Update(k);

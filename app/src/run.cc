@@ -243,10 +243,9 @@ RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions&
 
   char line[320];
   cv::Mat overlay;
-  auto score_row = [&](const FramePacket& p, const char* name, const ImageF& map,
-                       const eval::Estimate& e, double threshold, eval::RunScorer* scorer) {
-    const eval::TruthSample ts = ToTruthSample(p.truth);
-    const eval::FrameScore s = eval::ScoreFrame(map, ts, e, threshold, config.eval);
+  auto score_row = [&](const FramePacket& p, const char* name, const eval::TruthSample& ts,
+                       const eval::Estimate& e, const eval::FrameScore& s,
+                       eval::RunScorer* scorer) {
     scorer->Add(ts, s);
     if (!files) return;
     std::snprintf(line, sizeof(line), "%d,%.6f,%.4f,%s,%.17g,%d,%d,%.4f,%d,%d,%d,%.6f,%.6f,%.6f\n",
@@ -279,14 +278,20 @@ RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions&
       auto t2 = Clock::now();
       times.hmm_s += std::chrono::duration<double>(t1 - t0).count();
       times.viterbi_s += std::chrono::duration<double>(t2 - t1).count();
+      const eval::TruthSample ts = ToTruthSample(p->truth);
       if (h) {
         hmm_est = eval::Estimate{h->eta, h->row, h->col};
-        score_row(*p, "hmm", hmm->posterior(h->dominant), *hmm_est, config.detector.hmm_threshold,
+        score_row(*p, "hmm", ts, *hmm_est,
+                  eval::ScoreFrame(hmm->posterior_unnormalised(h->dominant),
+                                   1.0 / hmm->posterior_mass(h->dominant), ts, *hmm_est,
+                                   config.detector.hmm_threshold, config.eval),
                   &hmm_scorer);
       }
       if (v) {
         viterbi_est = eval::Estimate{v->statistic, v->row, v->col};
-        score_row(*p, "viterbi", viterbi->dmax(), *viterbi_est, config.detector.viterbi_threshold,
+        score_row(*p, "viterbi", ts, *viterbi_est,
+                  eval::ScoreFrame(viterbi->dmax_state(), detector::kViterbiStateScale, ts,
+                                   *viterbi_est, config.detector.viterbi_threshold, config.eval),
                   &viterbi_scorer);
       }
       auto t3 = Clock::now();
@@ -308,7 +313,10 @@ RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions&
       if (out_cfg.maps) {
         WriteFloatMap(*out, "cmo", p->truth.frame, detector::AsMat(p->cmo));
         if (h) WriteFloatMap(*out, "hmm", p->truth.frame, detector::AsMat(hmm->posterior(h->dominant)));
-        if (v) WriteFloatMap(*out, "viterbi", p->truth.frame, detector::AsMat(viterbi->dmax()));
+        if (v) {
+          const ImageF dmax = viterbi->dmax();
+          WriteFloatMap(*out, "viterbi", p->truth.frame, detector::AsMat(dmax));
+        }
       }
       times.write_s += Since(t3);
       ring.Release(p);

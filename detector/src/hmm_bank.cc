@@ -461,9 +461,25 @@ void HmmBank::SweepStripR(int strip, const Image8& cmo) {
   }
 }
 
-const ImageF& HmmBank::posterior(int filter) const {
-  DAASIM_REQUIRE(filter >= 0 && filter < kHmmNumFilters, "HmmBank::posterior", filter,
+namespace {
+void RequireFilterIndex(int filter, const char* where) {
+  DAASIM_REQUIRE(filter >= 0 && filter < kHmmNumFilters, where, filter,
                  "filter index must be 0..3");
+}
+}  // namespace
+
+const ImageF& HmmBank::posterior_unnormalised(int filter) const {
+  RequireFilterIndex(filter, "HmmBank::posterior_unnormalised");
+  return alpha_[static_cast<size_t>(filter)];
+}
+
+double HmmBank::posterior_mass(int filter) const {
+  RequireFilterIndex(filter, "HmmBank::posterior_mass");
+  return mass_[static_cast<size_t>(filter)];
+}
+
+const ImageF& HmmBank::posterior(int filter) const {
+  RequireFilterIndex(filter, "HmmBank::posterior");
   const size_t f = static_cast<size_t>(filter);
   if (!posterior_fresh_[f]) {
     ImageF& p = posterior_[f];

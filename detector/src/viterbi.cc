@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 namespace daasim::detector {
 
@@ -23,12 +24,27 @@ namespace {
 // L1-resident line buffer before the row is overwritten in place, so the D images are
 // read once and written once per frame.
 //
-// The fixed-point rule, shared by the fast path and the reference (viterbi.h): with
-// A = 2^16 - B, D = (A·256·Y + 2^15 + B·m) >> 16. A·256·Y + B·m <= 2^16·255·256, so
-// uint32 holds it and D <= 255·256 again. Integer arithmetic: nothing to contract.
-inline uint32_t Scaled(uint32_t a, uint8_t y) { return ((a * y) << 8) + 0x8000u; }
-inline uint16_t Blend(uint32_t ay, uint32_t b, uint16_t m) {
-  return static_cast<uint16_t>((ay + b * m) >> 16);
+// The fixed-point rule, shared by the fast path and the reference (viterbi.h), with
+// A = 2^16 - B: D = (A·256·Y + 2^15 + B·m) >> 16. It is evaluated exactly from 16-bit
+// halves of the two products (vpmulhuw/vpmullw: 32 lanes per AVX-512 instruction, where
+// uint32 products give 16 and need widening). A·256·Y + 2^15 = y_high·2^16 + y_low;
+// B·m = MulHigh·2^16 + MulLow; the sum's >> 16 is the two high halves plus the carry of
+// the low halves. The result is <= 255·256 (viterbi.h), so the uint16 sum cannot wrap.
+inline uint16_t MulHigh(uint16_t x, uint16_t y) {
+  return static_cast<uint16_t>((uint32_t{x} * y) >> 16);
+}
+inline uint16_t MulLow(uint16_t x, uint16_t y) { return static_cast<uint16_t>(x * y); }
+inline uint16_t Shifted(uint8_t y) { return static_cast<uint16_t>(y << 8); }
+// + 2^15 on the low half: flips its top bit and carries where that bit was set.
+inline uint16_t YLow(uint16_t a, uint8_t y) {
+  return static_cast<uint16_t>(MulLow(a, Shifted(y)) ^ 0x8000u);
+}
+inline uint16_t YHigh(uint16_t a, uint8_t y) {
+  return static_cast<uint16_t>(MulHigh(a, Shifted(y)) + (MulLow(a, Shifted(y)) >> 15));
+}
+inline uint16_t Blend(uint16_t y_high, uint16_t y_low, uint16_t b, uint16_t m) {
+  const uint16_t low = MulLow(b, m), sum = static_cast<uint16_t>(low + y_low);
+  return static_cast<uint16_t>(MulHigh(b, m) + y_high + (sum < low ? 1 : 0));
 }
 
 inline float GreyLevel(uint16_t d) { return static_cast<float>(d) * kViterbiStateScale; }
@@ -67,33 +83,44 @@ void HorizontalMax(const uint16_t* src, int dcol, uint16_t* dst, int n, int lead
 }
 
 // One row of all four cells from the horizontal maxima h of their old rows (row i, and
-// the row i-drow it also looks back to): d = Blend(Scaled(a, y), b, max(h_row_i, h_other));
+// the row i-drow it also looks back to): d = Blend(y terms, b, max(h_row_i, h_other));
 // the new rows go to d0..d3 in the images and their max, in grey levels, to dmax.
-// Returns the row's maximum of D_max as state. Not inlined: inlined into the sweep,
-// gcc 12 loses the restrict guarantees and runs the loop scalar.
-[[gnu::noinline]] uint16_t UpdateRow(const uint8_t* __restrict y, uint32_t a, uint32_t b,
-                                     const uint16_t* __restrict h0, const uint16_t* __restrict o0,
-                                     const uint16_t* __restrict h1, const uint16_t* __restrict o1,
-                                     const uint16_t* __restrict h2, const uint16_t* __restrict o2,
-                                     const uint16_t* __restrict h3, const uint16_t* __restrict o3,
-                                     uint16_t* __restrict d0, uint16_t* __restrict d1,
-                                     uint16_t* __restrict d2, uint16_t* __restrict d3,
-                                     float* __restrict dmax, int n) {
+// Returns the row's maximum of D_max as state. With R > 0 it also takes NMS's vertical
+// pass for row i - R: column_max = max of D_max over rows i-2R..i (p[0..2R-1] the rows
+// above), done here, where it hides in the time the loop waits for memory. Not inlined:
+// inlined into the sweep, gcc 12 loses the restrict guarantees and runs the loop scalar.
+template <int R>
+[[gnu::noinline]] uint16_t UpdateRow(
+    const uint8_t* __restrict y, uint16_t a, uint16_t b, const uint16_t* __restrict h0,
+    const uint16_t* __restrict o0, const uint16_t* __restrict h1, const uint16_t* __restrict o1,
+    const uint16_t* __restrict h2, const uint16_t* __restrict o2, const uint16_t* __restrict h3,
+    const uint16_t* __restrict o3, uint16_t* __restrict d0, uint16_t* __restrict d1,
+    uint16_t* __restrict d2, uint16_t* __restrict d3, uint16_t* __restrict dmax,
+    const uint16_t* __restrict p0, const uint16_t* __restrict p1, const uint16_t* __restrict p2,
+    const uint16_t* __restrict p3, const uint16_t* __restrict p4, const uint16_t* __restrict p5,
+    uint16_t* __restrict column_max, int n) {
+  static_assert(R >= 0 && R <= 3, "p0..p5 hold at most 2R = 6 rows");
   uint16_t row_max = 0;
 #pragma omp simd reduction(max : row_max)
   for (int j = 0; j < n; ++j) {
-    const uint32_t ay = Scaled(a, y[j]);
-    const uint16_t v0 = Blend(ay, b, Max(h0[j], o0[j]));
-    const uint16_t v1 = Blend(ay, b, Max(h1[j], o1[j]));
-    const uint16_t v2 = Blend(ay, b, Max(h2[j], o2[j]));
-    const uint16_t v3 = Blend(ay, b, Max(h3[j], o3[j]));
+    const uint16_t y_high = YHigh(a, y[j]), y_low = YLow(a, y[j]);
+    const uint16_t v0 = Blend(y_high, y_low, b, Max(h0[j], o0[j]));
+    const uint16_t v1 = Blend(y_high, y_low, b, Max(h1[j], o1[j]));
+    const uint16_t v2 = Blend(y_high, y_low, b, Max(h2[j], o2[j]));
+    const uint16_t v3 = Blend(y_high, y_low, b, Max(h3[j], o3[j]));
     d0[j] = v0;
     d1[j] = v1;
     d2[j] = v2;
     d3[j] = v3;
     const uint16_t m = Max(Max(v0, v1), Max(v2, v3));
-    dmax[j] = GreyLevel(m);
+    dmax[j] = m;
     row_max = Max(row_max, m);
+    if constexpr (R > 0) {
+      uint16_t c = Max(m, Max(p0[j], p1[j]));
+      if constexpr (R > 1) c = Max(c, Max(p2[j], p3[j]));
+      if constexpr (R > 2) c = Max(c, Max(p4[j], p5[j]));
+      column_max[j] = c;
+    }
   }
   return row_max;
 }
@@ -109,49 +136,55 @@ static_assert(kViterbiCells[0].drow == 1 && kViterbiCells[0].dcol == 1 &&
 // rows/columns repeated: a repeated edge value is inside the window anyway, so the
 // maximum is the one over the in-image pixels only. Kept where dmax equals it.
 
-// Radius known at compile time: one pass over the rows, one over the columns.
+// The horizontal pass on a finished column_max row (kGuard pixels of room either side).
 template <int R>
-void SuppressRowFixed(const ImageF& dmax, int q, float* __restrict column_max,
-                      uint8_t* __restrict out) {
-  const int w = dmax.width(), h = dmax.height();
-  const float* rows[2 * R + 1];
-  for (int t = 0; t <= 2 * R; ++t) rows[t] = dmax.row(std::clamp(q - R + t, 0, h - 1));
-#pragma omp simd
-  for (int j = 0; j < w; ++j) {
-    float m = rows[0][j];
-    for (int t = 1; t <= 2 * R; ++t) m = Max(m, rows[t][j]);
-    column_max[j] = m;
-  }
+void KeepRow(const uint16_t* __restrict center, uint16_t* __restrict column_max,
+             uint8_t* __restrict out, int w) {
   for (int t = 1; t <= R; ++t) {
     column_max[-t] = column_max[0];
     column_max[w - 1 + t] = column_max[w - 1];
   }
-  const float* center = rows[R];
 #pragma omp simd
   for (int j = 0; j < w; ++j) {
-    float m = column_max[j - R];
+    uint16_t m = column_max[j - R];
     for (int t = 1; t <= 2 * R; ++t) m = Max(m, column_max[j - R + t]);
     out[j] = center[j] >= m;
   }
 }
 
-void MaxIntoF(float* __restrict dst, const float* __restrict src, int n) {
+// Radius known at compile time: one pass over the rows, one over the columns.
+template <int R>
+void SuppressRowFixed(const ViterbiState& dmax, int q, uint16_t* __restrict column_max,
+                      uint8_t* __restrict out) {
+  const int w = dmax.width(), h = dmax.height();
+  const uint16_t* rows[2 * R + 1];
+  for (int t = 0; t <= 2 * R; ++t) rows[t] = dmax.row(std::clamp(q - R + t, 0, h - 1));
+#pragma omp simd
+  for (int j = 0; j < w; ++j) {
+    uint16_t m = rows[0][j];
+    for (int t = 1; t <= 2 * R; ++t) m = Max(m, rows[t][j]);
+    column_max[j] = m;
+  }
+  KeepRow<R>(rows[R], column_max, out, w);
+}
+
+void MaxInto(uint16_t* __restrict dst, const uint16_t* __restrict src, int n) {
 #pragma omp simd
   for (int j = 0; j < n; ++j) dst[j] = Max(dst[j], src[j]);
 }
 
 // Any radius: one pass per tap.
-void SuppressRowAny(const ImageF& dmax, int q, int r, float* __restrict column_max,
-                    float* __restrict window_max, uint8_t* __restrict out) {
+void SuppressRowAny(const ViterbiState& dmax, int q, int r, uint16_t* __restrict column_max,
+                    uint16_t* __restrict window_max, uint8_t* __restrict out) {
   const int w = dmax.width(), h = dmax.height();
   const int r0 = std::max(0, q - r), r1 = std::min(h - 1, q + r);
-  std::memcpy(column_max, dmax.row(r0), sizeof(float) * w);
-  for (int rr = r0 + 1; rr <= r1; ++rr) MaxIntoF(column_max, dmax.row(rr), w);
+  std::memcpy(column_max, dmax.row(r0), sizeof(uint16_t) * w);
+  for (int rr = r0 + 1; rr <= r1; ++rr) MaxInto(column_max, dmax.row(rr), w);
   std::fill(column_max - r, column_max, column_max[0]);
   std::fill(column_max + w, column_max + w + r, column_max[w - 1]);
-  std::memcpy(window_max, column_max - r, sizeof(float) * w);
-  for (int t = 1; t <= 2 * r; ++t) MaxIntoF(window_max, column_max - r + t, w);
-  const float* center = dmax.row(q);
+  std::memcpy(window_max, column_max - r, sizeof(uint16_t) * w);
+  for (int t = 1; t <= 2 * r; ++t) MaxInto(window_max, column_max - r + t, w);
+  const uint16_t* center = dmax.row(q);
 #pragma omp simd
   for (int j = 0; j < w; ++j) out[j] = center[j] >= window_max[j];
 }
@@ -160,7 +193,8 @@ int StripBegin(int rows, int strips, int s) {
   return static_cast<int>(static_cast<long>(rows) * s / strips);
 }
 
-void RequireFrame(const Image8& y, const ImageF& previous, long frame, const char* where) {
+template <class T>
+void RequireFrame(const Image8& y, const ImageT<T>& previous, long frame, const char* where) {
   DAASIM_REQUIRE(!y.empty(), where, ToText(y.width()) + "x" + ToText(y.height()),
                  "frame must be at least 1x1");
   DAASIM_REQUIRE(frame == 0 || previous.SameSize(y), where,
@@ -195,6 +229,8 @@ T* AlignedRow(std::vector<T>& line, int w, int index, int skew) {
 }
 // saved: old D rows' horizontal maxima, cell c and row parity p at row 2c + p.
 constexpr int kSavedRows = 2 * 4;
+// NMS radii whose vertical pass runs inside the row update (UpdateRow's p0..p5).
+constexpr int kFusedNmsRadius = 3;
 // line (NMS): column max, window max, and one spare row for radii wider than the guards.
 enum LineRow { kColumnMax = 0, kWindowMax = 1, kWideRow = 2, kLineRows = 3 };
 
@@ -204,8 +240,8 @@ enum LineRow { kColumnMax = 0, kWindowMax = 1, kWideRow = 2, kLineRows = 3 };
 
 ViterbiFilter::ViterbiFilter(const ViterbiConfig& config)
     : config_((config.Validate(), config)),
-      a_(65536u - ViterbiBetaQ16(config.beta)),
-      b_(ViterbiBetaQ16(config.beta)),
+      a_(static_cast<uint16_t>(65536u - ViterbiBetaQ16(config.beta))),
+      b_(static_cast<uint16_t>(ViterbiBetaQ16(config.beta))),
       pool_(config.num_threads) {}
 
 void ViterbiFilter::Reset() { output_ = ViterbiOutput{}; }
@@ -217,9 +253,13 @@ const ViterbiState& ViterbiFilter::state(int i) const {
 
 ImageF ViterbiFilter::cell(int i) const { return GreyLevels(state(i)); }
 
+ImageF ViterbiFilter::dmax() const { return GreyLevels(dmax_); }
+
 ImageF ViterbiFilter::suppressed() const {
   ImageF out(dmax_.width(), dmax_.height());
-  for (size_t n = 0; n < out.size(); ++n) out.data()[n] = keep_.data()[n] ? dmax_.data()[n] : 0.0f;
+  for (size_t n = 0; n < out.size(); ++n) {
+    out.data()[n] = keep_.data()[n] ? GreyLevel(dmax_.data()[n]) : 0.0f;
+  }
   return out;
 }
 
@@ -229,7 +269,7 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
   if (output_.frame == 0) {
     // D_1 = 0. All allocation happens here (Resize keeps capacity for later frames).
     for (ViterbiState& d : cells_) d.Resize(w, h, 0);
-    dmax_.Resize(w, h, 0.0f);
+    dmax_.Resize(w, h, 0);
     keep_.Resize(w, h, 1);
     strips_ = std::min(config_.num_threads, h);
     strip_state_.resize(strips_);
@@ -237,11 +277,12 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
       st.above.assign(static_cast<size_t>(kNumCells) * w, 0);
       st.below.assign(static_cast<size_t>(kNumCells) * w, 0);
       st.saved.assign(LineSize<uint16_t>(w, kSavedRows, 0), 0);
-      st.line.assign(LineSize<float>(w, kLineRows, 2 * config_.nms_radius), 0.0f);
+      st.line.assign(LineSize<uint16_t>(w, kLineRows, 2 * config_.nms_radius), 0);
     }
     const auto offset = reinterpret_cast<uintptr_t>(cells_[0].data()) % 64;
     skew_ = static_cast<int>(offset / sizeof(uint16_t));
-    dmax_skew_ = static_cast<int>(reinterpret_cast<uintptr_t>(dmax_.data()) % 64 / sizeof(float));
+    dmax_skew_ =
+        static_cast<int>(reinterpret_cast<uintptr_t>(dmax_.data()) % 64 / sizeof(uint16_t));
     constexpr int align = kAlignPixels<uint16_t>;
     lead_ = std::min(w, (align - skew_) % align);
     output_ = ViterbiOutput{1, 0.0f, 0, 0};
@@ -299,7 +340,7 @@ bool ViterbiFilter::NmsInsideStrip(int q, int begin, int end) const {
 void ViterbiFilter::SuppressRow(int q, StripState& st) {
   const int w = dmax_.width();
   uint8_t* out = keep_.row(q);
-  float* column_max = AlignedRow(st.line, w, kColumnMax, dmax_skew_);
+  uint16_t* column_max = AlignedRow(st.line, w, kColumnMax, dmax_skew_);
   switch (config_.nms_radius) {
     case 0:
       std::memset(out, 1, w);
@@ -316,9 +357,9 @@ void ViterbiFilter::SuppressRow(int q, StripState& st) {
     default: {
       // Radii above the guard width get room after the last line row.
       const int r = config_.nms_radius;
-      float* wide = r <= static_cast<int>(kGuard)
-                        ? column_max
-                        : AlignedRow(st.line, w, kWideRow, dmax_skew_) + r;
+      uint16_t* wide = r <= static_cast<int>(kGuard)
+                           ? column_max
+                           : AlignedRow(st.line, w, kWideRow, dmax_skew_) + r;
       SuppressRowAny(dmax_, q, r, wide, AlignedRow(st.line, w, kWindowMax, dmax_skew_), out);
     }
   }
@@ -359,25 +400,57 @@ void ViterbiFilter::SweepStrip(int strip) {
         other[c] = row;
       }
     }
-    float* dmax = dmax_.row(i);
+    uint16_t* dmax = dmax_.row(i);
+    // NMS lags `r` rows behind, while its window is still in cache; rows whose window
+    // reaches into another strip wait for Step. Radii 1..3 take the vertical pass inside
+    // the update.
+    const int q = i - r;
+    const bool nms_row = q >= begin && NmsInsideStrip(q, begin, end);
+    const int fused = nms_row && r <= kFusedNmsRadius ? r : 0;
+    const uint16_t* above[2 * kFusedNmsRadius];
+    for (int t = 0; t < 2 * kFusedNmsRadius; ++t) above[t] = dmax_.row(std::max(0, i - 2 * r + t));
+    uint16_t* column_max = AlignedRow(st.line, w, kColumnMax, dmax_skew_);
     // Split at lead_ so that the long part's image accesses are 64-byte aligned.
     auto update = [&](int j0, int j1) {
+      auto run = [&](auto radius) {
+        return UpdateRow<radius.value>(
+            frame_->row(i) + j0, a_, b_, current[0] + j0, other[0] + j0, current[1] + j0,
+            other[1] + j0, current[2] + j0, other[2] + j0, current[3] + j0, other[3] + j0,
+            cells_[0].row(i) + j0, cells_[1].row(i) + j0, cells_[2].row(i) + j0,
+            cells_[3].row(i) + j0, dmax + j0, above[0] + j0, above[1] + j0, above[2] + j0,
+            above[3] + j0, above[4] + j0, above[5] + j0, column_max + j0, j1 - j0);
+      };
       if (j1 <= j0) return uint16_t{0};
-      return UpdateRow(frame_->row(i) + j0, a_, b_, current[0] + j0, other[0] + j0, current[1] + j0,
-                       other[1] + j0, current[2] + j0, other[2] + j0, current[3] + j0,
-                       other[3] + j0, cells_[0].row(i) + j0, cells_[1].row(i) + j0,
-                       cells_[2].row(i) + j0, cells_[3].row(i) + j0, dmax + j0, j1 - j0);
+      switch (fused) {
+        case 1:
+          return run(std::integral_constant<int, 1>{});
+        case 2:
+          return run(std::integral_constant<int, 2>{});
+        case 3:
+          return run(std::integral_constant<int, 3>{});
+        default:
+          return run(std::integral_constant<int, 0>{});
+      }
     };
     const uint16_t row_max = Max(update(0, lead_), update(lead_, w));
     if (row_max > st.best) {  // strict: the earliest row wins ties
       st.best = row_max;
       st.best_row = i;
-      st.best_col = static_cast<int>(std::find(dmax, dmax + w, GreyLevel(row_max)) - dmax);
+      st.best_col = static_cast<int>(std::find(dmax, dmax + w, row_max) - dmax);
     }
-    // NMS lags `r` rows behind, while its window is still in cache; rows whose window
-    // reaches into another strip wait for Step.
-    const int q = i - r;
-    if (q >= begin && NmsInsideStrip(q, begin, end)) SuppressRow(q, st);
+    switch (fused) {
+      case 1:
+        KeepRow<1>(dmax_.row(q), column_max, keep_.row(q), w);
+        break;
+      case 2:
+        KeepRow<2>(dmax_.row(q), column_max, keep_.row(q), w);
+        break;
+      case 3:
+        KeepRow<3>(dmax_.row(q), column_max, keep_.row(q), w);
+        break;
+      default:
+        if (nms_row) SuppressRow(q, st);
+    }
   }
   for (int q = std::max(begin, end - r); q < end; ++q) {
     if (NmsInsideStrip(q, begin, end)) SuppressRow(q, st);
@@ -389,10 +462,11 @@ void ViterbiFilter::Peaks(float min_value, int max_count, std::vector<ViterbiPea
   peaks->clear();
   if (max_count <= 0) return;
   for (int i = 0; i < dmax_.height(); ++i) {
-    const float* row = dmax_.row(i);
+    const uint16_t* row = dmax_.row(i);
     const uint8_t* keep = keep_.row(i);
     for (int j = 0; j < dmax_.width(); ++j) {
-      if (keep[j] && row[j] > 0 && row[j] >= min_value) peaks->push_back({row[j], i, j});
+      const float value = GreyLevel(row[j]);
+      if (keep[j] && row[j] > 0 && value >= min_value) peaks->push_back({value, i, j});
     }
   }
   // Stable: equal values keep their row-major order.
@@ -425,7 +499,8 @@ const ViterbiOutput& ViterbiReference::Step(const Image8& y) {
     output_ = ViterbiOutput{1, 0.0f, 0, 0};
     return output_;
   }
-  const uint32_t b = ViterbiBetaQ16(config_.beta), a = 65536u - b;
+  const uint16_t b = static_cast<uint16_t>(ViterbiBetaQ16(config_.beta));
+  const uint16_t a = static_cast<uint16_t>(65536u - b);
   auto inside = [&](int i, int j) { return i >= 0 && i < h && j >= 0 && j < w; };
   for (int c = 0; c < 4; ++c) {
     const ViterbiState prev = cells_[c];
@@ -438,7 +513,8 @@ const ViterbiOutput& ViterbiReference::Step(const Image8& y) {
         for (int n = 0; n < 3; ++n) {
           if (inside(is[n], js[n])) m = std::max(m, prev.at(is[n], js[n]));
         }
-        cells_[c].at(i, j) = Blend(Scaled(a, y.at(i, j)), b, m);
+        const uint8_t yv = y.at(i, j);
+        cells_[c].at(i, j) = Blend(YHigh(a, yv), YLow(a, yv), b, m);
       }
     }
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "daasim/core/error.h"
 
@@ -21,8 +22,17 @@ void EvalConfig::Validate() const {
                  "must be >= 1");
 }
 
-FrameScore ScoreFrame(const ImageF& output, const TruthSample& truth, const Estimate& estimate,
-                      double threshold, const EvalConfig& config) {
+namespace {
+
+// Row sums of a uint16 map fit uint32 for any width below 65 000 pixels; floats add as
+// float, as the vectorised float pass always has.
+template <class T>
+using RowSum = std::conditional_t<std::is_integral_v<T>, uint32_t, float>;
+
+template <class T>
+FrameScore ScoreMap(const ImageT<T>& output, double scale, const TruthSample& truth,
+                    const Estimate& estimate, double threshold, const EvalConfig& config) {
+  DAASIM_REQUIRE(scale > 0 && std::isfinite(scale), "ScoreFrame scale", scale, "must be > 0");
   FrameScore s;
   s.in_view = truth.in_view;
   s.declared = estimate.statistic > threshold;
@@ -47,19 +57,20 @@ FrameScore ScoreFrame(const ImageF& output, const TruthSample& truth, const Esti
     c1 = std::min(w - 1, static_cast<int>(std::ceil(truth.centre.u + radius)));
   }
   double total = 0, target_sum = 0, target_peak = 0;
-  float p_f = -std::numeric_limits<float>::infinity();
+  double p_f = -std::numeric_limits<double>::infinity();
   int target_n = 0;
   for (int r = 0; r < h; ++r) {
-    const float* row = output.row(r);
+    const T* row = output.row(r);
     if (r < r0 || r > r1) {
-      float row_sum = 0, row_max = -std::numeric_limits<float>::infinity();
+      RowSum<T> row_sum = 0;
+      T row_max = std::numeric_limits<T>::lowest();
 #pragma omp simd reduction(+ : row_sum) reduction(max : row_max)
       for (int c = 0; c < w; ++c) {
         row_sum += row[c];
         row_max = row[c] > row_max ? row[c] : row_max;
       }
       total += row_sum;
-      p_f = std::max(p_f, row_max);
+      p_f = std::max<double>(p_f, row_max);
       continue;
     }
     const double y = r - truth.centre.v;
@@ -71,19 +82,36 @@ FrameScore ScoreFrame(const ImageF& output, const TruthSample& truth, const Esti
         target_peak = target_n == 0 ? row[c] : std::max<double>(target_peak, row[c]);
         ++target_n;
       } else {
-        p_f = std::max(p_f, row[c]);
+        p_f = std::max<double>(p_f, row[c]);
       }
     }
   }
   const long nontarget_n = static_cast<long>(w) * h - target_n;
-  s.p_t = target_n > 0 ? target_sum / target_n : 0;
-  s.p_n = nontarget_n > 0 ? (total - target_sum) / nontarget_n : 0;
-  s.p_f = std::isfinite(p_f) ? p_f : 0.0;
-  s.target_peak = target_peak;
+  s.p_t = target_n > 0 ? scale * target_sum / target_n : 0;
+  s.p_n = nontarget_n > 0 ? scale * (total - target_sum) / nontarget_n : 0;
+  s.p_f = std::isfinite(p_f) ? scale * p_f : 0.0;
+  s.target_peak = scale * target_peak;
   s.tdsnr_db = Db(s.p_t, s.p_n);
   s.fdsnr_db = Db(s.p_f, s.p_n);
   s.delta_dsnr_db = Db(s.p_t, s.p_f);
   return s;
+}
+
+}  // namespace
+
+FrameScore ScoreFrame(const ImageF& output, const TruthSample& truth, const Estimate& estimate,
+                      double threshold, const EvalConfig& config) {
+  return ScoreMap(output, 1.0, truth, estimate, threshold, config);
+}
+
+FrameScore ScoreFrame(const ImageT<uint16_t>& output, double scale, const TruthSample& truth,
+                      const Estimate& estimate, double threshold, const EvalConfig& config) {
+  return ScoreMap(output, scale, truth, estimate, threshold, config);
+}
+
+FrameScore ScoreFrame(const ImageF& output, double scale, const TruthSample& truth,
+                      const Estimate& estimate, double threshold, const EvalConfig& config) {
+  return ScoreMap(output, scale, truth, estimate, threshold, config);
 }
 
 RunScorer::RunScorer(const EvalConfig& config) : config_(config) { config_.Validate(); }

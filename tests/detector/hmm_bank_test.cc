@@ -172,6 +172,14 @@ TEST(HmmBankTest, PosteriorSumsToOneEveryFrame) {
       bank.Step(CmoFrame(64, 48, rng, 20 + 0.5 * k, 10 + 0.5 * k, k < 30 ? 5 : 0));
       for (int f = 0; f < kHmmNumFilters; ++f) {
         ASSERT_NEAR(Sum(bank.posterior(f)), 1.0, 1e-5) << "frame " << k << " filter " << f;
+        // The unnormalised view and its mass give the same x̂ (as eval scores it).
+        const double mass = bank.posterior_mass(f);
+        ASSERT_NEAR(Sum(bank.posterior_unnormalised(f)) / mass, 1.0, 1e-5);
+        const ImageF& x = bank.posterior(f);
+        for (size_t n = 0; n < x.size(); n += 97) {
+          ASSERT_NEAR(bank.posterior_unnormalised(f).data()[n] / mass, x.data()[n],
+                      1e-6 * x.data()[n] + 1e-30);
+        }
       }
     }
   }

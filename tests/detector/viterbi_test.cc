@@ -230,6 +230,36 @@ TEST(ViterbiTest, BetaQuantisation) {
   }
 }
 
+// On a 1×1 image every cell's backward set is the pixel itself, so each step is the
+// documented integer rule D_k = (A·256·Y + B·D_{k-1} + 2^15) >> 16, evaluated here
+// plainly in uint32; the filter evaluates it from 16-bit halves (viterbi.cc), and the
+// two must agree on every step. Runs of 0 and 255 drive D to both ends of its range.
+TEST(ViterbiTest, StepIsTheDocumentedIntegerRule) {
+  for (double beta : {1e-9, 0.3, 0.75, 0.9, 0.999, 1 - 1e-9}) {
+    SCOPED_TRACE("beta " + std::to_string(beta));
+    const uint32_t b = ViterbiBetaQ16(beta), a = 65536 - b;
+    ViterbiFilter fast(ViterbiConfig{beta, 1, 1});
+    ViterbiReference ref(ViterbiConfig{beta, 1, 1});
+    Image8 y(1, 1, 0);
+    fast.Step(y);
+    ref.Step(y);
+    Rng rng(11);
+    uint32_t d = 0;
+    for (int k = 0; k < 6000; ++k) {
+      const int phase = k / 500 % 4;  // noise, saturated, noise, dark
+      y.at(0, 0) = phase == 1 ? 255 : phase == 3 ? 0 : static_cast<uint8_t>(rng.UniformInt(0, 255));
+      d = (a * 256 * y.at(0, 0) + b * d + 0x8000) >> 16;
+      fast.Step(y);
+      ref.Step(y);
+      for (int c = 0; c < 4; ++c) {
+        ASSERT_EQ(fast.state(c).at(0, 0), d) << "frame " << k << " cell " << c;
+        ASSERT_EQ(ref.state(c).at(0, 0), d) << "frame " << k << " cell " << c;
+      }
+      ASSERT_LE(d, 255u * 256);
+    }
+  }
+}
+
 // The paper's recursion in double precision, cell by cell, with the same backward sets
 // and D_1 = 0.
 class ExactViterbi {

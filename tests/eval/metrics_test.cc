@@ -42,6 +42,41 @@ TEST(ScoreFrameTest, DsnrMatchesHandComputation) {
   EXPECT_DOUBLE_EQ(s.error_px, 1.0);
 }
 
+// The Viterbi state is scored as uint16 with its scale (1/256): the same figures as the
+// float map of grey levels, up to the order of the sums.
+TEST(ScoreFrameTest, FixedPointMapScoresLikeItsFloatCopy) {
+  ImageT<uint16_t> state(37, 29);
+  ImageF grey(37, 29);
+  uint32_t x = 12345;
+  for (size_t n = 0; n < state.size(); ++n) {
+    x = x * 1103515245u + 12345u;
+    state.data()[n] = static_cast<uint16_t>((x >> 8) % 65281);
+    grey.data()[n] = state.data()[n] / 256.0f;
+  }
+  state.at(10, 12) = 65280;  // the target's peak
+  grey.at(10, 12) = 255.0f;
+  EvalConfig config;
+  for (const TruthSample& truth : {TruthAt(12, 10), TruthAt(0.4, 28.6), TruthAt(-50, -50)}) {
+    const FrameScore f = ScoreFrame(grey, truth, {30.0, 10, 12}, 20.0, config);
+    const FrameScore q = ScoreFrame(state, 1.0 / 256, truth, {30.0, 10, 12}, 20.0, config);
+    EXPECT_NEAR(q.p_t, f.p_t, 1e-9 * f.p_t);
+    EXPECT_NEAR(q.p_n, f.p_n, 1e-6 * f.p_n);  // the float path sums rows in float
+    EXPECT_DOUBLE_EQ(q.p_f, f.p_f);
+    EXPECT_DOUBLE_EQ(q.target_peak, f.target_peak);
+    EXPECT_NEAR(q.delta_dsnr_db, f.delta_dsnr_db, 1e-5);
+    EXPECT_EQ(q.tracked, f.tracked);
+    EXPECT_EQ(q.false_alarm, f.false_alarm);
+    // A float map with a scale (the HMM's unnormalised posterior and 1/mass).
+    ImageF four = grey;
+    for (size_t n = 0; n < four.size(); ++n) four.data()[n] *= 4;
+    const FrameScore g = ScoreFrame(four, 0.25, truth, {30.0, 10, 12}, 20.0, config);
+    EXPECT_NEAR(g.p_t, f.p_t, 1e-9 * f.p_t);
+    EXPECT_NEAR(g.p_n, f.p_n, 1e-6 * f.p_n);
+    EXPECT_DOUBLE_EQ(g.p_f, f.p_f);
+  }
+  EXPECT_THROW(ScoreFrame(grey, 0.0, TruthAt(1, 1), {}, 1.0, config), Error);
+}
+
 TEST(ScoreFrameTest, FarEstimateIsAFalseAlarmAndZeroMapIsFinite) {
   ImageF map(8, 8, 0.0f);
   const FrameScore s = ScoreFrame(map, TruthAt(2, 2), {9.0, 7, 7}, 1.0, {});

@@ -89,6 +89,11 @@ class HmmBank {
   // x̂_k of filter 0..3 (sums to 1). Normalised into a cache on first access after each
   // Step, so concurrent calls from several threads are not safe.
   const ImageF& posterior(int filter) const;
+  // x̂_k = posterior_unnormalised(f) / posterior_mass(f), as Step leaves it. A per-frame
+  // consumer that can apply the scale itself (eval's ScoreFrame) reads these and skips
+  // posterior()'s normalising pass, which streams 3 MB in and 3 MB out at 1024×768.
+  const ImageF& posterior_unnormalised(int filter) const;
+  double posterior_mass(int filter) const;
 
   const HmmConfig& config() const { return config_; }
   const LikelihoodTable& likelihood() const { return likelihood_; }

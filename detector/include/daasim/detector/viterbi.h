@@ -17,7 +17,7 @@
 //   combination of 8-bit Y values), β as B = ViterbiBetaQ16(β) = round(β·2^16) in
 //   [1, 2^16 - 1], and, with A = 2^16 - B and m the max of the backward set (D and m
 //   as state, in units of 1/256),
-//     D_k = floor((A·256·Y + B·m + 2^15) / 2^16)     (exact in uint32)
+//     D_k = floor((A·256·Y + B·m + 2^15) / 2^16)     (exact: from the products' 16-bit halves)
 //   i.e. the recursion with β_q = B/2^16, rounded to the nearest 1/256 (halves up).
 //   Against the recursion in exact arithmetic, after any number of frames:
 //   |D_fixed − D_exact(β_q)| < 1/(512·(1 − β_q)) (1/128 for β = 0.75, where β_q = β),
@@ -83,12 +83,16 @@ class ViterbiFilter {
   const ViterbiOutput& Step(const Image8& y);
 
   const ViterbiOutput& output() const { return output_; }
-  const ImageF& dmax() const { return dmax_; }  // D_max,k in grey levels (= state/256)
+  // D_max,k: as state (Q8.8, what Step writes), and as grey levels (a float copy made on
+  // each call). Per-frame consumers read the state: a float D_max would double the bytes
+  // each frame writes, and writing them is most of the filter's time.
+  const ViterbiState& dmax_state() const { return dmax_; }
+  ImageF dmax() const;
   // D_k of cell i (0..3, see kViterbiCells): the state itself, and as grey levels (a
   // float copy made on each call).
   const ViterbiState& state(int i) const;
   ImageF cell(int i) const;
-  // NMS of dmax() (a float image made on each call from dmax() and the NMS mask).
+  // NMS of D_max in grey levels (a float image made on each call from D_max and the mask).
   ImageF suppressed() const;
   const Image8& nms_keep() const { return keep_; }  // 1 where NMS keeps dmax(), else 0
   // The pixels of suppressed() with value >= min_value, strongest first (ties in
@@ -104,14 +108,14 @@ class ViterbiFilter {
   void SuppressRow(int q, StripState& st);
 
   ViterbiConfig config_;
-  uint32_t a_, b_;  // 2^16 - B and B = ViterbiBetaQ16(β)
+  uint16_t a_, b_;  // 2^16 - B and B = ViterbiBetaQ16(β), both in [1, 2^16 - 1]
   WorkerPool pool_;
   int strips_ = 1;
   int skew_ = 0;       // pixels from a 64-byte boundary to a state row's start
   int dmax_skew_ = 0;  // the same for dmax_ (NMS line rows)
   int lead_ = 0;       // the first lead_ columns run apart, so the rest are aligned
   std::array<ViterbiState, kNumCells> cells_;
-  ImageF dmax_;
+  ViterbiState dmax_;
   Image8 keep_;  // 1 where NMS keeps the pixel of dmax_
   ViterbiOutput output_;
   const Image8* frame_ = nullptr;  // the frame being integrated, during Step only
@@ -120,7 +124,7 @@ class ViterbiFilter {
   struct StripState {
     std::vector<uint16_t> above, below;  // kNumCells rows each
     std::vector<uint16_t> saved;         // horizontal maxima of old rows, for the sweep
-    std::vector<float> line;             // scratch rows for NMS
+    std::vector<uint16_t> line;          // scratch rows for NMS
     int best = -1;                       // the strip's largest D_max, as state
     int best_row = 0, best_col = 0;
   };

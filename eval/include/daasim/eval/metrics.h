@@ -56,6 +56,14 @@ struct FrameScore {
 // gives finite numbers.
 FrameScore ScoreFrame(const ImageF& output, const TruthSample& truth, const Estimate& estimate,
                       double threshold, const EvalConfig& config);
+// The same on a map whose pixel value v means v·scale (scale > 0): the Viterbi state
+// in Q8.8 (scale 1/256), or the HMM's unnormalised posterior (scale 1/mass), so that a
+// filter need not write a scaled float copy each frame. Equal to ScoreFrame on the
+// scaled map to rounding in the sums.
+FrameScore ScoreFrame(const ImageT<uint16_t>& output, double scale, const TruthSample& truth,
+                      const Estimate& estimate, double threshold, const EvalConfig& config);
+FrameScore ScoreFrame(const ImageF& output, double scale, const TruthSample& truth,
+                      const Estimate& estimate, double threshold, const EvalConfig& config);
 
 struct RunSummary {
   int frames = 0, frames_in_view = 0;
