@@ -43,6 +43,19 @@ void WorkerPool::ParallelFor(int n, const std::function<void(int, int)>& fn) {
   job_ = nullptr;
 }
 
+void WorkerPool::ParallelForEach(int n, const std::function<void(int)>& fn) {
+  if (n <= 0) return;
+  if (num_threads_ == 1 || n == 1) {
+    for (int i = 0; i < n; ++i) fn(i);
+    return;
+  }
+  next_item_.store(0, std::memory_order_relaxed);
+  // Captures three words: fits std::function's small buffer, so no allocation.
+  ParallelFor(num_threads_, [this, n, &fn](int, int) {
+    for (int i; (i = next_item_.fetch_add(1, std::memory_order_relaxed)) < n;) fn(i);
+  });
+}
+
 void WorkerPool::WorkerLoop(int index) {
   long seen = 0;
   for (;;) {

@@ -240,7 +240,9 @@ void CmoRun(const Image8& in, Image8* out, const CmoConfig& config, WorkerPool* 
   if (!out->SameSize(in)) out->Resize(in.width(), in.height());
   if (in.empty()) return;
   const int h = in.height();
-  const int strips = pool == nullptr ? 1 : std::min(pool->num_threads(), h);
+  // Several strips per thread, handed out as threads come free (see WorkerPool).
+  const int strips =
+      pool == nullptr || pool->num_threads() == 1 ? 1 : std::min(4 * pool->num_threads(), h);
   const size_t bytes = ScratchBytes(in.width(), config.length);
   if (static_cast<int>(scratch->size()) < strips) scratch->resize(strips);
   for (int s = 0; s < strips; ++s) {
@@ -255,9 +257,7 @@ void CmoRun(const Image8& in, Image8* out, const CmoConfig& config, WorkerPool* 
     run_strip(0);
     return;
   }
-  pool->ParallelFor(strips, [&](int begin, int end) {
-    for (int s = begin; s < end; ++s) run_strip(s);
-  });
+  pool->ParallelForEach(strips, [&run_strip](int s) { run_strip(s); });
 }
 
 // ---- reference ----

@@ -309,17 +309,10 @@ const HmmOutput& HmmBank::Step(const Image8& cmo) {
   if (strips_.size() == 1) {
     SweepStrip(0, cmo);
   } else {
-    next_strip_.store(0, std::memory_order_relaxed);
-    // Captures two pointers: fits std::function's small buffer, so no allocation. Each
-    // thread takes the next unswept strip until none is left; results are combined in
-    // strip order below, so they do not depend on which thread swept what.
-    pool_->ParallelFor(pool_->num_threads(), [this, &cmo](int, int) {
-      for (;;) {
-        const int s = next_strip_.fetch_add(1, std::memory_order_relaxed);
-        if (s >= static_cast<int>(strips_.size())) return;
-        SweepStrip(s, cmo);
-      }
-    });
+    // Captures two pointers: fits std::function's small buffer, so no allocation.
+    // Results are combined in strip order below.
+    pool_->ParallelForEach(static_cast<int>(strips_.size()),
+                           [this, &cmo](int s) { SweepStrip(s, cmo); });
   }
 
   const double decay = (config_.ewma_length - 1) / config_.ewma_length;

@@ -229,6 +229,7 @@ T* AlignedRow(std::vector<T>& line, int w, int index, int skew) {
 }
 // saved: old D rows' horizontal maxima, cell c and row parity p at row 2c + p.
 constexpr int kSavedRows = 2 * 4;
+constexpr int kStripsPerThread = 4;
 // NMS radii whose vertical pass runs inside the row update (UpdateRow's p0..p5).
 constexpr int kFusedNmsRadius = 3;
 // line (NMS): column max, window max, and one spare row for radii wider than the guards.
@@ -271,7 +272,9 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
     for (ViterbiState& d : cells_) d.Resize(w, h, 0);
     dmax_.Resize(w, h, 0);
     keep_.Resize(w, h, 1);
-    strips_ = std::min(config_.num_threads, h);
+    // Several strips per thread, handed out as threads come free (a shared vCPU that
+    // runs slow takes fewer of them); one strip on one thread.
+    strips_ = std::min(config_.num_threads == 1 ? 1 : kStripsPerThread * config_.num_threads, h);
     strip_state_.resize(strips_);
     for (StripState& st : strip_state_) {
       st.above.assign(static_cast<size_t>(kNumCells) * w, 0);
@@ -301,9 +304,7 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
   }
   frame_ = &y;
   // Capturing only `this` keeps std::function from allocating.
-  pool_.ParallelFor(strips_, [this](int b, int e) {
-    for (int s = b; s < e; ++s) SweepStrip(s);
-  });
+  pool_.ParallelForEach(strips_, [this](int s) { SweepStrip(s); });
   frame_ = nullptr;
   // NMS rows whose window crosses into a neighbouring strip, now that all of D_max is
   // there (at most 2·radius rows per strip boundary).

@@ -2,6 +2,7 @@
 // WorkerPool: a fixed set of threads that split a row range per call. Per-frame
 // filters keep one pool for their lifetime, so no thread is created per frame.
 
+#include <atomic>
 #include <condition_variable>
 #include <functional>
 #include <mutex>
@@ -24,6 +25,12 @@ class WorkerPool {
   // (the caller takes the first), and returns when all are done.
   void ParallelFor(int n, const std::function<void(int begin, int end)>& fn);
 
+  // Calls fn(i) for every i in [0, n), each thread taking the next unclaimed i until none
+  // is left, so a slower core (a vCPU the host is also using) ends up with fewer items
+  // instead of holding everyone up. Callers that combine per-item results do so in item
+  // order, so results do not depend on which thread ran what.
+  void ParallelForEach(int n, const std::function<void(int i)>& fn);
+
  private:
   void WorkerLoop(int index);
 
@@ -36,6 +43,7 @@ class WorkerPool {
   long generation_ = 0;
   int pending_ = 0;
   bool stop_ = false;
+  std::atomic<int> next_item_{0};  // ParallelForEach's next unclaimed item
 };
 
 }  // namespace daasim

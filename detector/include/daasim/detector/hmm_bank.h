@@ -16,7 +16,6 @@
 // the total. B is clamped to [1e-6, 1e6] (numerical safety; see the doc).
 
 #include <array>
-#include <atomic>
 #include <memory>
 #include <vector>
 
@@ -128,7 +127,6 @@ class HmmBank {
   mutable std::array<bool, kHmmNumFilters> posterior_fresh_{};
   std::vector<Strip> strips_;
   std::vector<int> strip_begin_;    // strips_.size() + 1 row boundaries
-  std::atomic<int> next_strip_{0};  // next strip to hand out during a threaded sweep
   // Old rows around each inner strip boundary, saved before the sweep overwrites them:
   // halo_[boundary][filter] holds rows [begin − R, begin + R).
   std::vector<std::array<std::vector<float>, kHmmNumFilters>> halo_;
