@@ -5,39 +5,22 @@
 
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "bench_frames.h"
 #include "bench_stats.h"
-#include "daasim/core/rng.h"
 #include "daasim/detector/cmo.h"
 #include "daasim/detector/cv_interop.h"
 
 namespace daasim::detector {
 namespace {
 
-constexpr int kWidth = 1024, kHeight = 768;
-
-// Sky-like input: a smooth gradient, sensor noise, and a few bright and dark points.
-Image8 RealisticFrame() {
-  Rng rng(2011);
-  Image8 im(kWidth, kHeight);
-  for (int r = 0; r < kHeight; ++r) {
-    for (int c = 0; c < kWidth; ++c) {
-      const double v = 120 + 40.0 * r / kHeight + rng.Normal(0, 4);
-      im.at(r, c) = static_cast<uint8_t>(std::clamp(v, 0.0, 255.0));
-    }
-  }
-  for (int n = 0; n < 20; ++n) {
-    im.at(rng.UniformInt(2, kHeight - 3), rng.UniformInt(2, kWidth - 3)) = n % 2 ? 250 : 20;
-  }
-  return im;
-}
+using bench_frames::SkyFrame;
 
 void BM_CmoOpenCv(benchmark::State& state) {
   cv::setNumThreads(static_cast<int>(state.range(0)));
-  const Image8 in = RealisticFrame();
+  const Image8 in = SkyFrame();
   const cv::Mat src = AsMat(in);
   const cv::Mat kernels[2] = {cv::getStructuringElement(cv::MORPH_RECT, cv::Size(1, 5)),
                               cv::getStructuringElement(cv::MORPH_RECT, cv::Size(5, 1))};
@@ -59,7 +42,7 @@ void BM_CmoOpenCv(benchmark::State& state) {
 BENCHMARK(BM_CmoOpenCv)->Arg(1)->Arg(2)->ArgName("threads")->Apply(bench::PerFrame);
 
 void BM_Cmo(benchmark::State& state) {
-  const Image8 in = RealisticFrame();
+  const Image8 in = SkyFrame();
   CmoFilter filter(CmoConfig{5, static_cast<int>(state.range(0))});
   Image8 out;
   for (auto _ : state) {
@@ -69,6 +52,19 @@ void BM_Cmo(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Cmo)->Arg(1)->Arg(2)->ArgName("threads")->Apply(bench::PerFrame);
+
+// Two threads against one, interleaved in blocks of 20 frames (bench_stats.h): the
+// `speedup` counter is the figure for "two threads faster" on a shared host.
+void BM_CmoTwoThreadsInterleaved(benchmark::State& state) {
+  const Image8 in = SkyFrame();
+  CmoFilter one(CmoConfig{5, 1}), two(CmoConfig{5, 2});
+  Image8 out_one, out_two;
+  bench::Interleaved(
+      state, 20, [&](int) { one.Apply(in, &out_one); }, [&](int) { two.Apply(in, &out_two); });
+  benchmark::DoNotOptimize(out_one.data());
+  benchmark::DoNotOptimize(out_two.data());
+}
+BENCHMARK(BM_CmoTwoThreadsInterleaved)->Apply(bench::PerFrame);
 
 }  // namespace
 }  // namespace daasim::detector

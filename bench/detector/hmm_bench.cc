@@ -9,32 +9,19 @@
 #include <cmath>
 #include <vector>
 
+#include "bench_frames.h"
 #include "bench_stats.h"
 #include "daasim/core/image.h"
-#include "daasim/core/rng.h"
 #include "daasim/detector/hmm_bank.h"
 
 namespace daasim::detector {
 namespace {
 
-constexpr int kWidth = 1024, kHeight = 768, kFrames = 8;
+constexpr int kFrames = 8;
+using bench_frames::kHeight;
+using bench_frames::kWidth;
 
-// CMO-like frames: background values of the default model's scale (a few grey levels)
-// and one bright point that moves; the timing does not depend on the values.
-std::vector<Image8> MakeFrames() {
-  Rng rng(7);
-  std::vector<Image8> frames;
-  for (int k = 0; k < kFrames; ++k) {
-    Image8 im(kWidth, kHeight);
-    for (size_t i = 0; i < im.size(); ++i) {
-      const double e = -std::log(1.0 - rng.Uniform()) * 2.3;
-      im.data()[i] = static_cast<uint8_t>(std::min(255.0, e));
-    }
-    im.at(300 + k, 400 + k) = 40;
-    frames.push_back(std::move(im));
-  }
-  return frames;
-}
+std::vector<Image8> MakeFrames() { return bench_frames::CmoLikeFrames(kFrames); }
 
 void BM_HmmBank(benchmark::State& state) {
   HmmConfig config;
@@ -60,6 +47,21 @@ BENCHMARK(BM_HmmBank)
     ->Args({3, 1})
     ->Args({3, 2})
     ->Apply(bench::PerFrame);
+
+// Two threads against one, interleaved in blocks of 8 frames (bench_stats.h).
+void BM_HmmBankTwoThreadsInterleaved(benchmark::State& state) {
+  const std::vector<Image8> frames = MakeFrames();
+  HmmConfig config;
+  HmmBank one(config);
+  config.num_threads = 2;
+  HmmBank two(config);
+  one.Step(frames[0]);
+  two.Step(frames[0]);
+  bench::Interleaved(
+      state, kFrames, [&](int k) { benchmark::DoNotOptimize(one.Step(frames[k]).eta); },
+      [&](int k) { benchmark::DoNotOptimize(two.Step(frames[k]).eta); });
+}
+BENCHMARK(BM_HmmBankTwoThreadsInterleaved)->Apply(bench::PerFrame);
 
 void BM_HmmBankReference(benchmark::State& state) {
   HmmConfig config;

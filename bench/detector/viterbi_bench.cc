@@ -4,37 +4,16 @@
 
 #include <benchmark/benchmark.h>
 
-#include <algorithm>
-#include <cmath>
 #include <vector>
 
+#include "bench_frames.h"
 #include "bench_stats.h"
-#include "daasim/core/rng.h"
 #include "daasim/detector/viterbi.h"
 
 namespace daasim::detector {
 namespace {
 
-constexpr int kWidth = 1024, kHeight = 768, kFrames = 8;
-
-// CMO output of a noisy sky: mostly small values, a few bright points, one of them
-// moving one pixel per frame.
-std::vector<Image8> CmoLikeFrames() {
-  Rng rng(7);
-  std::vector<Image8> frames;
-  for (int k = 0; k < kFrames; ++k) {
-    Image8 y(kWidth, kHeight);
-    for (size_t i = 0; i < y.size(); ++i) {
-      y.data()[i] = static_cast<uint8_t>(std::min(255.0, std::abs(rng.Normal(0, 6))));
-    }
-    for (int n = 0; n < 10; ++n) {
-      y.at(rng.UniformInt(0, kHeight - 1), rng.UniformInt(0, kWidth - 1)) = 200;
-    }
-    y.at(300 + k, 400 + k) = 120;
-    frames.push_back(std::move(y));
-  }
-  return frames;
-}
+using bench_frames::CmoLikeFrames;
 
 void BM_Viterbi(benchmark::State& state) {
   const std::vector<Image8> frames = CmoLikeFrames();
@@ -52,6 +31,19 @@ BENCHMARK(BM_Viterbi)
     ->ArgsProduct({{1, 2}, {2, 0}})
     ->ArgNames({"threads", "nms_radius"})
     ->Apply(bench::PerFrame);
+
+// Two threads against one, interleaved in blocks of 8 frames (bench_stats.h).
+void BM_ViterbiTwoThreadsInterleaved(benchmark::State& state) {
+  const std::vector<Image8> frames = CmoLikeFrames();
+  ViterbiFilter one(ViterbiConfig{0.75, 2, 1}), two(ViterbiConfig{0.75, 2, 2});
+  one.Step(frames[0]);
+  two.Step(frames[0]);
+  const int n = static_cast<int>(frames.size());
+  bench::Interleaved(
+      state, n, [&](int k) { benchmark::DoNotOptimize(one.Step(frames[k]).statistic); },
+      [&](int k) { benchmark::DoNotOptimize(two.Step(frames[k]).statistic); });
+}
+BENCHMARK(BM_ViterbiTwoThreadsInterleaved)->Apply(bench::PerFrame);
 
 }  // namespace
 }  // namespace daasim::detector
