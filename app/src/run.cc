@@ -32,7 +32,9 @@ namespace daasim::app {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // One frame on its way from stage 1 to stage 2. Buffers are reused: no allocation per
 // frame once every slot has seen a frame.
@@ -147,14 +149,16 @@ void DrawOverlay(const FramePacket& p, const std::optional<eval::Estimate>& hmm,
   char text[200];
   std::snprintf(text, sizeof(text), "frame %d  t %.2f s  range %.0f m  TTI %.1f s", t.frame, t.t_s,
                 t.range_m, t.tti_s);
-  cv::putText(*bgr, text, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  cv::putText(*bgr, text, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3,
+              cv::LINE_AA);
   cv::putText(*bgr, text, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1,
               cv::LINE_AA);
   int y = 40;
   auto stat = [&](const char* name, const std::optional<eval::Estimate>& e, cv::Scalar colour) {
     if (!e) return;
     std::snprintf(text, sizeof(text), "%s %.4g", name, e->statistic);
-    cv::putText(*bgr, text, {8, y}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+    cv::putText(*bgr, text, {8, y}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3,
+                cv::LINE_AA);
     cv::putText(*bgr, text, {8, y}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1, cv::LINE_AA);
     y += 20;
   };
@@ -282,17 +286,22 @@ RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions&
       if (h) {
         hmm_est = eval::Estimate{h->eta, h->row, h->col};
         score_row(*p, "hmm", ts, *hmm_est,
-                  eval::ScoreFrame(hmm->posterior_unnormalised(h->dominant),
-                                   1.0 / hmm->posterior_mass(h->dominant), ts, *hmm_est,
-                                   config.detector.hmm_threshold, config.eval),
+                  eval::ScoreFrame(eval::ScoredMap<float>{hmm->posterior_unnormalised(h->dominant),
+                                                          1.0 / hmm->posterior_mass(h->dominant),
+                                                          hmm->posterior_row_sums(h->dominant),
+                                                          hmm->posterior_row_maxima(h->dominant)},
+                                   ts, *hmm_est, config.detector.hmm_threshold, config.eval),
                   &hmm_scorer);
       }
       if (v) {
         viterbi_est = eval::Estimate{v->statistic, v->row, v->col};
-        score_row(*p, "viterbi", ts, *viterbi_est,
-                  eval::ScoreFrame(viterbi->dmax_state(), detector::kViterbiStateScale, ts,
-                                   *viterbi_est, config.detector.viterbi_threshold, config.eval),
-                  &viterbi_scorer);
+        score_row(
+            *p, "viterbi", ts, *viterbi_est,
+            eval::ScoreFrame(
+                eval::ScoredMap<uint16_t>{viterbi->dmax_state(), detector::kViterbiStateScale,
+                                          viterbi->dmax_row_sums(), viterbi->dmax_row_maxima()},
+                ts, *viterbi_est, config.detector.viterbi_threshold, config.eval),
+            &viterbi_scorer);
       }
       auto t3 = Clock::now();
       times.eval_s += std::chrono::duration<double>(t3 - t2).count();
@@ -312,7 +321,8 @@ RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions&
       }
       if (out_cfg.maps) {
         WriteFloatMap(*out, "cmo", p->truth.frame, detector::AsMat(p->cmo));
-        if (h) WriteFloatMap(*out, "hmm", p->truth.frame, detector::AsMat(hmm->posterior(h->dominant)));
+        if (h)
+          WriteFloatMap(*out, "hmm", p->truth.frame, detector::AsMat(hmm->posterior(h->dominant)));
         if (v) {
           const ImageF dmax = viterbi->dmax();
           WriteFloatMap(*out, "viterbi", p->truth.frame, detector::AsMat(dmax));
@@ -342,19 +352,21 @@ RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions&
   det_file.close();
   if (!truth_file || !det_file) throw Error("write failed (disk full?)", "", out->Path(""));
   if (video.isOpened()) video.release();
-  WriteFileAtomically(out->Path("summary.json"), RunSummaryJson(config, result, options).dump(2) + "\n");
+  WriteFileAtomically(out->Path("summary.json"),
+                      RunSummaryJson(config, result, options).dump(2) + "\n");
   if (out_cfg.plots) MakeRunPlots(out->Path(""));
   out->Commit();
   result.out_dir = out->final_dir();
   return result;
 }
 
-nlohmann::ordered_json RunSummaryJson(const scenarios::ScenarioConfig& config, const RunResult& result,
-                                      const RunOptions& options) {
+nlohmann::ordered_json RunSummaryJson(const scenarios::ScenarioConfig& config,
+                                      const RunResult& result, const RunOptions& options) {
   const sim::CameraIntrinsics k = config.sim.camera.Intrinsics();
   nlohmann::ordered_json j;
   j["software"] = {{"name", "daasim"}, {"version", Version()}};
-  j["scenario"] = {{"name", config.name}, {"description", config.description}, {"seed", config.seed}};
+  j["scenario"] = {
+      {"name", config.name}, {"description", config.description}, {"seed", config.seed}};
   j["image"] = {{"width", k.width}, {"height", k.height}, {"fx_px", k.fx}, {"fy_px", k.fy}};
   j["frames"] = result.frames;
   j["frame_rate_hz"] = config.sim.frame_rate_hz;
@@ -377,8 +389,9 @@ nlohmann::ordered_json RunSummaryJson(const scenarios::ScenarioConfig& config, c
 std::string FormatRunTable(const scenarios::ScenarioConfig& config, const RunResult& r) {
   std::string s;
   char buf[400];
-  std::snprintf(buf, sizeof(buf), "daasim run %s: %d frames (%.1f s at %.0f Hz)\n", config.name.c_str(),
-                r.frames, r.frames / config.sim.frame_rate_hz, config.sim.frame_rate_hz);
+  std::snprintf(buf, sizeof(buf), "daasim run %s: %d frames (%.1f s at %.0f Hz)\n",
+                config.name.c_str(), r.frames, r.frames / config.sim.frame_rate_hz,
+                config.sim.frame_rate_hz);
   s += buf;
   std::snprintf(buf, sizeof(buf), "  %-8s %10s %12s %10s %10s %10s %8s %9s\n", "algo", "detected",
                 "range [m]", "TTI [s]", "dDSNR[dB]", "12.5 s", "tracked", "false al.");
@@ -389,10 +402,11 @@ std::string FormatRunTable(const scenarios::ScenarioConfig& config, const RunRes
     if (m.consistent_detection) {
       std::snprintf(buf, sizeof(buf), "  %-8s %10s %12.0f %10.1f %10.2f %10s %7.0f%% %9d\n", name,
                     "yes", m.detection_range_m, m.detection_tti_s, m.detection_delta_dsnr_db,
-                    m.meets_12_5s_rule ? "met" : "NOT met", 100 * m.tracking_fraction, m.false_alarms);
+                    m.meets_12_5s_rule ? "met" : "NOT met", 100 * m.tracking_fraction,
+                    m.false_alarms);
     } else {
-      std::snprintf(buf, sizeof(buf), "  %-8s %10s %12s %10s %10s %10s %7.0f%% %9d\n", name, "no", "-",
-                    "-", "-", "-", 100 * m.tracking_fraction, m.false_alarms);
+      std::snprintf(buf, sizeof(buf), "  %-8s %10s %12s %10s %10s %10s %7.0f%% %9d\n", name, "no",
+                    "-", "-", "-", "-", 100 * m.tracking_fraction, m.false_alarms);
     }
     s += buf;
   };
@@ -410,8 +424,8 @@ std::string FormatProfile(const StageTimes& t) {
                 "viterbi %.3f | eval %.3f | write %.3f\n"
                 "  stage 1 (sim+render+cmo) %.3f ms, stage 2 (detect+eval+write) %.3f ms; "
                 "wall %.3f ms/frame = %.1f frames/s\n",
-                t.frames, 1e3 * t.sim_s / n, 1e3 * t.render_s / n, 1e3 * t.cmo_s / n, 1e3 * t.hmm_s / n,
-                1e3 * t.viterbi_s / n, 1e3 * t.eval_s / n, 1e3 * t.write_s / n,
+                t.frames, 1e3 * t.sim_s / n, 1e3 * t.render_s / n, 1e3 * t.cmo_s / n,
+                1e3 * t.hmm_s / n, 1e3 * t.viterbi_s / n, 1e3 * t.eval_s / n, 1e3 * t.write_s / n,
                 1e3 * (t.sim_s + t.render_s + t.cmo_s) / n,
                 1e3 * (t.hmm_s + t.viterbi_s + t.eval_s + t.write_s) / n, 1e3 * t.wall_s / n,
                 n / std::max(t.wall_s, 1e-9));

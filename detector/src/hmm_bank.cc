@@ -223,6 +223,7 @@ HmmBank::~HmmBank() = default;
 
 void HmmBank::Reset() {
   started_ = false;
+  rows_valid_ = false;
   output_ = HmmOutput{};
   for (int f = 0; f < kHmmNumFilters; ++f) {
     eta_[f] = config_.eta0;
@@ -241,6 +242,8 @@ void HmmBank::Allocate(int width, int height) {
   height_ = height;
   const float uniform = static_cast<float>(1.0 / (static_cast<double>(width) * height));
   for (auto& a : alpha_) a.Resize(width, height, uniform);
+  for (auto& v : row_sum_) v.assign(static_cast<size_t>(height), 0.0);
+  for (auto& v : row_max_) v.assign(static_cast<size_t>(height), 0.0);
   // With threads, several strips per thread handed out on demand: a thread that the OS
   // delays (the other core busy) leaves its strips to the others instead of stalling the
   // frame. The halo copies this costs are 2R rows per boundary.
@@ -315,6 +318,7 @@ const HmmOutput& HmmBank::Step(const Image8& cmo) {
                            [this, &cmo](int s) { SweepStrip(s, cmo); });
   }
 
+  rows_valid_ = true;
   const double decay = (config_.ewma_length - 1) / config_.ewma_length;
   output_.frame += 1;
   for (int f = 0; f < kHmmNumFilters; ++f) {
@@ -443,6 +447,8 @@ void HmmBank::SweepStripR(int strip, const Image8& cmo) {
         }
 #endif
         st.sum[f] += sum;
+        row_sum_[f][static_cast<size_t>(r)] = sum;
+        row_max_[f][static_cast<size_t>(r)] = mx;
         if (mx > st.max[f]) {  // rare after the first rows: find the first maximum
           int c = 0;
           while (c < w - 1 && out[c] != mx) ++c;
@@ -469,6 +475,18 @@ const ImageF& HmmBank::posterior_unnormalised(int filter) const {
 double HmmBank::posterior_mass(int filter) const {
   RequireFilterIndex(filter, "HmmBank::posterior_mass");
   return mass_[static_cast<size_t>(filter)];
+}
+
+std::span<const double> HmmBank::posterior_row_sums(int filter) const {
+  RequireFilterIndex(filter, "HmmBank::posterior_row_sums");
+  if (!rows_valid_) return {};
+  return row_sum_[static_cast<size_t>(filter)];
+}
+
+std::span<const double> HmmBank::posterior_row_maxima(int filter) const {
+  RequireFilterIndex(filter, "HmmBank::posterior_row_maxima");
+  if (!rows_valid_) return {};
+  return row_max_[static_cast<size_t>(filter)];
 }
 
 const ImageF& HmmBank::posterior(int filter) const {

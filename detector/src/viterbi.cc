@@ -85,9 +85,9 @@ void HorizontalMax(const uint16_t* src, int dcol, uint16_t* dst, int n, int lead
 // One row of all four cells from the horizontal maxima h of their old rows (row i, and
 // the row i-drow it also looks back to): d = Blend(y terms, b, max(h_row_i, h_other));
 // the new rows go to d0..d3 in the images and their max, in grey levels, to dmax.
-// Returns the row's maximum of D_max as state. With R > 0 it also takes NMS's vertical
-// pass for row i - R: column_max = max of D_max over rows i-2R..i (p[0..2R-1] the rows
-// above), done here, where it hides in the time the loop waits for memory. Not inlined:
+// Returns the row's maximum of D_max as state and puts its sum in *row_sum. With R > 0 it also
+// takes NMS's vertical pass for row i - R: column_max = max of D_max over rows i-2R..i (p[0..2R-1]
+// the rows above), done here, where it hides in the time the loop waits for memory. Not inlined:
 // inlined into the sweep, gcc 12 loses the restrict guarantees and runs the loop scalar.
 template <int R>
 [[gnu::noinline]] uint16_t UpdateRow(
@@ -98,10 +98,11 @@ template <int R>
     uint16_t* __restrict d2, uint16_t* __restrict d3, uint16_t* __restrict dmax,
     const uint16_t* __restrict p0, const uint16_t* __restrict p1, const uint16_t* __restrict p2,
     const uint16_t* __restrict p3, const uint16_t* __restrict p4, const uint16_t* __restrict p5,
-    uint16_t* __restrict column_max, int n) {
+    uint16_t* __restrict column_max, uint32_t* row_sum, int n) {
   static_assert(R >= 0 && R <= 3, "p0..p5 hold at most 2R = 6 rows");
   uint16_t row_max = 0;
-#pragma omp simd reduction(max : row_max)
+  uint32_t sum = 0;  // <= 65 280 per pixel: exact for rows up to 65 000 pixels
+#pragma omp simd reduction(max : row_max) reduction(+ : sum)
   for (int j = 0; j < n; ++j) {
     const uint16_t y_high = YHigh(a, y[j]), y_low = YLow(a, y[j]);
     const uint16_t v0 = Blend(y_high, y_low, b, Max(h0[j], o0[j]));
@@ -115,6 +116,7 @@ template <int R>
     const uint16_t m = Max(Max(v0, v1), Max(v2, v3));
     dmax[j] = m;
     row_max = Max(row_max, m);
+    sum += m;
     if constexpr (R > 0) {
       uint16_t c = Max(m, Max(p0[j], p1[j]));
       if constexpr (R > 1) c = Max(c, Max(p2[j], p3[j]));
@@ -122,6 +124,7 @@ template <int R>
       column_max[j] = c;
     }
   }
+  *row_sum = sum;
   return row_max;
 }
 
@@ -272,6 +275,8 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
     for (ViterbiState& d : cells_) d.Resize(w, h, 0);
     dmax_.Resize(w, h, 0);
     keep_.Resize(w, h, 1);
+    row_sum_.assign(static_cast<size_t>(h), 0.0);
+    row_max_.assign(static_cast<size_t>(h), 0.0);
     // Several strips per thread, handed out as threads come free (a shared vCPU that
     // runs slow takes fewer of them); one strip on one thread.
     strips_ = std::min(config_.num_threads == 1 ? 1 : kStripsPerThread * config_.num_threads, h);
@@ -412,6 +417,7 @@ void ViterbiFilter::SweepStrip(int strip) {
     for (int t = 0; t < 2 * kFusedNmsRadius; ++t) above[t] = dmax_.row(std::max(0, i - 2 * r + t));
     uint16_t* column_max = AlignedRow(st.line, w, kColumnMax, dmax_skew_);
     // Split at lead_ so that the long part's image accesses are 64-byte aligned.
+    uint32_t part_sum = 0;
     auto update = [&](int j0, int j1) {
       auto run = [&](auto radius) {
         return UpdateRow<radius.value>(
@@ -419,8 +425,9 @@ void ViterbiFilter::SweepStrip(int strip) {
             other[1] + j0, current[2] + j0, other[2] + j0, current[3] + j0, other[3] + j0,
             cells_[0].row(i) + j0, cells_[1].row(i) + j0, cells_[2].row(i) + j0,
             cells_[3].row(i) + j0, dmax + j0, above[0] + j0, above[1] + j0, above[2] + j0,
-            above[3] + j0, above[4] + j0, above[5] + j0, column_max + j0, j1 - j0);
+            above[3] + j0, above[4] + j0, above[5] + j0, column_max + j0, &part_sum, j1 - j0);
       };
+      part_sum = 0;
       if (j1 <= j0) return uint16_t{0};
       switch (fused) {
         case 1:
@@ -433,7 +440,11 @@ void ViterbiFilter::SweepStrip(int strip) {
           return run(std::integral_constant<int, 0>{});
       }
     };
-    const uint16_t row_max = Max(update(0, lead_), update(lead_, w));
+    const uint16_t lead_max = update(0, lead_);
+    const uint32_t lead_sum = part_sum;
+    const uint16_t row_max = Max(lead_max, update(lead_, w));
+    row_sum_[i] = lead_sum + part_sum;
+    row_max_[i] = row_max;
     if (row_max > st.best) {  // strict: the earliest row wins ties
       st.best = row_max;
       st.best_row = i;

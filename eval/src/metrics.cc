@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 #include <type_traits>
 
 #include "daasim/core/error.h"
@@ -30,9 +31,17 @@ template <class T>
 using RowSum = std::conditional_t<std::is_integral_v<T>, uint32_t, float>;
 
 template <class T>
-FrameScore ScoreMap(const ImageT<T>& output, double scale, const TruthSample& truth,
-                    const Estimate& estimate, double threshold, const EvalConfig& config) {
+FrameScore ScoreMap(const ScoredMap<T>& map, const TruthSample& truth, const Estimate& estimate,
+                    double threshold, const EvalConfig& config) {
+  const ImageT<T>& output = map.image;
+  const double scale = map.scale;
   DAASIM_REQUIRE(scale > 0 && std::isfinite(scale), "ScoreFrame scale", scale, "must be > 0");
+  const size_t h_rows = static_cast<size_t>(output.height());
+  DAASIM_REQUIRE(map.row_sum.size() == map.row_max.size() &&
+                     (map.row_sum.empty() || map.row_sum.size() == h_rows),
+                 "ScoreFrame row sums/maxima", map.row_sum.size(),
+                 "must be empty or one per image row (" + std::to_string(h_rows) + ")");
+  const bool have_rows = !map.row_sum.empty();
   FrameScore s;
   s.in_view = truth.in_view;
   s.declared = estimate.statistic > threshold;
@@ -61,6 +70,11 @@ FrameScore ScoreMap(const ImageT<T>& output, double scale, const TruthSample& tr
   int target_n = 0;
   for (int r = 0; r < h; ++r) {
     const T* row = output.row(r);
+    if ((r < r0 || r > r1) && have_rows) {
+      total += map.row_sum[static_cast<size_t>(r)];
+      p_f = std::max(p_f, map.row_max[static_cast<size_t>(r)]);
+      continue;
+    }
     if (r < r0 || r > r1) {
       RowSum<T> row_sum = 0;
       T row_max = std::numeric_limits<T>::lowest();
@@ -101,17 +115,17 @@ FrameScore ScoreMap(const ImageT<T>& output, double scale, const TruthSample& tr
 
 FrameScore ScoreFrame(const ImageF& output, const TruthSample& truth, const Estimate& estimate,
                       double threshold, const EvalConfig& config) {
-  return ScoreMap(output, 1.0, truth, estimate, threshold, config);
+  return ScoreMap(ScoredMap<float>{output}, truth, estimate, threshold, config);
 }
 
-FrameScore ScoreFrame(const ImageT<uint16_t>& output, double scale, const TruthSample& truth,
+FrameScore ScoreFrame(const ScoredMap<float>& map, const TruthSample& truth,
                       const Estimate& estimate, double threshold, const EvalConfig& config) {
-  return ScoreMap(output, scale, truth, estimate, threshold, config);
+  return ScoreMap(map, truth, estimate, threshold, config);
 }
 
-FrameScore ScoreFrame(const ImageF& output, double scale, const TruthSample& truth,
+FrameScore ScoreFrame(const ScoredMap<uint16_t>& map, const TruthSample& truth,
                       const Estimate& estimate, double threshold, const EvalConfig& config) {
-  return ScoreMap(output, scale, truth, estimate, threshold, config);
+  return ScoreMap(map, truth, estimate, threshold, config);
 }
 
 RunScorer::RunScorer(const EvalConfig& config) : config_(config) { config_.Validate(); }

@@ -180,6 +180,19 @@ TEST(HmmBankTest, PosteriorSumsToOneEveryFrame) {
           ASSERT_NEAR(bank.posterior_unnormalised(f).data()[n] / mass, x.data()[n],
                       1e-6 * x.data()[n] + 1e-30);
         }
+        // The sweep's per-row sums (float, tolerance 1e-5 relative) and maxima (exact).
+        const ImageF& alpha = bank.posterior_unnormalised(f);
+        ASSERT_EQ(bank.posterior_row_sums(f).size(), static_cast<size_t>(alpha.height()));
+        for (int r = 0; r < alpha.height(); ++r) {
+          double sum = 0;
+          float max = 0;
+          for (int c = 0; c < alpha.width(); ++c) {
+            sum += alpha.at(r, c);
+            max = std::max(max, alpha.at(r, c));
+          }
+          ASSERT_NEAR(bank.posterior_row_sums(f)[r], sum, 1e-5 * sum);
+          ASSERT_EQ(bank.posterior_row_maxima(f)[r], max);
+        }
       }
     }
   }

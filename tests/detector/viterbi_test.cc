@@ -215,6 +215,17 @@ TEST(ViterbiTest, FastEqualsReferenceExactly) {
       for (int i = 0; i < 4; ++i) ASSERT_EQ(fast.state(i), ref.state(i)) << "cell " << i;
       ASSERT_EQ(fast.dmax(), ref.dmax());
       ASSERT_EQ(fast.suppressed(), ref.suppressed());
+      // The sweep's per-row sums and maxima of D_max (state units), exactly.
+      ASSERT_EQ(fast.dmax_row_sums().size(), static_cast<size_t>(c.h));
+      for (int i = 0; i < c.h; ++i) {
+        double sum = 0, max = 0;
+        for (int j = 0; j < c.w; ++j) {
+          sum += fast.dmax_state().at(i, j);
+          max = std::max<double>(max, fast.dmax_state().at(i, j));
+        }
+        ASSERT_EQ(fast.dmax_row_sums()[i], sum) << "row " << i;
+        ASSERT_EQ(fast.dmax_row_maxima()[i], max) << "row " << i;
+      }
     }
   }
 }

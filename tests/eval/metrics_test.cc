@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "daasim/core/error.h"
 
@@ -58,7 +60,8 @@ TEST(ScoreFrameTest, FixedPointMapScoresLikeItsFloatCopy) {
   EvalConfig config;
   for (const TruthSample& truth : {TruthAt(12, 10), TruthAt(0.4, 28.6), TruthAt(-50, -50)}) {
     const FrameScore f = ScoreFrame(grey, truth, {30.0, 10, 12}, 20.0, config);
-    const FrameScore q = ScoreFrame(state, 1.0 / 256, truth, {30.0, 10, 12}, 20.0, config);
+    const FrameScore q =
+        ScoreFrame(ScoredMap<uint16_t>{state, 1.0 / 256}, truth, {30.0, 10, 12}, 20.0, config);
     EXPECT_NEAR(q.p_t, f.p_t, 1e-9 * f.p_t);
     EXPECT_NEAR(q.p_n, f.p_n, 1e-6 * f.p_n);  // the float path sums rows in float
     EXPECT_DOUBLE_EQ(q.p_f, f.p_f);
@@ -69,12 +72,37 @@ TEST(ScoreFrameTest, FixedPointMapScoresLikeItsFloatCopy) {
     // A float map with a scale (the HMM's unnormalised posterior and 1/mass).
     ImageF four = grey;
     for (size_t n = 0; n < four.size(); ++n) four.data()[n] *= 4;
-    const FrameScore g = ScoreFrame(four, 0.25, truth, {30.0, 10, 12}, 20.0, config);
+    const FrameScore g =
+        ScoreFrame(ScoredMap<float>{four, 0.25}, truth, {30.0, 10, 12}, 20.0, config);
     EXPECT_NEAR(g.p_t, f.p_t, 1e-9 * f.p_t);
     EXPECT_NEAR(g.p_n, f.p_n, 1e-6 * f.p_n);
     EXPECT_DOUBLE_EQ(g.p_f, f.p_f);
+    // With the producer's row sums and maxima only the target's rows are read: poison
+    // the others in a copy and the score stays the same.
+    std::vector<double> sums(state.height()), maxima(state.height());
+    for (int r = 0; r < state.height(); ++r) {
+      for (int c = 0; c < state.width(); ++c) {
+        sums[r] += state.at(r, c);
+        maxima[r] = std::max<double>(maxima[r], state.at(r, c));
+      }
+    }
+    ImageT<uint16_t> poisoned = state;
+    for (int r = 0; r < poisoned.height(); ++r) {
+      if (truth.in_view && std::abs(r - truth.centre.v) <= config.target_radius_min_px + 1)
+        continue;
+      for (int c = 0; c < poisoned.width(); ++c) poisoned.at(r, c) = 65535;
+    }
+    const FrameScore rows = ScoreFrame(ScoredMap<uint16_t>{poisoned, 1.0 / 256, sums, maxima},
+                                       truth, {30.0, 10, 12}, 20.0, config);
+    EXPECT_NEAR(rows.p_t, q.p_t, 1e-12 * q.p_t);
+    EXPECT_NEAR(rows.p_n, q.p_n, 1e-12 * q.p_n);
+    EXPECT_DOUBLE_EQ(rows.p_f, q.p_f);
   }
-  EXPECT_THROW(ScoreFrame(grey, 0.0, TruthAt(1, 1), {}, 1.0, config), Error);
+  EXPECT_THROW(ScoreFrame(ScoredMap<float>{grey, 0.0}, TruthAt(1, 1), {}, 1.0, config), Error);
+  const std::vector<double> short_rows(3, 0.0);
+  EXPECT_THROW(ScoreFrame(ScoredMap<float>{grey, 1.0, short_rows, short_rows}, TruthAt(1, 1), {},
+                          1.0, config),
+               Error);
 }
 
 TEST(ScoreFrameTest, FarEstimateIsAFalseAlarmAndZeroMapIsFinite) {
@@ -110,7 +138,7 @@ TEST(ScoreFrameTest, TargetFootprintGrowsWithProjectedExtent) {
   EvalConfig config;
   EXPECT_DOUBLE_EQ(ScoreFrame(map, t, {}, 0, config).p_f, 50);  // outside a 2 px disc
   t.half_extent_px = 5;
-  EXPECT_DOUBLE_EQ(ScoreFrame(map, t, {}, 0, config).p_f, 1);   // inside a 5 px disc
+  EXPECT_DOUBLE_EQ(ScoreFrame(map, t, {}, 0, config).p_f, 1);  // inside a 5 px disc
 }
 
 TEST(RunScorerTest, ConsistentDetectionNeedsTheFullWindowWithoutFalseAlarms) {

@@ -17,6 +17,7 @@
 
 #include <array>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "daasim/core/image.h"
@@ -93,6 +94,11 @@ class HmmBank {
   // posterior()'s normalising pass, which streams 3 MB in and 3 MB out at 1024×768.
   const ImageF& posterior_unnormalised(int filter) const;
   double posterior_mass(int filter) const;
+  // Each row's sum and maximum of posterior_unnormalised(f), which the sweep computes
+  // anyway; with them a scorer reads only the rows near the target. Empty before the
+  // first Step after construction or Reset().
+  std::span<const double> posterior_row_sums(int filter) const;
+  std::span<const double> posterior_row_maxima(int filter) const;
 
   const HmmConfig& config() const { return config_; }
   const LikelihoodTable& likelihood() const { return likelihood_; }
@@ -122,6 +128,8 @@ class HmmBank {
   // Unnormalised posterior α_k = B·A·x̂_{k−1}, kept in place; x̂_k = α_k / mass_[f].
   std::array<ImageF, kHmmNumFilters> alpha_;
   std::array<double, kHmmNumFilters> mass_{};
+  std::array<std::vector<double>, kHmmNumFilters> row_sum_, row_max_;  // of alpha_, per row
+  bool rows_valid_ = false;                                             // set by each Step
   std::array<double, kHmmNumFilters> eta_{};
   mutable std::array<ImageF, kHmmNumFilters> posterior_;
   mutable std::array<bool, kHmmNumFilters> posterior_fresh_{};

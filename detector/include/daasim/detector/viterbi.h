@@ -29,6 +29,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "daasim/core/image.h"
@@ -88,6 +89,10 @@ class ViterbiFilter {
   // each frame writes, and writing them is most of the filter's time.
   const ViterbiState& dmax_state() const { return dmax_; }
   ImageF dmax() const;
+  // Each row's sum and maximum of dmax_state(), from the sweep; with them a scorer reads
+  // only the rows near the target. Zero after the first frame (D_1 = 0), empty before.
+  std::span<const double> dmax_row_sums() const { return row_sum_; }
+  std::span<const double> dmax_row_maxima() const { return row_max_; }
   // D_k of cell i (0..3, see kViterbiCells): the state itself, and as grey levels (a
   // float copy made on each call).
   const ViterbiState& state(int i) const;
@@ -116,6 +121,7 @@ class ViterbiFilter {
   int lead_ = 0;       // the first lead_ columns run apart, so the rest are aligned
   std::array<ViterbiState, kNumCells> cells_;
   ViterbiState dmax_;
+  std::vector<double> row_sum_, row_max_;  // of dmax_, per row (state units)
   Image8 keep_;  // 1 where NMS keeps the pixel of dmax_
   ViterbiOutput output_;
   const Image8* frame_ = nullptr;  // the frame being integrated, during Step only

@@ -5,6 +5,7 @@
 // target in W successive frames with zero false alarms) and the jitter rule of thumb.
 // eval knows nothing of how the truth was made: the app fills TruthSample from sim.
 
+#include <span>
 #include <deque>
 
 #include "daasim/core/image.h"
@@ -56,13 +57,21 @@ struct FrameScore {
 // gives finite numbers.
 FrameScore ScoreFrame(const ImageF& output, const TruthSample& truth, const Estimate& estimate,
                       double threshold, const EvalConfig& config);
-// The same on a map whose pixel value v means v·scale (scale > 0): the Viterbi state
-// in Q8.8 (scale 1/256), or the HMM's unnormalised posterior (scale 1/mass), so that a
-// filter need not write a scaled float copy each frame. Equal to ScoreFrame on the
-// scaled map to rounding in the sums.
-FrameScore ScoreFrame(const ImageT<uint16_t>& output, double scale, const TruthSample& truth,
+// A filter's output map as a per-frame scorer takes it, so the filter need not write a
+// scaled float copy each frame: pixel value v means v·scale (scale > 0) — the Viterbi
+// state in Q8.8 (1/256), the HMM's unnormalised posterior (1/mass). row_sum and
+// row_max, where the filter computed them (one value per row, in pixel units, or
+// empty), let ScoreFrame read only the rows that cross the target disc.
+template <class T>
+struct ScoredMap {
+  const ImageT<T>& image;
+  double scale = 1;
+  std::span<const double> row_sum = {}, row_max = {};
+};
+// Equal to ScoreFrame on the scaled float map up to the order of the sums.
+FrameScore ScoreFrame(const ScoredMap<float>& map, const TruthSample& truth,
                       const Estimate& estimate, double threshold, const EvalConfig& config);
-FrameScore ScoreFrame(const ImageF& output, double scale, const TruthSample& truth,
+FrameScore ScoreFrame(const ScoredMap<uint16_t>& map, const TruthSample& truth,
                       const Estimate& estimate, double threshold, const EvalConfig& config);
 
 struct RunSummary {
