@@ -1,6 +1,8 @@
 # tests for render/ (label: render). External glTF tests read $DAASIM_EXTERNAL_GLTF.
 daasim_add_test(render_test
   SOURCES render_test_util.cc scene_test.cc target_test.cc sensor_test.cc gltf_test.cc
-    external_gltf_test.cc
+    external_gltf_test.cc procedural_test.cc
   DEPS daasim::render daasim::assetgen
   LABELS render)
+# procedural_test.cc checks a render/ internal (the cloud texture).
+target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/render/src)
