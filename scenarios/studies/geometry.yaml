@@ -4,8 +4,8 @@
 # not cut short. Angles stay within +-40 deg, where a collision-course intruder stays
 # inside the 51.4 deg field of view of the forward camera for these speeds.
 #
-# Default size: 2 parts x 8 = 16 cases of ~630 frames (about 7 minutes of one core).
-# Full size: repetitions 100 (200 cases, ~1.5 core-hours; use --workers, MPI or shards).
+# Default size: 2 parts x 8 = 16 cases of ~630 frames (about 80 s of one core).
+# Full size: repetitions 100 (200 cases, ~16 core-minutes; use --workers, MPI or shards).
 #
 #   daasim sweep scenarios/studies/geometry.yaml --out out/geometry && daasim report out/geometry
 name: geometry

@@ -6,9 +6,10 @@
 #   part "levels":    the paper's bands low (0-1), moderate (1-3), extreme (4-8 px/frame)
 #   part "magnitude": a finer sweep, custom jitter of exactly m px/frame, m = 0, 1, ... 8
 #
-# Default size (runs in a few minutes on a laptop): 3 x 4 + 9 x 2 = 30 cases of 150 frames.
+# Default size (well under a minute on two cores): 3 x 4 + 9 x 2 = 30 cases of 150 frames.
 # Full size (the numbers in docs/scaling.md): repetitions 20 and 10, max_frames 0 (the
-# whole 20 s, 300 frames): 150 cases, 45 000 frames, about half an hour of one core.
+# whole 20 s, 300 frames): 150 cases, 45 000 frames, about 6-7 minutes of one core
+# (the rate measured on 2026-12-15).
 #
 #   daasim sweep scenarios/studies/jitter.yaml --out out/jitter && daasim report out/jitter
 name: jitter
