@@ -33,7 +33,8 @@ namespace {
 inline uint16_t MulHigh(uint16_t x, uint16_t y) {
   return static_cast<uint16_t>((uint32_t{x} * y) >> 16);
 }
-inline uint16_t MulLow(uint16_t x, uint16_t y) { return static_cast<uint16_t>(x * y); }
+// In uint32: uint16 operands would promote to int, and x·y > 2^31 overflows it.
+inline uint16_t MulLow(uint16_t x, uint16_t y) { return static_cast<uint16_t>(uint32_t{x} * y); }
 inline uint16_t Shifted(uint8_t y) { return static_cast<uint16_t>(y << 8); }
 // + 2^15 on the low half: flips its top bit and carries where that bit was set.
 inline uint16_t YLow(uint16_t a, uint8_t y) {
@@ -269,6 +270,9 @@ ImageF ViterbiFilter::suppressed() const {
 
 const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
   RequireFrame(y, dmax_, output_.frame, "ViterbiFilter::Step");
+  DAASIM_REQUIRE(y.width() <= kViterbiMaxWidth, "ViterbiFilter::Step", y.width(),
+                 "frame width must be <= " + ToText(kViterbiMaxWidth) +
+                     " (the sweep sums a row of D_max in uint32)");
   const int w = y.width(), h = y.height();
   if (output_.frame == 0) {
     // D_1 = 0. All allocation happens here (Resize keeps capacity for later frames).
@@ -414,7 +418,10 @@ void ViterbiFilter::SweepStrip(int strip) {
     const bool nms_row = q >= begin && NmsInsideStrip(q, begin, end);
     const int fused = nms_row && r <= kFusedNmsRadius ? r : 0;
     const uint16_t* above[2 * kFusedNmsRadius];
-    for (int t = 0; t < 2 * kFusedNmsRadius; ++t) above[t] = dmax_.row(std::max(0, i - 2 * r + t));
+    // Rows i-2r..i-1 (row 0 where that is above the image); the unused ones point at row i.
+    for (int t = 0; t < 2 * kFusedNmsRadius; ++t) {
+      above[t] = dmax_.row(t < 2 * r ? std::max(0, i - 2 * r + t) : i);
+    }
     uint16_t* column_max = AlignedRow(st.line, w, kColumnMax, dmax_skew_);
     // Split at lead_ so that the long part's image accesses are 64-byte aligned.
     uint32_t part_sum = 0;

@@ -25,10 +25,10 @@ void EvalConfig::Validate() const {
 
 namespace {
 
-// Row sums of a uint16 map fit uint32 for any width below 65 000 pixels; floats add as
-// float, as the vectorised float pass always has.
+// Row sums of a uint16 map in uint64 (exact for any width); floats add as float, as the
+// vectorised float pass always has.
 template <class T>
-using RowSum = std::conditional_t<std::is_integral_v<T>, uint32_t, float>;
+using RowSum = std::conditional_t<std::is_integral_v<T>, uint64_t, float>;
 
 template <class T>
 FrameScore ScoreMap(const ScoredMap<T>& map, const TruthSample& truth, const Estimate& estimate,

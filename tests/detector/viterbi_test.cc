@@ -393,6 +393,11 @@ TEST(ViterbiTest, ValidateNamesTheField) {
   EXPECT_EQ(where(ViterbiConfig{0.75, -1}), "ViterbiConfig.nms_radius=-1");
   EXPECT_EQ(where(ViterbiConfig{0.75, 2, 0}), "ViterbiConfig.num_threads=0");
   EXPECT_THROW(ViterbiFilter(ViterbiConfig{1.5}), Error);
+  // Wider than the uint32 row sums allow: a clear error, not a wrong sum.
+  ViterbiFilter wide;
+  EXPECT_NO_THROW(wide.Step(Image8(kViterbiMaxWidth, 1, 0)));
+  ViterbiFilter too_wide;
+  EXPECT_THROW(too_wide.Step(Image8(kViterbiMaxWidth + 1, 1, 0)), Error);
   ViterbiFilter filter;
   EXPECT_THROW(filter.cell(4), Error);
   EXPECT_THROW(filter.state(-1), Error);

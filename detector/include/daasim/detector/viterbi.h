@@ -40,6 +40,8 @@ namespace daasim::detector {
 // D in Q8.8: state value v means v/256 grey levels.
 using ViterbiState = ImageT<uint16_t>;
 inline constexpr float kViterbiStateScale = 1.0f / 256;  // exact in float
+// Widest frame ViterbiFilter takes: a row's sum of D_max (<= 65 280 per pixel) fits uint32.
+inline constexpr int kViterbiMaxWidth = 65535;
 // β as used: round(β·2^16), clamped to [1, 2^16 - 1]; β_q = ViterbiBetaQ16(β) / 2^16.
 uint32_t ViterbiBetaQ16(double beta);
 
