@@ -101,7 +101,8 @@ FrameScore ScoreMap(const ScoredMap<T>& map, const TruthSample& truth, const Est
     }
   }
   const long nontarget_n = static_cast<long>(w) * h - target_n;
-  s.p_t = target_n > 0 ? scale * target_sum / target_n : 0;
+  const bool peak = config.target_value == EvalConfig::TargetValue::kPeak;
+  s.p_t = target_n == 0 ? 0 : peak ? scale * target_peak : scale * target_sum / target_n;
   s.p_n = nontarget_n > 0 ? scale * (total - target_sum) / nontarget_n : 0;
   s.p_f = std::isfinite(p_f) ? scale * p_f : 0.0;
   s.target_peak = scale * target_peak;

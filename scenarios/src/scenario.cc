@@ -284,6 +284,9 @@ Schema<eval::EvalConfig> EvalSchema() {
           "target pixels: within max(this, projected half-extent) of the truth", Range::Positive());
   s.Value("consistent_frames", &E::consistent_frames, "frames", "consistent-detection window",
           Range::Between(1, 10000));
+  s.Enum("target_value", &E::target_value,
+         {{"mean", E::TargetValue::kMean}, {"peak", E::TargetValue::kPeak}},
+         "P_T in TDSNR/dDSNR: mean or maximum of the output over the target pixels");
   return s;
 }
 

@@ -44,6 +44,26 @@ TEST(ScoreFrameTest, DsnrMatchesHandComputation) {
   EXPECT_DOUBLE_EQ(s.error_px, 1.0);
 }
 
+// target_value = peak: P_T is the largest target pixel, not their mean; P_N, P_F and
+// everything else stay as they are.
+TEST(ScoreFrameTest, PeakTargetValueUsesTheLargestTargetPixel) {
+  ImageF map(10, 10, 1.0f);
+  map.at(4, 4) = 100;  // the target disc (radius 1 around (4,4)): 100, 40, 40, 40, 40
+  map.at(3, 4) = map.at(5, 4) = map.at(4, 3) = map.at(4, 5) = 40;
+  map.at(8, 1) = 10;
+  EvalConfig config;
+  config.target_radius_min_px = 1.0;
+  const FrameScore mean = ScoreFrame(map, TruthAt(4, 4), {5.0, 4, 4}, 2.0, config);
+  config.target_value = EvalConfig::TargetValue::kPeak;
+  const FrameScore peak = ScoreFrame(map, TruthAt(4, 4), {5.0, 4, 4}, 2.0, config);
+  EXPECT_DOUBLE_EQ(mean.p_t, 52.0);  // (100 + 4·40) / 5
+  EXPECT_DOUBLE_EQ(peak.p_t, 100.0);
+  EXPECT_DOUBLE_EQ(peak.p_n, mean.p_n);
+  EXPECT_DOUBLE_EQ(peak.p_f, 10.0);
+  EXPECT_NEAR(peak.delta_dsnr_db, 20.0, 1e-9);  // 20 log10(100 / 10)
+  EXPECT_NEAR(peak.tdsnr_db - mean.tdsnr_db, 20 * std::log10(100.0 / 52.0), 1e-9);
+}
+
 // The Viterbi state is scored as uint16 with its scale (1/256): the same figures as the
 // float map of grey levels, up to the order of the sums.
 TEST(ScoreFrameTest, FixedPointMapScoresLikeItsFloatCopy) {
