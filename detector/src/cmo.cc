@@ -240,9 +240,7 @@ void CmoRun(const Image8& in, Image8* out, const CmoConfig& config, WorkerPool* 
   if (!out->SameSize(in)) out->Resize(in.width(), in.height());
   if (in.empty()) return;
   const int h = in.height();
-  // Several strips per thread, handed out as threads come free (see WorkerPool).
-  const int strips =
-      pool == nullptr || pool->num_threads() == 1 ? 1 : std::min(4 * pool->num_threads(), h);
+  const int strips = pool == nullptr ? 1 : pool->StripCount(h);
   const size_t bytes = ScratchBytes(in.width(), config.length);
   if (static_cast<int>(scratch->size()) < strips) scratch->resize(strips);
   for (int s = 0; s < strips; ++s) {

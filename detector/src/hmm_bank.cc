@@ -22,8 +22,6 @@ namespace {
 
 // Fewer rows per strip than this and a second thread costs more than it saves.
 constexpr int kMinStripRows = 8;
-// Strips per thread when num_threads > 1 (dynamic hand-out, see Allocate).
-constexpr int kStripsPerThread = 4;
 // Rows whose B(Y) is computed together; the four filters then sweep them one by one.
 constexpr int kBlockRows = 8;
 constexpr double kMinRatio = 1e-6, kMaxRatio = 1e6;
@@ -244,11 +242,9 @@ void HmmBank::Allocate(int width, int height) {
   for (auto& a : alpha_) a.Resize(width, height, uniform);
   for (auto& v : row_sum_) v.assign(static_cast<size_t>(height), 0.0);
   for (auto& v : row_max_) v.assign(static_cast<size_t>(height), 0.0);
-  // With threads, several strips per thread handed out on demand: a thread that the OS
-  // delays (the other core busy) leaves its strips to the others instead of stalling the
-  // frame. The halo copies this costs are 2R rows per boundary.
-  const int wanted = config_.num_threads == 1 ? 1 : kStripsPerThread * config_.num_threads;
-  const int num_strips = std::clamp(height / kMinStripRows, 1, wanted);
+  // Strips of at least kMinStripRows rows, handed out as threads come free (WorkerPool).
+  // The halo copies this costs are 2R rows per boundary.
+  const int num_strips = pool_->StripCount(height / kMinStripRows);
   strips_.assign(static_cast<size_t>(num_strips), Strip{});
   strip_begin_.resize(static_cast<size_t>(num_strips) + 1);
   for (int s = 0; s <= num_strips; ++s) {

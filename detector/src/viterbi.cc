@@ -85,7 +85,7 @@ void HorizontalMax(const uint16_t* src, int dcol, uint16_t* dst, int n, int lead
 
 // One row of all four cells from the horizontal maxima h of their old rows (row i, and
 // the row i-drow it also looks back to): d = Blend(y terms, b, max(h_row_i, h_other));
-// the new rows go to d0..d3 in the images and their max, in grey levels, to dmax.
+// the new rows go to d0..d3 in the images and their max (state units) to dmax.
 // Returns the row's maximum of D_max as state and puts its sum in *row_sum. With R > 0 it also
 // takes NMS's vertical pass for row i - R: column_max = max of D_max over rows i-2R..i (p[0..2R-1]
 // the rows above), done here, where it hides in the time the loop waits for memory. Not inlined:
@@ -233,9 +233,26 @@ T* AlignedRow(std::vector<T>& line, int w, int index, int skew) {
 }
 // saved: old D rows' horizontal maxima, cell c and row parity p at row 2c + p.
 constexpr int kSavedRows = 2 * 4;
-constexpr int kStripsPerThread = 4;
-// NMS radii whose vertical pass runs inside the row update (UpdateRow's p0..p5).
+// NMS radii whose vertical pass runs inside the row update (UpdateRow's p0..p5), and
+// that have compiled-in NMS kernels.
 constexpr int kFusedNmsRadius = 3;
+
+// Calls f(std::integral_constant<int, r>{}) for r in 0..kFusedNmsRadius: one place that
+// turns a run-time radius into the compile-time one the kernels are built for.
+template <class F>
+decltype(auto) WithRadius(int r, F&& f) {
+  switch (r) {
+    case 1:
+      return f(std::integral_constant<int, 1>{});
+    case 2:
+      return f(std::integral_constant<int, 2>{});
+    case 3:
+      return f(std::integral_constant<int, 3>{});
+    default:
+      return f(std::integral_constant<int, 0>{});
+  }
+}
+static_assert(kFusedNmsRadius == 3, "WithRadius lists the radii 1..3");
 // line (NMS): column max, window max, and one spare row for radii wider than the guards.
 enum LineRow { kColumnMax = 0, kWindowMax = 1, kWideRow = 2, kLineRows = 3 };
 
@@ -281,9 +298,7 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
     keep_.Resize(w, h, 1);
     row_sum_.assign(static_cast<size_t>(h), 0.0);
     row_max_.assign(static_cast<size_t>(h), 0.0);
-    // Several strips per thread, handed out as threads come free (a shared vCPU that
-    // runs slow takes fewer of them); one strip on one thread.
-    strips_ = std::min(config_.num_threads == 1 ? 1 : kStripsPerThread * config_.num_threads, h);
+    strips_ = pool_.StripCount(h);  // handed out as threads come free (WorkerPool)
     strip_state_.resize(strips_);
     for (StripState& st : strip_state_) {
       st.above.assign(static_cast<size_t>(kNumCells) * w, 0);
@@ -351,27 +366,17 @@ void ViterbiFilter::SuppressRow(int q, StripState& st) {
   const int w = dmax_.width();
   uint8_t* out = keep_.row(q);
   uint16_t* column_max = AlignedRow(st.line, w, kColumnMax, dmax_skew_);
-  switch (config_.nms_radius) {
-    case 0:
-      std::memset(out, 1, w);
-      break;
-    case 1:
-      SuppressRowFixed<1>(dmax_, q, column_max, out);
-      break;
-    case 2:
-      SuppressRowFixed<2>(dmax_, q, column_max, out);
-      break;
-    case 3:
-      SuppressRowFixed<3>(dmax_, q, column_max, out);
-      break;
-    default: {
-      // Radii above the guard width get room after the last line row.
-      const int r = config_.nms_radius;
-      uint16_t* wide = r <= static_cast<int>(kGuard)
-                           ? column_max
-                           : AlignedRow(st.line, w, kWideRow, dmax_skew_) + r;
-      SuppressRowAny(dmax_, q, r, wide, AlignedRow(st.line, w, kWindowMax, dmax_skew_), out);
-    }
+  const int r = config_.nms_radius;
+  if (r == 0) {
+    std::memset(out, 1, w);
+  } else if (r <= kFusedNmsRadius) {
+    WithRadius(r, [&](auto radius) { SuppressRowFixed<radius.value>(dmax_, q, column_max, out); });
+  } else {
+    // Radii above the guard width get room after the last line row.
+    uint16_t* wide = r <= static_cast<int>(kGuard)
+                         ? column_max
+                         : AlignedRow(st.line, w, kWideRow, dmax_skew_) + r;
+    SuppressRowAny(dmax_, q, r, wide, AlignedRow(st.line, w, kWindowMax, dmax_skew_), out);
   }
 }
 
@@ -436,16 +441,7 @@ void ViterbiFilter::SweepStrip(int strip) {
       };
       part_sum = 0;
       if (j1 <= j0) return uint16_t{0};
-      switch (fused) {
-        case 1:
-          return run(std::integral_constant<int, 1>{});
-        case 2:
-          return run(std::integral_constant<int, 2>{});
-        case 3:
-          return run(std::integral_constant<int, 3>{});
-        default:
-          return run(std::integral_constant<int, 0>{});
-      }
+      return WithRadius(fused, run);
     };
     const uint16_t lead_max = update(0, lead_);
     const uint32_t lead_sum = part_sum;
@@ -457,18 +453,12 @@ void ViterbiFilter::SweepStrip(int strip) {
       st.best_row = i;
       st.best_col = static_cast<int>(std::find(dmax, dmax + w, row_max) - dmax);
     }
-    switch (fused) {
-      case 1:
-        KeepRow<1>(dmax_.row(q), column_max, keep_.row(q), w);
-        break;
-      case 2:
-        KeepRow<2>(dmax_.row(q), column_max, keep_.row(q), w);
-        break;
-      case 3:
-        KeepRow<3>(dmax_.row(q), column_max, keep_.row(q), w);
-        break;
-      default:
-        if (nms_row) SuppressRow(q, st);
+    if (fused > 0) {
+      WithRadius(fused, [&](auto radius) {
+        KeepRow<radius.value>(dmax_.row(q), column_max, keep_.row(q), w);
+      });
+    } else if (nms_row) {
+      SuppressRow(q, st);
     }
   }
   for (int q = std::max(begin, end - r); q < end; ++q) {

@@ -31,6 +31,15 @@ class WorkerPool {
   // order, so results do not depend on which thread ran what.
   void ParallelForEach(int n, const std::function<void(int i)>& fn);
 
+  // How many pieces to cut `rows` rows into for ParallelForEach: one on one thread, else
+  // kStripsPerThread per thread (at most `rows`), so that a thread held up by the host
+  // leaves its share to the others.
+  static constexpr int kStripsPerThread = 4;
+  int StripCount(int rows) const {
+    const int wanted = num_threads_ == 1 ? 1 : kStripsPerThread * num_threads_;
+    return rows < 1 ? 1 : (rows < wanted ? rows : wanted);
+  }
+
  private:
   void WorkerLoop(int index);
 
