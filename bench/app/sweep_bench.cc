@@ -4,11 +4,16 @@
 // BM_SweepScaling: each iteration runs one small sweep (8 cases × 100 frames of the
 // default engagement, 1024×768, both detectors, results.csv only) with --workers 1 and
 // then --workers 2; `speedup` = wall(1 worker) / wall(2 workers), `fps_1`, `fps_2` the
-// frames per second of each.
-// BM_HostScaling: the same ratio for a loop that touches no memory (xorshift in
-// registers) on 1 and then 2 threads. On a machine with two free cores it reads 2.0;
-// where the cores are shared (a VM's vCPUs) it shows how much of the sweep's shortfall
-// is the host's.
+// frames per second of each. `busy_speedup` is the same ratio for the time the workers
+// spend inside cases (timing.csv): 2 · Σ case time(1 worker) / Σ case time(2 workers),
+// the throughput of a sweep long enough that its start and its last case's tail (one
+// worker idle) do not count. speedup < busy_speedup is the tail's and the start's share;
+// busy_speedup < 2 is each case running slower beside another.
+// BM_HostScaling and BM_HostMemoryScaling: the same ratio for work that is not daasim's,
+// on 1 and then 2 threads: a loop in registers (xorshift), and a pass that streams a
+// 24 MB buffer (an HMM bank's state at 1024×768) in and out. On a machine with two free
+// cores both read 2.0; where the cores are shared (a VM's vCPUs) they show how much of
+// the sweep's shortfall is the host's.
 //
 // Rerun: sweep_bench --benchmark_repetitions=5 (about 20 s per repetition). The
 // aggregates' median and min of `speedup` are the figures to quote.
@@ -19,6 +24,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -51,14 +57,24 @@ class SweepFixture {
     std::error_code ignored;
     fs::remove_all(dir_, ignored);
   }
-  // Wall seconds of one whole sweep, or a negative value if it failed.
-  double Run(int workers) const {
+  struct Timing {
+    double wall_s = -1;  // negative: the sweep failed
+    double case_s = 0;   // Σ over cases of the case's own wall time (timing.csv)
+  };
+  Timing Run(int workers) const {
     const fs::path out = dir_ / ("out" + std::to_string(workers));
     fs::remove_all(out);
     const auto t0 = Clock::now();
     const int rc = SweepCommand({(dir_ / "sweep.yaml").string(), "--out", out.string(), "--workers",
                                  std::to_string(workers), "--quiet"});
-    return rc == 0 ? Seconds(t0) : -1;
+    Timing t;
+    if (rc != 0) return t;
+    t.wall_s = Seconds(t0);
+    std::ifstream csv(out / "timing.csv");  // case,rank,worker,frames,wall_s
+    std::string line;
+    std::getline(csv, line);
+    while (std::getline(csv, line)) t.case_s += std::stod(line.substr(line.rfind(',') + 1));
+    return t;
   }
 
  private:
@@ -67,18 +83,19 @@ class SweepFixture {
 
 void BM_SweepScaling(benchmark::State& state) {
   const SweepFixture sweep;
-  double one = 0, two = 0;
+  SweepFixture::Timing one, two;
   for (auto _ : state) {
     one = sweep.Run(1);
     two = sweep.Run(2);
-    if (one < 0 || two < 0) {
+    if (one.wall_s < 0 || two.wall_s < 0) {
       state.SkipWithError("the sweep failed");
       return;
     }
   }
-  state.counters["speedup"] = one / two;
-  state.counters["fps_1"] = kCases * kFrames / one;
-  state.counters["fps_2"] = kCases * kFrames / two;
+  state.counters["speedup"] = one.wall_s / two.wall_s;
+  state.counters["busy_speedup"] = 2 * one.case_s / two.case_s;
+  state.counters["fps_1"] = kCases * kFrames / one.wall_s;
+  state.counters["fps_2"] = kCases * kFrames / two.wall_s;
 }
 BENCHMARK(BM_SweepScaling)
     ->Iterations(1)
@@ -97,27 +114,59 @@ uint64_t Xorshift(int64_t n) {
   return sum;
 }
 
-double RunOnThreads(int threads, int64_t n) {
+// Wall seconds for `threads` threads each running work(thread index) once.
+template <class Work>
+double RunOnThreads(int threads, const Work& work) {
   std::vector<std::thread> pool;
-  std::vector<uint64_t> sums(threads);
   const auto t0 = Clock::now();
-  for (int t = 0; t < threads; ++t) pool.emplace_back([&sums, t, n] { sums[t] = Xorshift(n); });
+  for (int t = 0; t < threads; ++t) pool.emplace_back([&work, t] { work(t); });
   for (std::thread& t : pool) t.join();
-  const double s = Seconds(t0);
-  benchmark::DoNotOptimize(sums.data());
-  return s;
+  return Seconds(t0);
 }
 
 void BM_HostScaling(benchmark::State& state) {
   constexpr int64_t kSteps = 400'000'000;  // ≈ 0.8 s on one core
+  uint64_t sums[2] = {};
+  const auto work = [&sums](int t) { sums[t] = Xorshift(kSteps); };
   double one = 0, two = 0;
   for (auto _ : state) {
-    one = RunOnThreads(1, kSteps);
-    two = RunOnThreads(2, kSteps);
+    one = RunOnThreads(1, work);
+    two = RunOnThreads(2, work);
   }
+  benchmark::DoNotOptimize(sums);
   state.counters["speedup"] = 2 * one / two;  // two threads did twice the work
 }
 BENCHMARK(BM_HostScaling)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond)
+    ->ComputeStatistics("min", bench::Min);
+
+void StreamPasses(std::vector<float>* buffer, int passes) {
+  float* v = buffer->data();
+  const size_t n = buffer->size();
+  for (int p = 0; p < passes; ++p) {
+#pragma omp simd
+    for (size_t i = 0; i < n; ++i) v[i] = v[i] * 0.999f + 1e-6f;
+    benchmark::ClobberMemory();
+  }
+}
+
+void BM_HostMemoryScaling(benchmark::State& state) {
+  constexpr size_t kFloats = 6 << 20;  // 24 MB per thread, allocated and touched untimed
+  constexpr int kPasses = 150;         // ≈ 0.3 s on one core at 25 GB/s
+  std::vector<float> buffers[2] = {std::vector<float>(kFloats, 1.0f),
+                                   std::vector<float>(kFloats, 1.0f)};
+  const auto work = [&buffers](int t) { StreamPasses(&buffers[t], kPasses); };
+  double one = 0, two = 0;
+  for (auto _ : state) {
+    one = RunOnThreads(1, work);
+    two = RunOnThreads(2, work);
+  }
+  state.counters["speedup"] = 2 * one / two;
+  state.counters["GB_per_s_1"] = 2.0 * sizeof(float) * kFloats * kPasses / one / 1e9;
+}
+BENCHMARK(BM_HostMemoryScaling)
     ->Iterations(1)
     ->UseRealTime()
     ->Unit(benchmark::kSecond)
