@@ -286,7 +286,7 @@ Schema<eval::EvalConfig> EvalSchema() {
           Range::Between(1, 10000));
   s.Enum("target_value", &E::target_value,
          {{"mean", E::TargetValue::kMean}, {"peak", E::TargetValue::kPeak}},
-         "P_T in TDSNR/dDSNR: mean or maximum of the output over the target pixels");
+         "P_T in TDSNR/dDSNR: maximum (peak) or mean of the output over the target pixels");
   return s;
 }
 

@@ -44,15 +44,17 @@ TEST(ScoreFrameTest, DsnrMatchesHandComputation) {
   EXPECT_DOUBLE_EQ(s.error_px, 1.0);
 }
 
-// target_value = peak: P_T is the largest target pixel, not their mean; P_N, P_F and
-// everything else stay as they are.
+// target_value = peak (the default): P_T is the largest target pixel; mean: their mean.
+// P_N, P_F and everything else stay as they are.
 TEST(ScoreFrameTest, PeakTargetValueUsesTheLargestTargetPixel) {
+  EXPECT_EQ(EvalConfig{}.target_value, EvalConfig::TargetValue::kPeak);
   ImageF map(10, 10, 1.0f);
   map.at(4, 4) = 100;  // the target disc (radius 1 around (4,4)): 100, 40, 40, 40, 40
   map.at(3, 4) = map.at(5, 4) = map.at(4, 3) = map.at(4, 5) = 40;
   map.at(8, 1) = 10;
   EvalConfig config;
   config.target_radius_min_px = 1.0;
+  config.target_value = EvalConfig::TargetValue::kMean;
   const FrameScore mean = ScoreFrame(map, TruthAt(4, 4), {5.0, 4, 4}, 2.0, config);
   config.target_value = EvalConfig::TargetValue::kPeak;
   const FrameScore peak = ScoreFrame(map, TruthAt(4, 4), {5.0, 4, 4}, 2.0, config);

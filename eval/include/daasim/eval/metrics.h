@@ -20,11 +20,12 @@ struct EvalConfig {
   double target_radius_min_px = 1.0;
   // Consistent detection window (paper: 10 successive frames).
   int consistent_frames = 10;
-  // P_T, the filter's value "at the target" in TDSNR and ΔDSNR: the mean over the target
-  // pixels (the paper's wording; the default) or their maximum, which reproduces the
-  // paper's ΔDSNR figures much more closely (docs/validation.md).
+  // P_T, the filter's value "at the target" in TDSNR and ΔDSNR: the maximum over the
+  // target pixels (the default), the counterpart of P_F, the highest non-target value,
+  // and what reproduces the paper's ΔDSNR figures; or their mean (docs/validation.md,
+  // "Which value is P_T").
   enum class TargetValue { kMean, kPeak };
-  TargetValue target_value = TargetValue::kMean;
+  TargetValue target_value = TargetValue::kPeak;
   void Validate() const;
 };
 
@@ -44,7 +45,7 @@ struct Estimate {
 };
 
 struct FrameScore {
-  double p_t = 0;            // filter output at the target: mean (or peak) over target pixels
+  double p_t = 0;            // filter output at the target: peak (or mean) over target pixels
   double p_n = 0;            // mean over non-target pixels
   double p_f = 0;            // highest non-target value
   double target_peak = 0;    // highest target-pixel value
