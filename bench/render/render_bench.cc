@@ -111,6 +111,14 @@ void BM_FullFrameCloseCessna(benchmark::State& state) {
 }
 BENCHMARK(BM_FullFrameCloseCessna)->Unit(benchmark::kMillisecond);
 
+// BM_FullFrame with a display gamma (2.2): the sensor's 8-bit step through GammaTable.
+void BM_FullFrameGamma(benchmark::State& state) {
+  View v = FullView();
+  v.sensor.gamma = 2.2;
+  Run(state, v);
+}
+BENCHMARK(BM_FullFrameGamma)->Unit(benchmark::kMillisecond);
+
 // With motion blur (8 samples) and fixed-pattern noise, vignetting and gamma.
 void BM_FullFrameAllSensorEffects(benchmark::State& state) {
   View v = FullView();

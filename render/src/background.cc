@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "daasim/core/rng.h"
 #include "daasim/core/units.h"
@@ -452,6 +453,7 @@ void SensorParams::From(const View& view) {
   noise = s.noise;
   fpn = s.noise && (s.prnu_sigma > 0 || s.dsnu_sigma_dn > 0);
   gamma = s.gamma != 1.0;
+  if (gamma && gamma_table.inv_gamma != inv_gamma) gamma_table.Build(inv_gamma);
   const Intrinsics& k = view.intrinsics;
   fx = float(k.fx);
   fy = float(k.fy);
@@ -461,6 +463,42 @@ void SensorParams::From(const View& view) {
   const uint64_t pk = Rng::DeriveSeed(view.noise_seed ^ 0x9e3779b97f4a7c15ull, 0xf1bull);
   frame_key = uint32_t(fk ^ (fk >> 32));
   pattern_key = uint32_t(pk ^ (pk >> 32));
+}
+
+uint8_t GammaQuantizeReference(float v, float inv_gamma) {
+  return uint8_t(int(std::pow(v, inv_gamma) * 255.0f + 0.5f));
+}
+
+void GammaTable::Build(float new_inv_gamma) {
+  inv_gamma = new_inv_gamma;
+  threshold[0] = 0;
+  threshold[256] = std::numeric_limits<float>::infinity();
+  for (int k = 1; k < 256; ++k) {
+    // Start from the exact inverse, then walk to the first float the reference maps to k
+    // or above (a step or two at most: the inverse and float pow differ by ulps).
+    float t = float(std::pow((k - 0.5) / 255.0, 1.0 / double(inv_gamma)));
+    t = std::clamp(t, 0.0f, 1.0f);
+    while (t > 0 && GammaQuantizeReference(std::nextafter(t, 0.0f), inv_gamma) >= k)
+      t = std::nextafter(t, 0.0f);
+    while (GammaQuantizeReference(t, inv_gamma) < k) t = std::nextafter(t, 2.0f);
+    threshold[k] = t;
+  }
+  // Output at v by the thresholds: the number of them at or below v.
+  const auto steps_to = [this](uint32_t bits) {
+    float v;
+    std::memcpy(&v, &bits, sizeof v);
+    return int(std::upper_bound(threshold.begin() + 1, threshold.begin() + 256, v) -
+               (threshold.begin() + 1));
+  };
+  const uint32_t buckets = (kOneBits >> kBucketShift) + 1;
+  first.resize(buckets);
+  corrections = 0;
+  for (uint32_t b = 0; b < buckets; ++b) {
+    const uint32_t lo = b << kBucketShift;
+    const uint32_t hi = std::min(lo + ((1u << kBucketShift) - 1), kOneBits);
+    first[b] = steps_to(lo);
+    corrections = std::max(corrections, steps_to(hi) - first[b]);
+  }
 }
 
 namespace {
@@ -507,8 +545,12 @@ void SensorRow(const SensorParams& p, int y, const float* L, int width, uint8_t*
       SensorRowT<true, false, false>,  SensorRowT<true, true, true>};
   const int sel = (p.vignetting > 0 ? 4 : 0) | (p.fpn ? 2 : 0) | (p.noise ? 1 : 0);
   kFns[sel](p, y, L, width, buf);
-  if (p.gamma)
-    for (int x = 0; x < width; ++x) buf[x] = std::pow(buf[x], p.inv_gamma);
+  if (p.gamma) {
+    const GammaTable& table = p.gamma_table;
+#pragma omp simd
+    for (int x = 0; x < width; ++x) out[x] = table(buf[x]);
+    return;
+  }
 #pragma omp simd
   for (int x = 0; x < width; ++x) out[x] = uint8_t(int(buf[x] * 255.0f + 0.5f));
 }

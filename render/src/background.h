@@ -5,8 +5,10 @@
 // with the target tiles only (renderer.cc). Formulas: docs/render.md ("Scene models",
 // "Sensor model").
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -81,12 +83,41 @@ glm::dvec3 SunDirection(const Sun& sun);
 std::vector<uint32_t> PackCloudTexture(const std::vector<uint8_t>& rg, int size);
 
 // Sensor model constants for a frame (docs/render.md, "Sensor model").
+// Gamma and 8-bit quantisation of v in [0, 1], out = round(255·v^(1/γ)), as float
+// arithmetic gives it per pixel: the definition GammaTable reproduces.
+uint8_t GammaQuantizeReference(float v, float inv_gamma);
+
+// The same mapping without a pow per pixel. out(v) is a step function of v: threshold[k]
+// is the smallest float with GammaQuantizeReference ≥ k. A float's top bits index a
+// bucket of 2^13 consecutive floats; first[] holds each bucket's output at its start,
+// and at most `corrections` steps (1 for γ ≥ 1, up to 3 for γ = 0.1) reach the output
+// inside it. For v in [0, 1] the result equals GammaQuantizeReference(v, inv_gamma)
+// exactly (gamma_table_test).
+struct GammaTable {
+  static constexpr int kBucketShift = 13;
+  static constexpr uint32_t kOneBits = 0x3f800000u;  // 1.0f
+  float inv_gamma = 0;                               // what the table was built for (0: none)
+  int corrections = 0;
+  std::vector<int32_t> first;              // (kOneBits >> kBucketShift) + 1 buckets
+  std::array<float, 257> threshold{};      // [0] = 0, [256] = +inf
+  void Build(float inv_gamma);
+  uint8_t operator()(float v) const {
+    uint32_t u;
+    std::memcpy(&u, &v, sizeof u);
+    u = std::min(u & 0x7fffffffu, kOneBits);  // -0 → 0; above 1 (never, after the clamp) → 1
+    int k = first[u >> kBucketShift];
+    for (int i = 0; i < corrections; ++i) k += threshold[k + 1] <= v ? 1 : 0;
+    return static_cast<uint8_t>(k);
+  }
+};
+
 struct SensorParams {
   float gain = 200, black = 4, shot = 0.02f, read2 = 1;
   float prnu = 0, dsnu = 0, inv_gamma = 1, vignetting = 0;
   bool noise = true, fpn = false, gamma = false;
   float fx = 1, fy = 1, cx = 0, cy = 0;
   uint32_t frame_key = 0, pattern_key = 0;
+  GammaTable gamma_table;  // rebuilt only when the gamma changes
   void From(const View& view);
 };
 
