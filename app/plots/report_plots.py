@@ -41,7 +41,7 @@ def save(fig, out_dir, name):
     print(path)
 
 
-def jitter_plots(rows, out_dir):
+def jitter_plots(rows, out_dir, suffix="", title_note=""):
     if "jitter.level" in rows[0]:
         levels = [lv for lv in ["none", "low", "moderate", "extreme"] if any(r.get("jitter.level") == lv for r in rows)]
         if levels:
@@ -60,9 +60,9 @@ def jitter_plots(rows, out_dir):
             ax.set_xticklabels(levels)
             ax.set_xlabel("jitter level")
             ax.set_ylabel("mean ΔDSNR [dB] (95% CI)")
-            ax.set_title("ΔDSNR by jitter level")
+            ax.set_title("ΔDSNR by jitter level" + title_note)
             ax.legend()
-            save(fig, out_dir, "delta_dsnr_by_level.png")
+            save(fig, out_dir, "delta_dsnr_by_level" + suffix + ".png")
     mag = [r for r in rows if r.get("jitter.level") == "custom" and num(r.get("jitter.max_px")) is not None]
     if mag:
         fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
@@ -80,13 +80,13 @@ def jitter_plots(rows, out_dir):
             ax2.plot(xs, tr, marker="o", label=label, color=colour)
         ax1.set_xlabel("jitter magnitude [px/frame]")
         ax1.set_ylabel("mean ΔDSNR [dB] (95% CI)")
-        ax1.set_title("ΔDSNR vs jitter magnitude")
+        ax1.set_title("ΔDSNR vs jitter magnitude" + title_note)
         ax2.set_xlabel("jitter magnitude [px/frame]")
         ax2.set_ylabel("tracking fraction")
         ax2.set_ylim(-0.02, 1.02)
         ax2.set_title("tracking vs jitter magnitude")
         ax1.legend()
-        save(fig, out_dir, "jitter_magnitude.png")
+        save(fig, out_dir, "jitter_magnitude" + suffix + ".png")
 
 
 def geometry_plots(rows, out_dir):
@@ -133,7 +133,14 @@ def main():
     os.makedirs(out_dir, exist_ok=True)
     if not rows:
         return
-    jitter_plots(rows, out_dir)
+    # ΔDSNR of the two P_T definitions (eval.target_value) is not pooled: one set each.
+    values = sorted({r["eval.target_value"] for r in rows if "eval.target_value" in r})
+    if len(values) < 2:
+        jitter_plots(rows, out_dir)
+    else:
+        for v in values:
+            jitter_plots([r for r in rows if r["eval.target_value"] == v], out_dir, "_" + v,
+                         f" (P_T = {v})")
     geometry_plots(rows, out_dir)
 
 

@@ -89,7 +89,7 @@ bool Tracked(const Row& r, const std::string& a) {
   return Num(r, a + "_tracking_fraction").value_or(0) >= 0.5;
 }
 
-std::string JitterTables(const std::vector<Row>& rows) {
+std::string JitterTablesOf(const std::vector<Row>& rows) {
   std::string s;
   std::vector<std::string> conditions;
   for (const auto& r : rows) {
@@ -156,6 +156,29 @@ std::string JitterTables(const std::vector<Row>& rows) {
                   d0, low.size(), total, tp, fp, fn, tn,
                   total ? Fmt("%.1f%%", 100.0 * (tp + tn) / total).c_str() : "-");
     s += buf;
+  }
+  return s;
+}
+
+// A sweep may vary eval.target_value (P_T as the target pixels' peak or mean): ΔDSNR
+// figures of the two definitions are not pooled, each gets its own tables and rule of thumb.
+std::string JitterTables(const std::vector<Row>& rows) {
+  constexpr const char* kKey = "eval.target_value";
+  std::vector<std::string> values;
+  for (const auto& r : rows) {
+    const auto v = r.find(kKey);
+    if (v != r.end() && std::find(values.begin(), values.end(), v->second) == values.end())
+      values.push_back(v->second);
+  }
+  if (values.size() < 2) return JitterTablesOf(rows);
+  std::string s;
+  for (const auto& value : values) {
+    std::vector<Row> subset;
+    for (const auto& r : rows) {
+      if (r.at(kKey) == value) subset.push_back(r);
+    }
+    const std::string tables = JitterTablesOf(subset);
+    if (!tables.empty()) s += "P_T = " + value + " (" + kKey + ")\n" + tables;
   }
   return s;
 }

@@ -254,6 +254,33 @@ TEST(SweepCommandTest, ReportPrintsTablesAndWritesASelfContainedPage) {
   EXPECT_EQ(html.find(".png\""), std::string::npos) << "images are embedded, not linked";
 }
 
+// A sweep that varies the P_T definition: the report does not pool ΔDSNR across it but
+// gives each value its own tables, rule of thumb and plots.
+TEST(SweepCommandTest, ReportSplitsTheJitterTablesByTargetValue) {
+  testing::ScratchDir dir("sweep-report-pt");
+  const std::string sweep = dir / "pt.yaml";
+  std::string yaml = SmallSweep(1);
+  yaml.replace(yaml.find("grid:\n"), 6, "grid:\n  eval.target_value: [mean, peak]\n");
+  testing::WriteFile(sweep, yaml);
+  Sweep(sweep + " --out " + (dir / "out"));
+  const auto r = RunCommand(kExe + " report " + (dir / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const size_t mean = r.output.find("P_T = mean (eval.target_value)");
+  const size_t peak = r.output.find("P_T = peak (eval.target_value)");
+  ASSERT_NE(mean, std::string::npos) << r.output;
+  ASSERT_NE(peak, std::string::npos) << r.output;
+  // Each block has its own rule of thumb over its own 1 low-jitter run.
+  size_t rules = 0;
+  for (size_t at = r.output.find("low-jitter runs"); at != std::string::npos;
+       at = r.output.find("low-jitter runs", at + 1))
+    ++rules;
+  EXPECT_EQ(rules, 4u) << r.output;  // 2 values × 2 algorithms
+  EXPECT_THAT(r.output, HasSubstr("(dDSNR_0 = ")) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out/report/delta_dsnr_by_level_mean.png")) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out/report/delta_dsnr_by_level_peak.png")) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out/report/delta_dsnr_by_level.png"));
+}
+
 // The report page in a real browser: every embedded plot decodes (the page's script counts
 // the images with a natural width into data-plots-loaded). Skipped without Chromium.
 TEST(SweepCommandTest, ReportPageShowsItsPlotsInHeadlessChromium) {
