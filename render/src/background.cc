@@ -474,8 +474,8 @@ void GammaTable::Build(float new_inv_gamma) {
   threshold[0] = 0;
   threshold[256] = std::numeric_limits<float>::infinity();
   for (int k = 1; k < 256; ++k) {
-    // Start from the exact inverse, then walk to the first float the reference maps to k
-    // or above (a step or two at most: the inverse and float pow differ by ulps).
+    // Start from the exact inverse, then walk float by float to the first one the
+    // reference maps to k or above (float pow and the inverse differ by ≈ γ ulps).
     float t = float(std::pow((k - 0.5) / 255.0, 1.0 / double(inv_gamma)));
     t = std::clamp(t, 0.0f, 1.0f);
     while (t > 0 && GammaQuantizeReference(std::nextafter(t, 0.0f), inv_gamma) >= k)
@@ -547,8 +547,12 @@ void SensorRow(const SensorParams& p, int y, const float* L, int width, uint8_t*
   kFns[sel](p, y, L, width, buf);
   if (p.gamma) {
     const GammaTable& table = p.gamma_table;
+    if (table.corrections == 1) {
 #pragma omp simd
-    for (int x = 0; x < width; ++x) out[x] = table(buf[x]);
+      for (int x = 0; x < width; ++x) out[x] = table.Lookup(buf[x], std::integral_constant<int, 1>{});
+    } else {
+      for (int x = 0; x < width; ++x) out[x] = table(buf[x]);
+    }
     return;
   }
 #pragma omp simd

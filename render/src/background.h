@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -90,9 +91,9 @@ uint8_t GammaQuantizeReference(float v, float inv_gamma);
 // The same mapping without a pow per pixel. out(v) is a step function of v: threshold[k]
 // is the smallest float with GammaQuantizeReference ≥ k. A float's top bits index a
 // bucket of 2^13 consecutive floats; first[] holds each bucket's output at its start,
-// and at most `corrections` steps (1 for γ ≥ 1, up to 3 for γ = 0.1) reach the output
-// inside it. For v in [0, 1] the result equals GammaQuantizeReference(v, inv_gamma)
-// exactly (gamma_table_test).
+// and at most `corrections` steps (1, or 2 for γ below ≈ 0.115) reach the output inside
+// it. For v in [0, 1] the result equals GammaQuantizeReference(v, inv_gamma) exactly
+// (gamma_table_test); v is clamped to [0, 1] first, NaN to 0.
 struct GammaTable {
   static constexpr int kBucketShift = 13;
   static constexpr uint32_t kOneBits = 0x3f800000u;  // 1.0f
@@ -101,12 +102,15 @@ struct GammaTable {
   std::vector<int32_t> first;              // (kOneBits >> kBucketShift) + 1 buckets
   std::array<float, 257> threshold{};      // [0] = 0, [256] = +inf
   void Build(float inv_gamma);
-  uint8_t operator()(float v) const {
+  uint8_t operator()(float v) const { return Lookup(v, corrections); }
+  // `steps` fixed at compile time lets gcc vectorise a row of lookups (gathers).
+  template <class Steps>
+  uint8_t Lookup(float v, Steps steps) const {
+    v = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;  // also -0 and NaN to +0
     uint32_t u;
     std::memcpy(&u, &v, sizeof u);
-    u = std::min(u & 0x7fffffffu, kOneBits);  // -0 → 0; above 1 (never, after the clamp) → 1
     int k = first[u >> kBucketShift];
-    for (int i = 0; i < corrections; ++i) k += threshold[k + 1] <= v ? 1 : 0;
+    for (int i = 0; i < steps; ++i) k += threshold[k + 1] <= v ? 1 : 0;
     return static_cast<uint8_t>(k);
   }
 };

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
+#include <type_traits>
 
 #include "background.h"
 
@@ -33,7 +35,7 @@ TEST(GammaTableTest, ThresholdsAreTheReferenceSteps) {
           << "gamma " << gamma << " k " << k;
     }
     // Steps inside one bucket of 2^13 floats: one where γ ≥ 1, a few at γ = 0.1.
-    EXPECT_LE(table.corrections, gamma >= 1 ? 1 : 4) << "gamma " << gamma;
+    EXPECT_LE(table.corrections, gamma >= 0.12f ? 1 : 2) << "gamma " << gamma;
   }
 }
 
@@ -49,12 +51,21 @@ TEST(GammaTableTest, MatchesThePerPixelPow) {
     long mismatches = 0;
     for (uint32_t u = 0; u <= kOne; u += kStride) {
       const float v = FromBits(u);
-      mismatches += table(v) != GammaQuantizeReference(v, inv);
+      const uint8_t want = GammaQuantizeReference(v, inv);
+      mismatches += table(v) != want;
+      if (table.corrections == 1)  // the sensor's vectorised form
+        mismatches += table.Lookup(v, std::integral_constant<int, 1>{}) != want;
     }
     EXPECT_EQ(mismatches, 0) << "gamma " << gamma;
     EXPECT_EQ(table(0.0f), 0);
-    EXPECT_EQ(table(-0.0f), 0);
     EXPECT_EQ(table(1.0f), 255);
+    // Outside [0, 1] the value is clamped first (the sensor clamps before, but the table
+    // must not read past its steps).
+    EXPECT_EQ(table(-0.0f), 0);
+    EXPECT_EQ(table(-0.5f), 0);
+    EXPECT_EQ(table(2.0f), 255);
+    EXPECT_EQ(table(std::numeric_limits<float>::infinity()), 255);
+    EXPECT_EQ(table(std::numeric_limits<float>::quiet_NaN()), 0);
   }
 }
 
