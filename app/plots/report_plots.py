@@ -1,6 +1,7 @@
-# daasim report: PNG plots of a sweep's results.csv (embedded in the daasim binary).
-# usage: report_plots.py RESULTS.csv OUT_DIR  -- writes the PNGs it can make and prints
-# one line per file written.
+# daasim report: PNG plots of a sweep's results (embedded in the daasim binary).
+# usage: report_plots.py ROWS.csv OUT_DIR  -- ROWS.csv: the ok rows of results.csv as
+# daasim report read them (torn lines dropped, an empty eval.target_value filled with
+# the default). Writes the PNGs it can make and prints one line per file written.
 import csv
 import math
 import os
@@ -89,7 +90,7 @@ def jitter_plots(rows, out_dir, suffix="", title_note=""):
         save(fig, out_dir, "jitter_magnitude" + suffix + ".png")
 
 
-def geometry_plots(rows, out_dir):
+def geometry_plots(rows, out_dir, suffix="", title_note=""):
     parts = sorted({r["part"] for r in rows})
     ranges = {}
     for p in parts:
@@ -108,8 +109,8 @@ def geometry_plots(rows, out_dir):
     ax.set_xticks(range(1, len(labels) + 1))
     ax.set_xticklabels(labels)
     ax.set_ylabel("detection range [m]")
-    ax.set_title("Detection range per geometry and algorithm")
-    save(fig, out_dir, "detection_range.png")
+    ax.set_title("Detection range per geometry and algorithm" + title_note)
+    save(fig, out_dir, "detection_range" + suffix + ".png")
     fig, ax = plt.subplots(figsize=(6.4, 4))
     top = max(max(v) for v in ranges.values() if v)
     grid = [top * i / 100 for i in range(101)]
@@ -121,9 +122,9 @@ def geometry_plots(rows, out_dir):
     ax.set_xlabel("range [m]")
     ax.set_ylabel("P(detected at this range or farther)")
     ax.set_ylim(-0.02, 1.02)
-    ax.set_title("Probability of detection vs range")
+    ax.set_title("Probability of detection vs range" + title_note)
     ax.legend()
-    save(fig, out_dir, "detection_probability.png")
+    save(fig, out_dir, "detection_probability" + suffix + ".png")
 
 
 def main():
@@ -133,15 +134,13 @@ def main():
     os.makedirs(out_dir, exist_ok=True)
     if not rows:
         return
-    # ΔDSNR of the two P_T definitions (eval.target_value) is not pooled: one set each.
-    values = sorted({r["eval.target_value"] for r in rows if "eval.target_value" in r})
-    if len(values) < 2:
-        jitter_plots(rows, out_dir)
-    else:
-        for v in values:
-            jitter_plots([r for r in rows if r["eval.target_value"] == v], out_dir, "_" + v,
-                         f" (P_T = {v})")
-    geometry_plots(rows, out_dir)
+    # Not pooled across P_T definitions (eval.target_value), as in the report's tables.
+    values = sorted({r.get("eval.target_value") or "" for r in rows})
+    groups = [("", "", rows)] if len(values) < 2 else [
+        ("_" + v, f" (P_T = {v})", [r for r in rows if r.get("eval.target_value") == v]) for v in values]
+    for suffix, note, group in groups:
+        jitter_plots(group, out_dir, suffix, note)
+        geometry_plots(group, out_dir, suffix, note)
 
 
 if __name__ == "__main__":

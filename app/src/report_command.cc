@@ -89,7 +89,7 @@ bool Tracked(const Row& r, const std::string& a) {
   return Num(r, a + "_tracking_fraction").value_or(0) >= 0.5;
 }
 
-std::string JitterTablesOf(const std::vector<Row>& rows) {
+std::string JitterTables(const std::vector<Row>& rows) {
   std::string s;
   std::vector<std::string> conditions;
   for (const auto& r : rows) {
@@ -156,29 +156,6 @@ std::string JitterTablesOf(const std::vector<Row>& rows) {
                   d0, low.size(), total, tp, fp, fn, tn,
                   total ? Fmt("%.1f%%", 100.0 * (tp + tn) / total).c_str() : "-");
     s += buf;
-  }
-  return s;
-}
-
-// A sweep may vary eval.target_value (P_T as the target pixels' peak or mean): ΔDSNR
-// figures of the two definitions are not pooled, each gets its own tables and rule of thumb.
-std::string JitterTables(const std::vector<Row>& rows) {
-  constexpr const char* kKey = "eval.target_value";
-  std::vector<std::string> values;
-  for (const auto& r : rows) {
-    const auto v = r.find(kKey);
-    if (v != r.end() && std::find(values.begin(), values.end(), v->second) == values.end())
-      values.push_back(v->second);
-  }
-  if (values.size() < 2) return JitterTablesOf(rows);
-  std::string s;
-  for (const auto& value : values) {
-    std::vector<Row> subset;
-    for (const auto& r : rows) {
-      if (r.at(kKey) == value) subset.push_back(r);
-    }
-    const std::string tables = JitterTablesOf(subset);
-    if (!tables.empty()) s += "P_T = " + value + " (" + kKey + ")\n" + tables;
   }
   return s;
 }
@@ -285,8 +262,42 @@ std::string ReadAll(const std::string& path) {
   return s.str();
 }
 
-// Runs the embedded plotting script; returns the PNGs it wrote (none after one warning
-// line on stderr when python3-matplotlib is missing).
+constexpr const char* kTargetValueKey = "eval.target_value";
+
+// A sweep may vary eval.target_value (P_T as the target pixels' peak or mean). ΔDSNR of
+// the two definitions must not be pooled, and each case is there once per value, so the
+// tables are made per value: {value, rows} groups, or one group with an empty value when
+// the sweep does not vary it. Rows of a part that does not set it (an empty cell) used
+// the default.
+std::vector<std::pair<std::string, std::vector<Row>>> ByTargetValue(std::vector<Row>* rows) {
+  std::vector<std::pair<std::string, std::vector<Row>>> groups;
+  for (Row& r : *rows) {
+    auto v = r.find(kTargetValueKey);
+    if (v == r.end()) return {{"", *rows}};
+    if (v->second.empty()) v->second = eval::TargetValueName(eval::EvalConfig{}.target_value);
+    auto g = std::find_if(groups.begin(), groups.end(),
+                          [&](const auto& group) { return group.first == v->second; });
+    if (g == groups.end()) g = groups.insert(groups.end(), {v->second, {}});
+    g->second.push_back(r);
+  }
+  if (groups.size() < 2) return {{"", *rows}};
+  return groups;
+}
+
+// The rows as CSV (header first) for the plotting script.
+void WriteRows(const std::vector<std::string>& columns, const std::vector<Row>& rows,
+               const std::string& path) {
+  std::ofstream f(path);
+  for (size_t c = 0; c < columns.size(); ++c) f << (c ? "," : "") << CsvCell(columns[c]);
+  f << "\n";
+  for (const Row& r : rows) {
+    for (size_t c = 0; c < columns.size(); ++c) f << (c ? "," : "") << CsvCell(r.at(columns[c]));
+    f << "\n";
+  }
+}
+
+// Runs the embedded plotting script on `results` (a CSV of the ok rows); returns the PNGs
+// it wrote (none after one warning line on stderr when python3-matplotlib is missing).
 std::vector<std::string> MakePlots(const std::string& results, const std::string& out_dir) {
   const std::string script =
       (fs::temp_directory_path() / ("daasim-report-" + std::to_string(::getpid()) + ".py"))
@@ -344,21 +355,27 @@ int ReportCommand(const std::vector<std::string>& args) {
   std::string text = "daasim report " + r.manifest.value("name", std::string("?")) + ": " +
                      std::to_string(r.rows.size()) + " of " + std::to_string(cases) + " cases (" +
                      std::to_string(ok.size()) + " ok, " + std::to_string(failed) + " failed)\n\n";
-  if (!ok.empty()) {
-    const std::string jitter = JitterTables(ok);
+  for (const auto& [value, rows] : ByTargetValue(&ok)) {
+    if (!value.empty()) text += "P_T = " + value + " (" + kTargetValueKey + ")\n";
+    const std::string jitter = JitterTables(rows);
     if (!jitter.empty()) text += jitter + "\n";
     bool geometry = jitter.empty();
     for (const auto& c : r.columns)
       geometry |= c.rfind("engagement.", 0) == 0 || c.rfind("intruder.", 0) == 0;
-    if (geometry) text += GeometryTables(ok);
+    if (geometry) text += GeometryTables(rows);
   }
   std::printf("%s", text.c_str());
 
   const std::string out = (fs::path(dir) / "report").string();
   fs::create_directories(out);
   std::vector<std::string> pngs;
-  if (!a.Has("--no-plots") && !ok.empty())
-    pngs = MakePlots((fs::path(dir) / "results.csv").string(), out);
+  if (!a.Has("--no-plots") && !ok.empty()) {
+    // The script reads the rows as read here: torn lines dropped, defaults filled in.
+    const std::string rows_csv = (fs::path(out) / ".ok_rows.csv").string();
+    WriteRows(r.columns, ok, rows_csv);
+    pngs = MakePlots(rows_csv, out);
+    fs::remove(rows_csv);
+  }
   std::string html =
       "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>daasim report " +
       Html(r.manifest.value("name", std::string())) +

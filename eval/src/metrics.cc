@@ -23,6 +23,10 @@ void EvalConfig::Validate() const {
                  "must be >= 1");
 }
 
+const char* TargetValueName(EvalConfig::TargetValue value) {
+  return value == EvalConfig::TargetValue::kPeak ? "peak" : "mean";
+}
+
 namespace {
 
 // Row sums of a uint16 map in uint64 (exact for any width); floats add as float, as the

@@ -285,7 +285,8 @@ Schema<eval::EvalConfig> EvalSchema() {
   s.Value("consistent_frames", &E::consistent_frames, "frames", "consistent-detection window",
           Range::Between(1, 10000));
   s.Enum("target_value", &E::target_value,
-         {{"mean", E::TargetValue::kMean}, {"peak", E::TargetValue::kPeak}},
+         {{eval::TargetValueName(E::TargetValue::kMean), E::TargetValue::kMean},
+          {eval::TargetValueName(E::TargetValue::kPeak), E::TargetValue::kPeak}},
          "P_T in TDSNR/dDSNR: maximum (peak) or mean of the output over the target pixels");
   return s;
 }

@@ -24,6 +24,7 @@ namespace daasim {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::RunCommand;
 namespace fs = std::filesystem;
 
@@ -279,6 +280,23 @@ TEST(SweepCommandTest, ReportSplitsTheJitterTablesByTargetValue) {
   EXPECT_TRUE(fs::exists(dir / "out/report/delta_dsnr_by_level_mean.png")) << r.output;
   EXPECT_TRUE(fs::exists(dir / "out/report/delta_dsnr_by_level_peak.png")) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out/report/delta_dsnr_by_level.png"));
+}
+
+// A part that does not set eval.target_value ran with the default (peak): its rows are
+// reported under that value, not under an empty one.
+TEST(SweepCommandTest, ReportCountsAnUnsetTargetValueAsTheDefault) {
+  testing::ScratchDir dir("sweep-report-pt-parts");
+  const std::string sweep = dir / "parts.yaml";
+  std::string yaml = SmallSweep(1);
+  yaml += "parts:\n  - name: mean\n    set:\n      eval.target_value: mean\n  - name: default\n";
+  testing::WriteFile(sweep, yaml);
+  Sweep(sweep + " --out " + (dir / "out"));
+  const auto r = RunCommand(kExe + " report " + (dir / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("P_T = mean (eval.target_value)"));
+  EXPECT_THAT(r.output, HasSubstr("P_T = peak (eval.target_value)"));
+  EXPECT_THAT(r.output, Not(HasSubstr("P_T =  ("))) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out/report/delta_dsnr_by_level_peak.png")) << r.output;
 }
 
 // The report page in a real browser: every embedded plot decodes (the page's script counts

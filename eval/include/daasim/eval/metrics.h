@@ -28,6 +28,8 @@ struct EvalConfig {
   TargetValue target_value = TargetValue::kPeak;
   void Validate() const;
 };
+// The scenario spelling of a TargetValue (eval.target_value: mean | peak).
+const char* TargetValueName(EvalConfig::TargetValue value);
 
 struct TruthSample {
   int frame = 0;
