@@ -269,6 +269,15 @@ void OpenSweep(const scenarios::SweepSpec& spec, const std::string& dir, const S
                     "", dir);
       }
     }
+    // Versions may differ in what a figure means (0.2.0: P_T became the target's peak), so
+    // one results.csv holds one version's rows.
+    if (r.manifest.value("software_version", nlohmann::json()) != want["software_version"]) {
+      throw Error("--resume: the sweep was started by daasim " +
+                      r.manifest.value("software_version", nlohmann::json()).dump() +
+                      " and this is " + want["software_version"].dump() +
+                      "; finish it with that version or start it again in a new --out",
+                  "", dir);
+    }
     if (!r.duplicates.empty()) {
       throw Error("results.csv holds cases twice: " + FormatCaseList(r.duplicates), "", results);
     }
@@ -665,7 +674,7 @@ int MergeCommand(const std::vector<std::string>& args) {
   std::vector<int> twice;
   for (size_t p = 0; p < parts.size(); ++p) {
     const auto& dir = a.positional()[p];
-    for (const char* key : {"sweep_hash", "cases", "header"}) {
+    for (const char* key : {"sweep_hash", "cases", "header", "software_version"}) {
       if (parts[p].manifest.value(key, nlohmann::json()) != m0.value(key, nlohmann::json())) {
         throw Error(std::string("shard folders are of different sweeps (manifest ") + key +
                         " differs from " + a.positional()[0] + ")",

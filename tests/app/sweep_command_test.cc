@@ -163,6 +163,14 @@ TEST(SweepCommandTest, SigkillAndResumeGivesTheUninterruptedResults) {
       RunCommand(kExe + " sweep " + (dir / "other.yaml") + " --quiet --resume --out " + out);
   EXPECT_EQ(other.exit_code, 2);
   EXPECT_THAT(other.output, HasSubstr("different sweep"));
+  // So is a folder another daasim version started (its figures may mean other things).
+  auto manifest = nlohmann::json::parse(testing::ReadFile(out + "/manifest.json"));
+  manifest["software_version"] = "0.1.0";
+  testing::WriteFile(out + "/manifest.json", manifest.dump(2));
+  const auto old_version = RunCommand(kExe + " sweep " + sweep + " --quiet --resume --out " + out);
+  EXPECT_EQ(old_version.exit_code, 2);
+  EXPECT_THAT(old_version.output, HasSubstr("started by daasim \"0.1.0\""));
+  EXPECT_EQ(SortedRows(out), reference) << "nothing written";
 }
 
 TEST(SweepCommandTest, AFailingCaseIsRecordedAndTheSweepGoesOn) {
