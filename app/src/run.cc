@@ -370,6 +370,8 @@ nlohmann::ordered_json RunSummaryJson(const scenarios::ScenarioConfig& config,
   j["image"] = {{"width", k.width}, {"height", k.height}, {"fx_px", k.fx}, {"fy_px", k.fy}};
   j["frames"] = result.frames;
   j["frame_rate_hz"] = config.sim.frame_rate_hz;
+  // What the ΔDSNR figures mean (docs/validation.md, "Which value is P_T").
+  j["eval"] = {{"target_value", eval::TargetValueName(config.eval.target_value)}};
   j["algorithms"] = nlohmann::ordered_json::object();
   if (result.hmm.enabled) {
     j["algorithms"]["hmm"] =

@@ -12,6 +12,7 @@
 #include "daasim/app/run.h"
 #include "daasim/core/error.h"
 #include "daasim/detector/cv_interop.h"
+#include "daasim/eval/metrics.h"
 #include "daasim/scenarios/scenario.h"
 
 namespace daasim::app {
@@ -51,6 +52,15 @@ nlohmann::json ReadJson(const std::string& path) {
   } catch (const nlohmann::json::exception& e) {
     throw Error(std::string("not valid JSON: ") + e.what(), "", path);
   }
+}
+
+// The P_T definition a summary's ΔDSNR used: recorded since 0.2.0; before, the inputs
+// echo names it if it was set, and otherwise it was the mean.
+std::string SummaryTargetValue(const nlohmann::json& j) {
+  if (j.contains("eval") && j["eval"].contains("target_value") && j["eval"]["target_value"].is_string())
+    return j["eval"]["target_value"].get<std::string>();
+  const std::string inputs = j.value("inputs_yaml", std::string());
+  return inputs.find("target_value: peak") != std::string::npos ? "peak" : "mean";
 }
 
 std::optional<double> BaselineDelta(const nlohmann::json& j, const char* algo,
@@ -105,6 +115,15 @@ int RunCommand(const std::vector<std::string>& args) {
   }
   if (auto path = a.Get("--baseline")) {
     const nlohmann::json j = ReadJson(*path);
+    const std::string baseline_pt = SummaryTargetValue(j);
+    const std::string run_pt = eval::TargetValueName(config.eval.target_value);
+    if (baseline_pt != run_pt) {
+      throw Error("the baseline's ΔDSNR takes P_T as the target pixels' " + baseline_pt +
+                      ", this run's as their " + run_pt +
+                      "; rerun the baseline with this daasim or set eval.target_value: " +
+                      baseline_pt,
+                  "eval.target_value " + baseline_pt, *path);
+    }
     options.baseline_delta_dsnr_hmm_db = BaselineDelta(j, "hmm", *path);
     options.baseline_delta_dsnr_viterbi_db = BaselineDelta(j, "viterbi", *path);
   }

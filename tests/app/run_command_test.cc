@@ -102,6 +102,30 @@ TEST(RunCommandTest, ExtremeJitterCollapsesBothAlgorithmsTracking) {
   EXPECT_GT(fraction(low, "viterbi"), 0.9);
   EXPECT_LT(fraction(extreme, "hmm"), 0.5 * fraction(low, "hmm"));
   EXPECT_LT(fraction(extreme, "viterbi"), 0.5 * fraction(low, "viterbi"));
+
+  // --baseline: the rule of thumb against the low-jitter run's ΔDSNR.
+  const std::string baseline = dir / "low/summary.json";
+  const RunOutput checked = RunScenarioFile(kLibrary + "jitter_study_extreme.yaml",
+                                            dir / "checked", "--max-frames 40 --baseline " + baseline);
+  for (const char* a : {"hmm", "viterbi"}) {
+    SCOPED_TRACE(a);
+    const auto& s = checked.summary["algorithms"][a];
+    const double d0 = low.summary["algorithms"][a]["mean_delta_dsnr_db"].get<double>();
+    ASSERT_TRUE(s.contains("rule_of_thumb")) << s.dump(2);
+    EXPECT_EQ(s["rule_of_thumb"]["baseline_delta_dsnr_db"].get<double>(), d0);
+    EXPECT_EQ(s["rule_of_thumb"]["predicts_success"].get<bool>(),
+              s["mean_delta_dsnr_db"].get<double>() > 0.5 * d0);
+  }
+  // A baseline whose ΔDSNR took P_T another way is refused, not compared.
+  nlohmann::json other = low.summary;
+  other["eval"]["target_value"] = "mean";
+  testing::WriteFile(dir / "mean_baseline.json", other.dump());
+  const auto refused = RunCommand(kExe + " run " + kLibrary + "jitter_study_extreme.yaml" +
+                                  " --quiet --no-plots --out " + (dir / "refused") +
+                                  " --baseline " + (dir / "mean_baseline.json"));
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.output, HasSubstr("eval.target_value"));
+  EXPECT_FALSE(fs::exists(dir / "refused/summary.json"));
 }
 
 TEST(RunCommandTest, SameSeedSameBytesDifferentSeedDifferentTruth) {
