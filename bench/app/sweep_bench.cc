@@ -22,6 +22,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -73,7 +74,11 @@ class SweepFixture {
     std::ifstream csv(out / "timing.csv");  // case,rank,worker,frames,wall_s
     std::string line;
     std::getline(csv, line);
-    while (std::getline(csv, line)) t.case_s += std::stod(line.substr(line.rfind(',') + 1));
+    try {
+      while (std::getline(csv, line)) t.case_s += std::stod(line.substr(line.rfind(',') + 1));
+    } catch (const std::exception&) {
+      t.wall_s = -1;  // a timing.csv line that is not a number: report the sweep as failed
+    }
     return t;
   }
 
