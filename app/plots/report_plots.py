@@ -46,28 +46,36 @@ def jitter_plots(rows, out_dir, suffix="", title_note=""):
     if "jitter.level" in rows[0]:
         levels = [lv for lv in ["none", "low", "moderate", "extreme"] if any(r.get("jitter.level") == lv for r in rows)]
         if levels:
-            fig, ax = plt.subplots(figsize=(6.4, 4))
-            width = 0.38
-            for k, (a, label, colour) in enumerate(ALGOS):
+            # One panel per algorithm on its own scale (the HMM's ΔDSNR is tens of times the
+            # Viterbi filter's, as in the paper's Tables I and II), with the rule of thumb's
+            # line 0.5·ΔDSNR_0 where low-jitter runs exist.
+            fig, axes = plt.subplots(1, len(ALGOS), figsize=(10, 4))
+            for ax, (a, label, colour) in zip(axes, ALGOS):
                 ms, cis = [], []
                 for lv in levels:
                     m, ci = mean_ci([v for v in (num(r.get(a + "_mean_delta_dsnr_db")) for r in rows
                                                  if r.get("jitter.level") == lv) if v is not None])
                     ms.append(m)
                     cis.append(ci)
-                xs = [i + (k - 0.5) * width for i in range(len(levels))]
-                ax.bar(xs, ms, width, yerr=cis, capsize=4, label=label, color=colour)
-            ax.set_xticks(range(len(levels)))
-            ax.set_xticklabels(levels)
-            ax.set_xlabel("jitter level")
-            ax.set_ylabel("mean ΔDSNR [dB] (95% CI)")
-            ax.set_title("ΔDSNR by jitter level" + title_note)
-            ax.legend()
+                ax.bar(range(len(levels)), ms, 0.6, yerr=cis, capsize=4, color=colour)
+                if "low" in levels and math.isfinite(ms[levels.index("low")]):
+                    ax.axhline(0.5 * ms[levels.index("low")], color="k", linestyle="--", linewidth=1,
+                               label="rule of thumb: 0.5·ΔDSNR$_0$")
+                    ax.legend(loc="best", fontsize="small")
+                ax.axhline(0, color="grey", linewidth=0.5)
+                ax.set_xticks(range(len(levels)))
+                ax.set_xticklabels(levels)
+                ax.set_xlabel("jitter level")
+                ax.set_ylabel("mean ΔDSNR [dB] (95% CI)")
+                ax.set_title(label + title_note)
+            fig.suptitle("ΔDSNR by jitter level")
             save(fig, out_dir, "delta_dsnr_by_level" + suffix + ".png")
     mag = [r for r in rows if r.get("jitter.level") == "custom" and num(r.get("jitter.max_px")) is not None]
     if mag:
-        fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4))
-        for a, label, colour in ALGOS:
+        # ΔDSNR per algorithm on its own scale (see the levels plot), tracking on a shared one.
+        fig, axes = plt.subplots(1, len(ALGOS) + 1, figsize=(14, 4))
+        track_ax = axes[-1]
+        for ax, (a, label, colour) in zip(axes, ALGOS):
             xs = sorted({num(r["jitter.max_px"]) for r in mag})
             ms, cis, tr = [], [], []
             for x in xs:
@@ -77,16 +85,17 @@ def jitter_plots(rows, out_dir, suffix="", title_note=""):
                 cis.append(ci)
                 t = [v for v in (num(r.get(a + "_tracking_fraction")) for r in sel) if v is not None]
                 tr.append(sum(t) / len(t) if t else float("nan"))
-            ax1.errorbar(xs, ms, yerr=cis, marker="o", capsize=3, label=label, color=colour)
-            ax2.plot(xs, tr, marker="o", label=label, color=colour)
-        ax1.set_xlabel("jitter magnitude [px/frame]")
-        ax1.set_ylabel("mean ΔDSNR [dB] (95% CI)")
-        ax1.set_title("ΔDSNR vs jitter magnitude" + title_note)
-        ax2.set_xlabel("jitter magnitude [px/frame]")
-        ax2.set_ylabel("tracking fraction")
-        ax2.set_ylim(-0.02, 1.02)
-        ax2.set_title("tracking vs jitter magnitude")
-        ax1.legend()
+            ax.errorbar(xs, ms, yerr=cis, marker="o", capsize=3, color=colour)
+            ax.axhline(0, color="grey", linewidth=0.5)
+            ax.set_xlabel("jitter magnitude [px/frame]")
+            ax.set_ylabel("mean ΔDSNR [dB] (95% CI)")
+            ax.set_title(label + ": ΔDSNR" + title_note)
+            track_ax.plot(xs, tr, marker="o", label=label, color=colour)
+        track_ax.set_xlabel("jitter magnitude [px/frame]")
+        track_ax.set_ylabel("tracking fraction")
+        track_ax.set_ylim(-0.02, 1.02)
+        track_ax.set_title("tracking vs jitter magnitude")
+        track_ax.legend()
         save(fig, out_dir, "jitter_magnitude" + suffix + ".png")
 
 
