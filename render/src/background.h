@@ -5,7 +5,6 @@
 // with the target tiles only (renderer.cc). Formulas: docs/render.md ("Scene models",
 // "Sensor model").
 
-#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstring>
@@ -83,7 +82,6 @@ glm::dvec3 SunDirection(const Sun& sun);
 // RG bytes of texels (i, j) and (i + 1, j) (wrapped), so a bilinear tap is two loads.
 std::vector<uint32_t> PackCloudTexture(const std::vector<uint8_t>& rg, int size);
 
-// Sensor model constants for a frame (docs/render.md, "Sensor model").
 // Gamma and 8-bit quantisation of v in [0, 1], out = round(255·v^(1/γ)), as float
 // arithmetic gives it per pixel: the definition GammaTable reproduces.
 uint8_t GammaQuantizeReference(float v, float inv_gamma);
@@ -115,6 +113,7 @@ struct GammaTable {
   }
 };
 
+// Sensor model constants for a frame (docs/render.md, "Sensor model").
 struct SensorParams {
   float gain = 200, black = 4, shot = 0.02f, read2 = 1;
   float prnu = 0, dsnu = 0, inv_gamma = 1, vignetting = 0;
