@@ -1,7 +1,8 @@
 # daasim report: PNG plots of a sweep's results (embedded in the daasim binary).
-# usage: report_plots.py ROWS.csv OUT_DIR  -- ROWS.csv: the ok rows of results.csv as
-# daasim report read them (torn lines dropped, an empty eval.target_value filled with
-# the default). Writes the PNGs it can make and prints one line per file written.
+# usage: report_plots.py ROWS.csv OUT_DIR SECTIONS  -- ROWS.csv: the ok rows of
+# results.csv as daasim report read them (torn lines dropped, an empty eval.target_value
+# filled with the default); SECTIONS: the report's sections, "jitter", "geometry" or
+# both, comma-separated. Writes the PNGs and prints one line per file written.
 import csv
 import math
 import os
@@ -137,7 +138,7 @@ def geometry_plots(rows, out_dir, suffix="", title_note=""):
 
 
 def main():
-    path, out_dir = sys.argv[1], sys.argv[2]
+    path, out_dir, sections = sys.argv[1], sys.argv[2], sys.argv[3].split(",")
     with open(path, newline="") as f:
         rows = [r for r in csv.DictReader(f) if r.get("status") == "ok"]
     os.makedirs(out_dir, exist_ok=True)
@@ -148,8 +149,10 @@ def main():
     groups = [("", "", rows)] if len(values) < 2 else [
         ("_" + v, f" (P_T = {v})", [r for r in rows if r.get("eval.target_value") == v]) for v in values]
     for suffix, note, group in groups:
-        jitter_plots(group, out_dir, suffix, note)
-        geometry_plots(group, out_dir, suffix, note)
+        if "jitter" in sections:
+            jitter_plots(group, out_dir, suffix, note)
+        if "geometry" in sections:
+            geometry_plots(group, out_dir, suffix, note)
 
 
 if __name__ == "__main__":

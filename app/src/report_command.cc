@@ -296,9 +296,11 @@ void WriteRows(const std::vector<std::string>& columns, const std::vector<Row>& 
   }
 }
 
-// Runs the embedded plotting script on `results` (a CSV of the ok rows); returns the PNGs
-// it wrote (none after one warning line on stderr when python3-matplotlib is missing).
-std::vector<std::string> MakePlots(const std::string& results, const std::string& out_dir) {
+// Runs the embedded plotting script on `results` (a CSV of the ok rows) for the report's
+// `sections` ("jitter", "geometry", comma-separated); returns the PNGs it wrote (none
+// after one warning line on stderr when python3-matplotlib is missing).
+std::vector<std::string> MakePlots(const std::string& results, const std::string& out_dir,
+                                   const std::string& sections) {
   const std::string script =
       (fs::temp_directory_path() / ("daasim-report-" + std::to_string(::getpid()) + ".py"))
           .string();
@@ -306,7 +308,8 @@ std::vector<std::string> MakePlots(const std::string& results, const std::string
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const std::string log = script + ".log";
   const int status = std::system(
-      (python + " '" + script + "' '" + results + "' '" + out_dir + "' > '" + log + "' 2>&1")
+      (python + " '" + script + "' '" + results + "' '" + out_dir + "' '" + sections + "' > '" +
+       log + "' 2>&1")
           .c_str());
   std::vector<std::string> pngs;
   std::istringstream lines(ReadAll(log));
@@ -355,25 +358,34 @@ int ReportCommand(const std::vector<std::string>& args) {
   std::string text = "daasim report " + r.manifest.value("name", std::string("?")) + ": " +
                      std::to_string(r.rows.size()) + " of " + std::to_string(cases) + " cases (" +
                      std::to_string(ok.size()) + " ok, " + std::to_string(failed) + " failed)\n\n";
+  // Sections: the jitter tables where the rows have jitter levels; the geometry tables
+  // where the sweep varies the engagement or the intruder, or has no jitter levels.
+  bool jitter_section = false, geometry_section = false;
+  for (const auto& c : r.columns)
+    geometry_section |= c.rfind("engagement.", 0) == 0 || c.rfind("intruder.", 0) == 0;
   for (const auto& [value, rows] : ByTargetValue(&ok)) {
     if (!value.empty()) text += "P_T = " + value + " (" + kTargetValueKey + ")\n";
     const std::string jitter = JitterTables(rows);
     if (!jitter.empty()) text += jitter + "\n";
-    bool geometry = jitter.empty();
-    for (const auto& c : r.columns)
-      geometry |= c.rfind("engagement.", 0) == 0 || c.rfind("intruder.", 0) == 0;
-    if (geometry) text += GeometryTables(rows);
+    jitter_section |= !jitter.empty();
+    if (geometry_section || jitter.empty()) text += GeometryTables(rows);
   }
+  geometry_section |= !jitter_section;
   std::printf("%s", text.c_str());
 
   const std::string out = (fs::path(dir) / "report").string();
   fs::create_directories(out);
   std::vector<std::string> pngs;
+  // Plots of an earlier report of this folder would be left beside the new page.
+  for (const auto& f : fs::directory_iterator(out)) {
+    if (f.path().extension() == ".png") fs::remove(f.path());
+  }
   if (!a.Has("--no-plots") && !ok.empty()) {
     // The script reads the rows as read here: torn lines dropped, defaults filled in.
     const std::string rows_csv = (fs::path(out) / ".ok_rows.csv").string();
     WriteRows(r.columns, ok, rows_csv);
-    pngs = MakePlots(rows_csv, out);
+    pngs = MakePlots(rows_csv, out,
+                     std::string(jitter_section ? "jitter," : "") + (geometry_section ? "geometry" : ""));
     fs::remove(rows_csv);
   }
   std::string html =

@@ -290,6 +290,32 @@ TEST(SweepCommandTest, ReportSplitsTheJitterTablesByTargetValue) {
   EXPECT_FALSE(fs::exists(dir / "out/report/delta_dsnr_by_level.png"));
 }
 
+// A jitter sweep that keeps the geometry gets the jitter plots only (as its text has only
+// the jitter tables), and a second report leaves no plot of the first behind.
+TEST(SweepCommandTest, ReportDrawsOnlyItsSectionsAndReplacesOldPlots) {
+  testing::ScratchDir dir("sweep-report-sections");
+  const std::string sweep = dir / "jitter_only.yaml";
+  // Full frames and 30 of them, so the low-jitter case has a detection range that a
+  // geometry plot would show; no engagement key varied.
+  testing::WriteFile(sweep, "name: jitter_only\nbase: " + kLibrary +
+                                "jitter_study_low.yaml\nseed: 7\nrepetitions: 1\n"
+                                "set:\n  max_frames: 30\ngrid:\n  jitter.level: [low, extreme]\n");
+  Sweep(sweep + " --out " + (dir / "out"));
+  fs::create_directories(dir / "out/report");
+  testing::WriteFile(dir / "out/report/detection_range.png", "a plot of an earlier report");
+  const auto r = RunCommand(kExe + " report " + (dir / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, Not(HasSubstr("Detection (consistent detection")));
+  const app::SweepResults results = app::ReadSweepResults(dir / "out", false);
+  bool detected = false;
+  for (const auto& [i, line] : results.rows)
+    detected |= !app::RowCells(results, line).at("hmm_detection_range_m").empty();
+  ASSERT_TRUE(detected) << "the check below needs a range to plot";
+  EXPECT_TRUE(fs::exists(dir / "out/report/delta_dsnr_by_level.png")) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out/report/detection_range.png"));
+  EXPECT_FALSE(fs::exists(dir / "out/report/detection_probability.png"));
+}
+
 // A part that does not set eval.target_value ran with the default (peak): its rows are
 // reported under that value, not under an empty one.
 TEST(SweepCommandTest, ReportCountsAnUnsetTargetValueAsTheDefault) {
