@@ -8,6 +8,7 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "daasim/core/error.h"
 #include "daasim/core/rng.h"
@@ -148,23 +149,26 @@ void RequireMap(const YAML::Node& n, const std::string& file, const std::string&
   if (!n.IsMap()) throw Error("expected a map of " + what, NodeText(n), Where(file, n));
 }
 
-// A parameter for scenario key `key` (checked against the schema), its type and place.
-SweepParameter NewParameter(const std::string& key, const std::string& file,
-                            const YAML::Node& key_node, const DocRow** row) {
+// A parameter for scenario key `key` (checked against the schema), its type and place,
+// with the key's schema row for checking its values.
+struct NewParameterResult {
+  SweepParameter parameter;
+  const DocRow& row;
+};
+NewParameterResult NewParameter(const std::string& key, const std::string& file,
+                                const YAML::Node& key_node) {
   SweepParameter p;
   p.key = key;
   p.where = Where(file, key_node);
-  *row = &CheckKey(key, p.where);
-  p.integer = (*row)->type == "integer";
-  return p;
+  const DocRow& row = CheckKey(key, p.where);
+  p.integer = row.type == "integer";
+  return {std::move(p), row};
 }
 
 // grid: {key: [values] | {start, stop, step}}.
 SweepParameter ParseGridAxis(const std::string& key, const YAML::Node& v, const std::string& file,
                              const YAML::Node& key_node) {
-  const DocRow* row_ptr = nullptr;
-  SweepParameter p = NewParameter(key, file, key_node, &row_ptr);
-  const DocRow& row = *row_ptr;
+  auto [p, row] = NewParameter(key, file, key_node);
   if (v.IsSequence()) {
     if (v.size() == 0) throw Error("empty list of values", "[]", Where(file, v) + ": grid." + key);
     for (const auto& item : v) {
@@ -213,9 +217,7 @@ SweepParameter ParseGridAxis(const std::string& key, const YAML::Node& v, const 
 // [..]}}.
 SweepParameter ParseRandom(const std::string& key, const YAML::Node& v, const std::string& file,
                            const YAML::Node& key_node) {
-  const DocRow* row_ptr = nullptr;
-  SweepParameter p = NewParameter(key, file, key_node, &row_ptr);
-  const DocRow& row = *row_ptr;
+  auto [p, row] = NewParameter(key, file, key_node);
   const std::string ctx = ": random." + key;
   if (!v.IsMap() || v.size() != 1) {
     throw Error(
