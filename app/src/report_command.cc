@@ -264,23 +264,31 @@ std::string ReadAll(const std::string& path) {
 
 constexpr const char* kTargetValueKey = "eval.target_value";
 
+// A part that does not set eval.target_value leaves its cell empty: it ran with the
+// default, and is reported (and plotted) under that value.
+void FillDefaultTargetValue(std::vector<Row>* rows) {
+  for (Row& r : *rows) {
+    auto v = r.find(kTargetValueKey);
+    if (v != r.end() && v->second.empty())
+      v->second = eval::TargetValueName(eval::EvalConfig{}.target_value);
+  }
+}
+
 // A sweep may vary eval.target_value (P_T as the target pixels' peak or mean). ΔDSNR of
 // the two definitions must not be pooled, and each case is there once per value, so the
 // tables are made per value: {value, rows} groups, or one group with an empty value when
-// the sweep does not vary it. Rows of a part that does not set it (an empty cell) used
-// the default.
-std::vector<std::pair<std::string, std::vector<Row>>> ByTargetValue(std::vector<Row>* rows) {
+// the sweep does not vary it.
+std::vector<std::pair<std::string, std::vector<Row>>> ByTargetValue(const std::vector<Row>& rows) {
   std::vector<std::pair<std::string, std::vector<Row>>> groups;
-  for (Row& r : *rows) {
-    auto v = r.find(kTargetValueKey);
-    if (v == r.end()) return {{"", *rows}};
-    if (v->second.empty()) v->second = eval::TargetValueName(eval::EvalConfig{}.target_value);
+  for (const Row& r : rows) {
+    const auto v = r.find(kTargetValueKey);
+    if (v == r.end()) return {{"", rows}};
     auto g = std::find_if(groups.begin(), groups.end(),
                           [&](const auto& group) { return group.first == v->second; });
     if (g == groups.end()) g = groups.insert(groups.end(), {v->second, {}});
     g->second.push_back(r);
   }
-  if (groups.size() < 2) return {{"", *rows}};
+  if (groups.size() < 2) return {{"", rows}};
   return groups;
 }
 
@@ -363,7 +371,8 @@ int ReportCommand(const std::vector<std::string>& args) {
   bool jitter_section = false, geometry_section = false;
   for (const auto& c : r.columns)
     geometry_section |= c.rfind("engagement.", 0) == 0 || c.rfind("intruder.", 0) == 0;
-  for (const auto& [value, rows] : ByTargetValue(&ok)) {
+  FillDefaultTargetValue(&ok);
+  for (const auto& [value, rows] : ByTargetValue(ok)) {
     if (!value.empty()) text += "P_T = " + value + " (" + kTargetValueKey + ")\n";
     const std::string jitter = JitterTables(rows);
     if (!jitter.empty()) text += jitter + "\n";
