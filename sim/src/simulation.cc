@@ -63,6 +63,9 @@ struct Simulation::Impl {
   AircraftState own, intr;
   std::optional<WaypointGuidance> own_guide, intr_guide;
   FlightCommand own_cmd, intr_cmd;  // encounter mode: fixed
+  // Set by CommandOwnship: replaces the ownship's plan from then on.
+  std::optional<FlightCommand> own_override;
+  double own_override_accel_mps2 = 0;
   Turbulence own_turb, intr_turb;
   JitterProcess jitter;
   JitterSample jitter_sample;
@@ -117,17 +120,22 @@ struct Simulation::Impl {
   }
 
   void Commands(FlightCommand* own_c, FlightCommand* intr_c) {
-    *own_c = own_guide ? own_guide->Command(own) : own_cmd;
+    *own_c = own_override ? *own_override : own_guide ? own_guide->Command(own) : own_cmd;
     *intr_c = intr_guide ? intr_guide->Command(intr) : intr_cmd;
   }
 
   void AdvanceGrid(long target_step) {
     while (step < target_step) {
-      if (own_guide) {
+      if (own_override) {
+        StepKinematics(*own_override, own_override_accel_mps2, dt_s, &own);
+      } else if (own_guide) {
         own_guide->Step(dt_s, &own);
-        intr_guide->Step(dt_s, &intr);
       } else {
         StepKinematics(own_cmd, 0, dt_s, &own);
+      }
+      if (intr_guide) {
+        intr_guide->Step(dt_s, &intr);
+      } else {
         StepKinematics(intr_cmd, 0, dt_s, &intr);
       }
       own_turb.Step();
@@ -152,7 +160,11 @@ struct Simulation::Impl {
 FrameTruth Simulation::Impl::Frame(int kf) {
   DAASIM_REQUIRE(kf >= 0, "Simulation::Frame", kf, "frame index must be >= 0");
   // Going back replays from the start; asking for the same frame again does not.
-  if (kf < next_jitter_frame - 1) Reset();
+  if (kf < next_jitter_frame - 1) {
+    DAASIM_REQUIRE(!own_override, "Simulation::Frame", kf,
+                   "a commanded ownship flight cannot be replayed (frames go forward only)");
+    Reset();
+  }
   while (next_jitter_frame <= kf) {
     jitter_sample = jitter.Next();
     ++next_jitter_frame;
@@ -169,7 +181,8 @@ FrameTruth Simulation::Impl::Frame(int kf) {
   if (frac_s > 1e-12) {  // partial step on copies: the grid stays frame-rate independent
     FlightCommand oc, ic;
     Commands(&oc, &ic);
-    StepKinematics(oc, MaxAccel(true), frac_s, &f.ownship);
+    StepKinematics(oc, own_override ? own_override_accel_mps2 : MaxAccel(true), frac_s,
+                   &f.ownship);
     StepKinematics(ic, MaxAccel(false), frac_s, &f.intruder);
   }
   SetAttitude(own_turb, &f.ownship);
@@ -278,7 +291,21 @@ bool Simulation::Step(FrameTruth* out) {
   *out = Frame(impl_->next_step_frame);
   return true;
 }
-void Simulation::Reset() { impl_->Reset(); }
+void Simulation::Reset() {
+  impl_->own_override.reset();
+  impl_->Reset();
+}
+void Simulation::CommandOwnship(const FlightCommand& command, double max_accel_mps2) {
+  DAASIM_REQUIRE(std::isfinite(command.speed_mps) && command.speed_mps > 0,
+                 "Simulation::CommandOwnship", command.speed_mps, "speed must be finite and > 0");
+  DAASIM_REQUIRE(std::isfinite(command.turn_rate_radps) && std::isfinite(command.climb_rate_mps),
+                 "Simulation::CommandOwnship", command.turn_rate_radps,
+                 "turn and climb rates must be finite");
+  DAASIM_REQUIRE(std::isfinite(max_accel_mps2) && max_accel_mps2 >= 0,
+                 "Simulation::CommandOwnship", max_accel_mps2, "max_accel_mps2 must be >= 0");
+  impl_->own_override = command;
+  impl_->own_override_accel_mps2 = max_accel_mps2;
+}
 
 // ---- Presets ------------------------------------------------------------------------
 

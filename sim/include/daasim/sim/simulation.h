@@ -53,7 +53,6 @@ class Simulation {
   const CameraIntrinsics& intrinsics() const;
   uint64_t seed() const;
   int num_frames() const;
-  double FrameTime(int k) const { return k / config().frame_rate_hz; }
 
   // State and truth at frame k (any k >= 0; frames past num_frames() extrapolate).
   // Cheap for non-decreasing k; a smaller k than the last one replays from the start.
@@ -61,6 +60,12 @@ class Simulation {
 
   // The next frame after the last one given (frame 0 first); false after the last.
   bool Step(FrameTruth* out);
+
+  // From the next frame on, the ownship flies `command` (speed changes limited to
+  // max_accel_mps2) instead of its encounter or waypoint plan: the hook a closed loop
+  // (an avoidance manoeuvre) steers by. Frames already given keep their truth; a
+  // commanded flight cannot be replayed, so Frame(k) before the last frame then throws.
+  void CommandOwnship(const FlightCommand& command, double max_accel_mps2);
 
   void Reset();
 
