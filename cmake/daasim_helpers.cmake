@@ -61,3 +61,14 @@ function(daasim_add_bench name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark_main daasim_options)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 endfunction()
+
+# daasim_embed_script(SCRIPT SYMBOL HEADER): SCRIPT as a string constant in
+# generated/HEADER, so the binary finds its plotting scripts from any folder.
+function(daasim_embed_script script symbol header)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${script} text)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/${header}.tmp
+    "#pragma once\ninline constexpr const char ${symbol}[] = R\"DAASIM_PY(${text})DAASIM_PY\";\n")
+  configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/${header}.tmp
+                 ${CMAKE_CURRENT_BINARY_DIR}/generated/${header} COPYONLY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${script})
+endfunction()

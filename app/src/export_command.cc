@@ -11,7 +11,7 @@
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
-#include "daasim/app/frame_maker.h"
+#include "daasim/pipeline/frame_maker.h"
 #include "daasim/app/interrupt.h"
 #include "daasim/app/output_dir.h"
 #include "daasim/app/progress.h"
@@ -69,7 +69,7 @@ int ExportCommand(const std::vector<std::string>& args) {
 
   // Inputs that can fail are opened before the output folder exists.
   render::LoadModel(scenarios::IntruderModelPath(config));
-  FrameMaker maker(config);
+  pipeline::FrameMaker maker(config);
   const int frames = maker.frames();
   const sim::CameraIntrinsics& k = maker.intrinsics();
   const double fps = config.sim.frame_rate_hz;

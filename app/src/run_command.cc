@@ -7,12 +7,12 @@
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
-#include "daasim/app/frame_maker.h"
 #include "daasim/app/output_dir.h"
-#include "daasim/app/run.h"
 #include "daasim/core/error.h"
 #include "daasim/detector/cv_interop.h"
 #include "daasim/eval/metrics.h"
+#include "daasim/pipeline/frame_maker.h"
+#include "daasim/pipeline/run.h"
 #include "daasim/scenarios/scenario.h"
 
 namespace daasim::app {
@@ -74,6 +74,53 @@ std::optional<double> BaselineDelta(const nlohmann::json& j, const char* algo,
   return a["mean_delta_dsnr_db"].get<double>();
 }
 
+// The per-run table printed on stdout.
+std::string FormatRunTable(const scenarios::ScenarioConfig& config, const pipeline::RunResult& r) {
+  std::string s;
+  char buf[400];
+  std::snprintf(buf, sizeof(buf), "daasim run %s: %d frames (%.1f s at %.0f Hz)\n",
+                config.name.c_str(), r.frames, r.frames / config.sim.frame_rate_hz,
+                config.sim.frame_rate_hz);
+  s += buf;
+  std::snprintf(buf, sizeof(buf), "  %-8s %10s %12s %10s %10s %10s %8s %9s\n", "algo", "detected",
+                "range [m]", "TTI [s]", "dDSNR[dB]", "12.5 s", "tracked", "false al.");
+  s += buf;
+  auto row = [&](const char* name, const pipeline::AlgorithmResult& a) {
+    if (!a.enabled) return;
+    const eval::RunSummary& m = a.summary;
+    if (m.consistent_detection) {
+      std::snprintf(buf, sizeof(buf), "  %-8s %10s %12.0f %10.1f %10.2f %10s %7.0f%% %9d\n", name,
+                    "yes", m.detection_range_m, m.detection_tti_s, m.detection_delta_dsnr_db,
+                    m.meets_12_5s_rule ? "met" : "NOT met", 100 * m.tracking_fraction,
+                    m.false_alarms);
+    } else {
+      std::snprintf(buf, sizeof(buf), "  %-8s %10s %12s %10s %10s %10s %7.0f%% %9d\n", name, "no",
+                    "-", "-", "-", "-", 100 * m.tracking_fraction, m.false_alarms);
+    }
+    s += buf;
+  };
+  row("hmm", r.hmm);
+  row("viterbi", r.viterbi);
+  s += "  outputs: " + r.out_dir + "/\n";
+  return s;
+}
+
+std::string FormatProfile(const pipeline::StageTimes& t) {
+  const int n = std::max(t.frames, 1);
+  char buf[800];
+  std::snprintf(buf, sizeof(buf),
+                "profile (%d frames, ms/frame): sim %.3f | render %.3f | cmo %.3f || hmm %.3f | "
+                "viterbi %.3f | eval %.3f | write %.3f\n"
+                "  stage 1 (sim+render+cmo) %.3f ms, stage 2 (detect+eval+write) %.3f ms; "
+                "wall %.3f ms/frame = %.1f frames/s\n",
+                t.frames, 1e3 * t.sim_s / n, 1e3 * t.render_s / n, 1e3 * t.cmo_s / n,
+                1e3 * t.hmm_s / n, 1e3 * t.viterbi_s / n, 1e3 * t.eval_s / n, 1e3 * t.write_s / n,
+                1e3 * (t.sim_s + t.render_s + t.cmo_s) / n,
+                1e3 * (t.hmm_s + t.viterbi_s + t.eval_s + t.write_s) / n, 1e3 * t.wall_s / n,
+                n / std::max(t.wall_s, 1e-9));
+  return buf;
+}
+
 }  // namespace
 
 int RunCommand(const std::vector<std::string>& args) {
@@ -96,7 +143,7 @@ int RunCommand(const std::vector<std::string>& args) {
   if (a.Has("--no-plots")) config.output.plots = false;
   config.max_frames = a.GetInt("--max-frames", config.max_frames, 1, 100000000);
   if (a.Has("--seed")) config.seed = static_cast<uint64_t>(a.GetDouble("--seed", 0, 0, 9e15));
-  RunOptions options;
+  pipeline::RunOptions options;
   options.out_dir = a.GetString("--out", "out/" + config.name);
   options.quiet = a.Has("--quiet");
   options.profile = a.Has("--profile");
@@ -127,7 +174,7 @@ int RunCommand(const std::vector<std::string>& args) {
     options.baseline_delta_dsnr_hmm_db = BaselineDelta(j, "hmm", *path);
     options.baseline_delta_dsnr_viterbi_db = BaselineDelta(j, "viterbi", *path);
   }
-  const RunResult result = RunScenario(config, options);
+  const pipeline::RunResult result = pipeline::RunScenario(config, options);
   std::printf("%s", FormatRunTable(config, result).c_str());
   if (options.profile) std::printf("%s", FormatProfile(result.times).c_str());
   return 0;
@@ -164,7 +211,7 @@ int RenderCommand(const std::vector<std::string>& args) {
   const scenarios::ScenarioConfig config = LoadOrDefault(a);
   const int frame = a.GetInt("--frame", 0, 0, config.NumFrames() - 1);
   const std::string out = a.GetString("--out", "frame.png");
-  FrameMaker maker(config);
+  pipeline::FrameMaker maker(config);
   sim::FrameTruth truth;
   Image8 image;
   for (int k = 0; k <= frame; ++k) maker.Make(k, &truth, k == frame ? &image : nullptr, nullptr);

@@ -22,7 +22,7 @@
 #include "daasim/app/interrupt.h"
 #include "daasim/app/output_dir.h"
 #include "daasim/app/progress.h"
-#include "daasim/app/run.h"
+#include "daasim/pipeline/run.h"
 #include "daasim/app/sweep_results.h"
 #include "daasim/core/error.h"
 #include "daasim/core/version.h"
@@ -41,6 +41,11 @@
 namespace daasim::app {
 namespace fs = std::filesystem;
 namespace {
+
+using pipeline::AlgorithmResult;
+using pipeline::RunOptions;
+using pipeline::RunResult;
+using pipeline::RunScenario;
 
 using Clock = std::chrono::steady_clock;
 

@@ -13,16 +13,13 @@
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
-#include "daasim/app/engagement_view.h"
-#include "daasim/app/frame_maker.h"
 #include "daasim/app/interrupt.h"
 #include "daasim/app/output_dir.h"
 #include "daasim/app/progress.h"
-#include "daasim/app/run.h"
 #include "daasim/core/error.h"
-#include "daasim/detector/hmm_bank.h"
 #include "daasim/detector/likelihood.h"
-#include "daasim/detector/viterbi.h"
+#include "daasim/pipeline/detector_set.h"
+#include "daasim/pipeline/frame_maker.h"
 #include "daasim/scenarios/scenario.h"
 
 namespace daasim::app {
@@ -84,7 +81,7 @@ int TrainCommand(const std::vector<std::string>& args) {
   ProgressBar progress("train", total, ProgressBar::ShouldShow(a.Has("--quiet")));
   int done = 0, target_frames = 0;
   for (const auto& config : configs) {
-    FrameMaker with(config, true), without(config, false);
+    pipeline::FrameMaker with(config, true), without(config, false);
     sim::FrameTruth truth;
     Image8 image, cmo, mask, empty_mask;
     for (int k = 0; k < with.frames(); ++k) {
@@ -142,9 +139,11 @@ int CalibrateCommand(const std::vector<std::string>& args) {
   const int settle = a.GetInt("--settle", 30, 0, 100000);
   const std::string out_path = a.GetString("--out", "calibration.json");
 
-  detector::HmmBank hmm(config.detector.hmm, LoadLikelihoodTable(config));
-  detector::ViterbiFilter viterbi(config.detector.viterbi);
-  FrameMaker maker(config, false);
+  // Both thresholds, whichever algorithms the scenario runs.
+  pipeline::DetectorSetConfig detectors_config = pipeline::DetectorSetConfigOf(config);
+  detectors_config.hmm = detectors_config.viterbi = true;
+  pipeline::DetectorSet detectors(detectors_config, pipeline::LoadLikelihoodTable(config));
+  pipeline::FrameMaker maker(config, false);
   DAASIM_REQUIRE(maker.frames() > settle, "--settle", settle,
                  "must be less than the frame count " + ToText(maker.frames()));
   InstallInterruptHandler();
@@ -154,8 +153,9 @@ int CalibrateCommand(const std::vector<std::string>& args) {
   for (int k = 0; k < maker.frames(); ++k) {
     if (Interrupted()) return kInterruptedExitCode;
     maker.Make(k, nullptr, &image, &cmo);
-    const double eta = hmm.Step(cmo).eta;
-    const double lambda = viterbi.Step(cmo).statistic;
+    detectors.Step(cmo);
+    const double eta = detectors.Find("hmm")->estimate().statistic;
+    const double lambda = detectors.Find("viterbi")->estimate().statistic;
     if (k >= settle) {
       etas.push_back(eta);
       lambdas.push_back(lambda);

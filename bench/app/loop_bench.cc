@@ -4,10 +4,10 @@
 // of wall time. Baseline in the same run: every stage on the calling thread.
 #include <benchmark/benchmark.h>
 
-#include "daasim/app/run.h"
+#include "daasim/pipeline/run.h"
 #include "daasim/scenarios/scenario.h"
 
-namespace daasim::app {
+namespace daasim::pipeline {
 namespace {
 
 void RunLoop(benchmark::State& state, bool pipelined) {
@@ -38,4 +38,4 @@ void BM_WholeLoopSerial(benchmark::State& state) { RunLoop(state, false); }
 BENCHMARK(BM_WholeLoopSerial)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
-}  // namespace daasim::app
+}  // namespace daasim::pipeline

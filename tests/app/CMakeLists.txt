@@ -1,5 +1,5 @@
 daasim_add_test(app_test
-  SOURCES cli_test.cc frame_source_test.cc output_dir_test.cc
+  SOURCES cli_test.cc output_dir_test.cc
   DEPS daasim::app)
 
 # End-to-end tests run the daasim binary itself (DAASIM_EXE).
@@ -17,3 +17,4 @@ daasim_add_binary_test(sweep_command_test DEPS daasim::app nlohmann_json::nlohma
 if(DAASIM_WITH_MPI AND MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(sweep_command_test PRIVATE DAASIM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
+daasim_add_binary_test(shipped_studies_test LABELS e2e)

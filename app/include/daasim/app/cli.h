@@ -1,6 +1,13 @@
 #pragma once
 // A small, strict command-line parser: every flag is declared, unknown flags are errors
 // with a suggestion, values are checked where they are read.
+//
+// Why not CLI11 (Debian libcli11-dev): its errors are its own sentences ("The following
+// argument was not expected: --outt"), with no "did you mean --out?" and not in
+// daasim::Error's `where: what (got value)` form that every other bad input uses; keeping
+// today's wording would mean catching each CLI11 error type and rebuilding the message,
+// plus the suggestion search this parser already has — more code than the parser itself
+// (≈ 100 lines, tested in tests/app/cli_test.cc).
 
 #include <map>
 #include <optional>

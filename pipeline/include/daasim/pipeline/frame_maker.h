@@ -11,7 +11,7 @@
 #include "daasim/scenarios/scenario.h"
 #include "daasim/sim/simulation.h"
 
-namespace daasim::app {
+namespace daasim::pipeline {
 
 class FrameMaker {
  public:
@@ -27,6 +27,11 @@ class FrameMaker {
   // that work (cmo null: no CMO; image null: no render). Times in seconds.
   void Make(int k, sim::FrameTruth* truth, Image8* image, Image8* cmo, double* sim_s = nullptr,
             double* render_s = nullptr, double* cmo_s = nullptr);
+
+  // From the next frame on, the ownship flies this command (sim::Simulation::CommandOwnship).
+  void CommandOwnship(const sim::FlightCommand& command, double max_accel_mps2) {
+    simulation_.CommandOwnship(command, max_accel_mps2);
+  }
 
   // Destroys the renderer; call on the thread that rendered.
   void ReleaseRenderer() { renderer_.reset(); }
@@ -44,4 +49,4 @@ class FrameMaker {
   std::unique_ptr<render::Renderer> renderer_;
 };
 
-}  // namespace daasim::app
+}  // namespace daasim::pipeline

@@ -7,7 +7,7 @@
 #include "daasim/scenarios/scenario.h"
 #include "daasim/sim/simulation.h"
 
-namespace daasim::app {
+namespace daasim::pipeline {
 
 // render::Intrinsics of a sim camera (the renderer draws no lens distortion).
 render::Intrinsics ToRenderIntrinsics(const sim::CameraIntrinsics& k);
@@ -25,4 +25,4 @@ render::View SceneView(const scenarios::ScenarioConfig& config,
 
 eval::TruthSample ToTruthSample(const sim::FrameTruth& truth);
 
-}  // namespace daasim::app
+}  // namespace daasim::pipeline

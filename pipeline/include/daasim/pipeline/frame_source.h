@@ -7,7 +7,7 @@
 
 #include "daasim/core/image.h"
 
-namespace daasim::app {
+namespace daasim::pipeline {
 
 inline constexpr int kMinFrameSide_px = 8;
 
@@ -30,4 +30,4 @@ class FrameSource {
 // weights); 16-bit frames are scaled to 8 bits by 1/257.
 std::unique_ptr<FrameSource> OpenFrameSource(const std::string& path);
 
-}  // namespace daasim::app
+}  // namespace daasim::pipeline

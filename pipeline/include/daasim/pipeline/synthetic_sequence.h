@@ -6,11 +6,11 @@
 #include <cstdint>
 #include <memory>
 
-#include "daasim/app/frame_source.h"
+#include "daasim/pipeline/frame_source.h"
 #include "daasim/core/image.h"
 #include "daasim/core/rng.h"
 
-namespace daasim::app {
+namespace daasim::pipeline {
 
 struct SyntheticSequenceConfig {
   int width = 640;
@@ -44,4 +44,4 @@ class SyntheticSequence : public FrameSource {
   int next_ = 0;
 };
 
-}  // namespace daasim::app
+}  // namespace daasim::pipeline

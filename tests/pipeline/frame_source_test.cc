@@ -1,4 +1,4 @@
-#include "daasim/app/frame_source.h"
+#include "daasim/pipeline/frame_source.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include "daasim/core/error.h"
 #include "test_util.h"
 
-namespace daasim::app {
+namespace daasim::pipeline {
 namespace {
 
 using ::testing::HasSubstr;
@@ -71,6 +71,18 @@ TEST(FrameSourceTest, BadFoldersAreRejectedBeforeAnyFrame) {
   EXPECT_THAT(OpenError(broken.str()), HasSubstr("a.png: cannot decode image"));
 }
 
+TEST(FrameSourceTest, ASymlinkLoopIsAnErrorNamingTheEntryNotAThrowPastUs) {
+  testing::ScratchDir dir("loop");
+  WriteGray(dir / "a.png", 16, 16, 1);
+  std::filesystem::create_symlink(dir / "loop_b.png", dir / "loop_a.png");
+  std::filesystem::create_symlink(dir / "loop_a.png", dir / "loop_b.png");
+  const std::string error = OpenError(dir.str());
+  EXPECT_THAT(error, HasSubstr(".png: cannot read frame"));
+  EXPECT_THAT(error, HasSubstr("loop_"));
+  // The input itself a loop.
+  EXPECT_THAT(OpenError(dir / "loop_a.png"), HasSubstr("cannot open"));
+}
+
 TEST(FrameSourceTest, DifferingSizeIsAnErrorNamingTheFrame) {
   testing::ScratchDir dir("sizes");
   WriteGray(dir / "a.png", 16, 16, 1);
@@ -113,4 +125,4 @@ TEST(FrameSourceTest, ReadsVideoWrittenByOpenCv) {
 }
 
 }  // namespace
-}  // namespace daasim::app
+}  // namespace daasim::pipeline

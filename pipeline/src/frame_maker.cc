@@ -1,12 +1,12 @@
-#include "daasim/app/frame_maker.h"
+#include "daasim/pipeline/frame_maker.h"
 
 #include <chrono>
 
-#include "daasim/app/engagement_view.h"
+#include "daasim/pipeline/engagement_view.h"
 #include "daasim/core/rng.h"
 #include "daasim/detector/cmo.h"
 
-namespace daasim::app {
+namespace daasim::pipeline {
 namespace {
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b) {
@@ -52,4 +52,4 @@ void FrameMaker::Make(int k, sim::FrameTruth* truth, Image8* image, Image8* cmo,
   if (cmo_s) *cmo_s = Seconds(t2, t3);
 }
 
-}  // namespace daasim::app
+}  // namespace daasim::pipeline

@@ -5,7 +5,7 @@
 
 #include <string>
 
-namespace daasim::app {
+namespace daasim::pipeline {
 
 // Writes statistic_vs_range.png, delta_dsnr_vs_time.png and image_track.png into
 // `run_dir`. Returns false (after one line on stderr) when python3/matplotlib failed.
@@ -14,4 +14,4 @@ bool MakeRunPlots(const std::string& run_dir);
 // The embedded script's text (for `daasim plots --print-script` and tests).
 const char* RunPlotsScript();
 
-}  // namespace daasim::app
+}  // namespace daasim::pipeline

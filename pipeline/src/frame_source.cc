@@ -1,4 +1,4 @@
-#include "daasim/app/frame_source.h"
+#include "daasim/pipeline/frame_source.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -10,7 +10,7 @@
 
 #include "daasim/core/error.h"
 
-namespace daasim::app {
+namespace daasim::pipeline {
 namespace fs = std::filesystem;
 namespace {
 
@@ -150,13 +150,20 @@ class PrimedSource : public FrameSource {
 std::unique_ptr<FrameSource> OpenFrameSource(const std::string& path) {
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    throw Error("cannot open: " + ec.message(), "", path);
+  }
   if (ec || !fs::exists(st)) throw Error("no such file or folder", "", path);
   if (fs::is_directory(st)) {
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(path, ec)) {
       const fs::path& p = entry.path();
       if (p.filename().string().rfind('.', 0) == 0) continue;  // hidden files
-      if (entry.is_directory()) continue;
+      // A broken entry (a symlink loop, a dangling link) is named, not thrown past us.
+      std::error_code entry_ec;
+      const bool is_dir = entry.is_directory(entry_ec);
+      if (entry_ec) throw Error("cannot read frame: " + entry_ec.message(), "", p.string());
+      if (is_dir) continue;
       if (!HasImageExtension(p)) {
         throw Error("not an image frame (expected .png, .jpg, .jpeg, .tif or .tiff)", "",
                     p.string());
@@ -180,4 +187,4 @@ std::unique_ptr<FrameSource> OpenFrameSource(const std::string& path) {
   return std::make_unique<PrimedSource>(std::make_unique<VideoSource>(path), path);
 }
 
-}  // namespace daasim::app
+}  // namespace daasim::pipeline

@@ -1,4 +1,4 @@
-#include "daasim/app/engagement_view.h"
+#include "daasim/pipeline/engagement_view.h"
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -7,7 +7,7 @@
 #include "daasim/core/rng.h"
 #include "daasim/render/model.h"
 
-namespace daasim::app {
+namespace daasim::pipeline {
 namespace {
 
 glm::dmat3 ToGlm(const Eigen::Matrix3d& m) {
@@ -83,4 +83,4 @@ eval::TruthSample ToTruthSample(const sim::FrameTruth& t) {
   return s;
 }
 
-}  // namespace daasim::app
+}  // namespace daasim::pipeline

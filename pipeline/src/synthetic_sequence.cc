@@ -1,11 +1,11 @@
-#include "daasim/app/synthetic_sequence.h"
+#include "daasim/pipeline/synthetic_sequence.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "daasim/core/error.h"
 
-namespace daasim::app {
+namespace daasim::pipeline {
 
 void SyntheticSequenceConfig::Validate() const {
   const std::string w = "SyntheticSequenceConfig.";
@@ -53,4 +53,4 @@ bool SyntheticSequence::Next(Image8* frame) {
   return true;
 }
 
-}  // namespace daasim::app
+}  // namespace daasim::pipeline

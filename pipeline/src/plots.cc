@@ -1,4 +1,4 @@
-#include "daasim/app/plots.h"
+#include "daasim/pipeline/plots.h"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,7 +10,7 @@
 
 #include "run_plots_script.h"  // generated from app/plots/run_plots.py
 
-namespace daasim::app {
+namespace daasim::pipeline {
 
 const char* RunPlotsScript() { return kRunPlotsScript; }
 
@@ -41,4 +41,4 @@ bool MakeRunPlots(const std::string& run_dir) {
   return ok;
 }
 
-}  // namespace daasim::app
+}  // namespace daasim::pipeline

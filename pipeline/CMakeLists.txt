@@ -1,0 +1,14 @@
+# The per-frame loop: frames made (sim → render → CMO), detected (DetectorSet), scored
+# and written; the detector alone on footage; frame sources.
+daasim_embed_script(plots/run_plots.py kRunPlotsScript run_plots_script.h)
+
+daasim_add_module(pipeline
+  SOURCES src/engagement_view.cc src/frame_maker.cc src/frame_source.cc
+          src/synthetic_sequence.cc src/detector_set.cc src/run.cc src/run_outputs.cc
+          src/detect.cc src/plots.cc
+  DEPS daasim::core daasim::sim daasim::render daasim::detector daasim::eval
+       daasim::scenarios ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+target_include_directories(daasim_pipeline PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# Interim: the staged output folder, progress bar and interrupt flag still live in app/
+# until they move to core/ (a static-library cycle CMake resolves at link time).
+target_link_libraries(daasim_pipeline PUBLIC daasim_app)

@@ -1,0 +1,58 @@
+#pragma once
+// The detector alone on footage (`daasim detect`): frames from a FrameSource → CMO →
+// DetectorSet → detections.csv (and maps). Decoding and CMO of frame k+1 overlap the
+// filters of frame k on a second thread, and the filters run side by side when the
+// DetectorSet is concurrent — the whole process then costs little more than its
+// slowest stage.
+
+#include <string>
+#include <vector>
+
+#include "daasim/detector/cmo.h"
+#include "daasim/detector/likelihood.h"
+#include "daasim/pipeline/detector_set.h"
+#include "daasim/pipeline/frame_source.h"
+#include "daasim/pipeline/synthetic_sequence.h"
+
+namespace daasim::pipeline {
+
+struct DetectOptions {
+  DetectorSetConfig detectors;
+  detector::CmoConfig cmo;
+  std::string out_dir = "out/detect";  // detections.csv (+ truth.csv, maps/)
+  bool write_maps = false;             // maps/{cmo,<detector>}_NNNNNN.tiff
+  bool quiet = false;                  // no progress bar
+  // Decode and CMO the next frame on a second thread while the filters run.
+  bool overlap_decode = true;
+};
+
+struct DetectAlgorithmStats {
+  std::string name;
+  double threshold = 0;
+  int declared_frames = 0;
+  int first_declared = -1;
+  double max_statistic = -1e300;
+  int tracked_frames = 0;  // synthetic input only: estimate within 2 px of the truth
+  double filter_s = 0;     // this filter's own time, summed over frames
+};
+
+// Seconds summed over frames per stage; wall_s is the whole loop.
+struct DetectProfile {
+  double decode_s = 0, cmo_s = 0, filters_s = 0, write_s = 0, wall_s = 0;
+};
+
+struct DetectResult {
+  int frames = 0, width = 0, height = 0;
+  std::vector<DetectAlgorithmStats> algorithms;  // DetectorSet order
+  DetectProfile profile;
+  bool interrupted = false;  // nothing was written then
+  std::string out_dir;       // the committed folder
+};
+
+// Runs the detectors over every frame of `source`. `synthetic` (may be null) is the same
+// object as `source` when the input is the built-in sequence: its truth is written and
+// tracking counted. Throws daasim::Error for a frame that cannot be decoded.
+DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthetic,
+                           const detector::LikelihoodTable& table, const DetectOptions& options);
+
+}  // namespace daasim::pipeline

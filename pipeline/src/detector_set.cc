@@ -1,0 +1,104 @@
+#include "daasim/pipeline/detector_set.h"
+
+#include <chrono>
+#include <filesystem>
+
+#include "daasim/scenarios/scenario.h"
+
+namespace daasim::pipeline {
+
+HmmDetector::HmmDetector(const detector::HmmConfig& config, detector::LikelihoodTable table,
+                         double threshold)
+    : bank_(config, std::move(table)), threshold_(threshold) {}
+
+eval::Estimate HmmDetector::estimate() const {
+  const detector::HmmOutput& h = bank_.output();
+  return {h.eta, h.row, h.col};
+}
+
+eval::FrameScore HmmDetector::Score(const eval::TruthSample& truth,
+                                    const eval::EvalConfig& config) const {
+  const int f = bank_.output().dominant;
+  return eval::ScoreFrame(
+      eval::ScoredMap<float>{bank_.posterior_unnormalised(f), 1.0 / bank_.posterior_mass(f),
+                             bank_.posterior_row_sums(f), bank_.posterior_row_maxima(f)},
+      truth, estimate(), threshold_, config);
+}
+
+ImageF HmmDetector::OutputMap() const { return bank_.posterior(bank_.output().dominant); }
+
+ViterbiDetector::ViterbiDetector(const detector::ViterbiConfig& config, double threshold)
+    : filter_(config), threshold_(threshold) {}
+
+eval::Estimate ViterbiDetector::estimate() const {
+  const detector::ViterbiOutput& v = filter_.output();
+  return {v.statistic, v.row, v.col};
+}
+
+eval::FrameScore ViterbiDetector::Score(const eval::TruthSample& truth,
+                                        const eval::EvalConfig& config) const {
+  return eval::ScoreFrame(
+      eval::ScoredMap<uint16_t>{filter_.dmax_state(), detector::kViterbiStateScale,
+                                filter_.dmax_row_sums(), filter_.dmax_row_maxima()},
+      truth, estimate(), threshold_, config);
+}
+
+detector::LikelihoodTable LoadLikelihoodTable(const scenarios::ScenarioConfig& config) {
+  if (config.detector.likelihood_file.empty()) {
+    return detector::LikelihoodTable::Load(scenarios::AssetDir() + "/likelihood/default.csv");
+  }
+  std::filesystem::path p(config.detector.likelihood_file);
+  if (p.is_relative()) p = std::filesystem::path(config.source_dir) / p;
+  return detector::LikelihoodTable::Load(p.string());
+}
+
+DetectorSetConfig DetectorSetConfigOf(const scenarios::ScenarioConfig& config) {
+  DetectorSetConfig c;
+  c.hmm = config.detector.algorithms != scenarios::Algorithms::kViterbi;
+  c.viterbi = config.detector.algorithms != scenarios::Algorithms::kHmm;
+  c.hmm_config = config.detector.hmm;
+  c.viterbi_config = config.detector.viterbi;
+  c.hmm_threshold = config.detector.hmm_threshold;
+  c.viterbi_threshold = config.detector.viterbi_threshold;
+  return c;
+}
+
+DetectorSet::DetectorSet(const DetectorSetConfig& config, const detector::LikelihoodTable& table) {
+  if (config.hmm) {
+    detector::HmmConfig c = config.hmm_config;
+    c.num_threads = config.threads_per_detector;
+    detectors_.push_back(std::make_unique<HmmDetector>(c, table, config.hmm_threshold));
+  }
+  if (config.viterbi) {
+    detector::ViterbiConfig c = config.viterbi_config;
+    c.num_threads = config.threads_per_detector;
+    detectors_.push_back(std::make_unique<ViterbiDetector>(c, config.viterbi_threshold));
+  }
+  last_step_s_.assign(detectors_.size(), 0.0);
+  if (config.concurrent && detectors_.size() > 1) {
+    pool_ = std::make_unique<WorkerPool>(static_cast<int>(detectors_.size()));
+  }
+}
+
+const Detector* DetectorSet::Find(const std::string& name) const {
+  for (const auto& d : detectors_) {
+    if (d->name() == name) return d.get();
+  }
+  return nullptr;
+}
+
+void DetectorSet::Step(const Image8& cmo) {
+  auto step_one = [&](int i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    detectors_[static_cast<size_t>(i)]->Step(cmo);
+    last_step_s_[static_cast<size_t>(i)] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  if (pool_) {
+    pool_->ParallelForEach(size(), step_one);
+  } else {
+    for (int i = 0; i < size(); ++i) step_one(i);
+  }
+}
+
+}  // namespace daasim::pipeline

@@ -1,0 +1,333 @@
+#include "daasim/pipeline/run.h"
+
+#include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+#include "daasim/app/interrupt.h"
+#include "daasim/app/progress.h"
+#include "daasim/core/version.h"
+#include "daasim/pipeline/detector_set.h"
+#include "daasim/pipeline/engagement_view.h"
+#include "daasim/pipeline/frame_maker.h"
+#include "daasim/render/model.h"
+#include "run_outputs.h"
+
+namespace daasim::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// One frame on its way from stage 1 to stage 2. Buffers are reused: no allocation per
+// frame once every slot has seen a frame.
+struct FramePacket {
+  sim::FrameTruth truth;
+  Image8 image, cmo;
+  double sim_s = 0, render_s = 0, cmo_s = 0;
+  bool last = false;  // end of the run (or stage 1 failed): no frame in this packet
+};
+
+// Hands packets between the two stages: a free list and a ready queue over a fixed ring.
+class PacketRing {
+ public:
+  explicit PacketRing(int slots) : packets_(slots) {
+    for (auto& p : packets_) free_.push_back(&p);
+  }
+  FramePacket* AcquireFree() { return Pop(&free_); }
+  void SubmitReady(FramePacket* p) { Push(&ready_, p); }
+  FramePacket* AcquireReady() { return Pop(&ready_); }
+  void Release(FramePacket* p) { Push(&free_, p); }
+  void Cancel() {
+    std::lock_guard<std::mutex> lock(mu_);
+    cancelled_ = true;
+    cv_.notify_all();
+  }
+
+ private:
+  FramePacket* Pop(std::vector<FramePacket*>* q) {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait(lock, [&] { return !q->empty() || cancelled_; });
+    if (cancelled_ && q->empty()) return nullptr;
+    FramePacket* p = q->front();
+    q->erase(q->begin());
+    return p;
+  }
+  void Push(std::vector<FramePacket*>* q, FramePacket* p) {
+    std::lock_guard<std::mutex> lock(mu_);
+    q->push_back(p);
+    cv_.notify_all();
+  }
+  std::vector<FramePacket> packets_;
+  std::vector<FramePacket*> free_, ready_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  bool cancelled_ = false;
+};
+
+constexpr int kPipelineDepth = 4;  // frames stage 1 may run ahead of stage 2
+
+// The scenario, once its intruder model has been read (a bad model file fails here,
+// before any output exists).
+const scenarios::ScenarioConfig& WithModelLoaded(const scenarios::ScenarioConfig& config) {
+  render::LoadModel(scenarios::IntruderModelPath(config));
+  return config;
+}
+
+nlohmann::ordered_json AlgorithmJson(const AlgorithmResult& a, std::optional<double> baseline,
+                                     double frame_rate_hz) {
+  const eval::RunSummary& s = a.summary;
+  nlohmann::ordered_json j;
+  j["threshold"] = a.threshold;
+  j["frames"] = s.frames;
+  j["frames_in_view"] = s.frames_in_view;
+  j["consistent_detection"] = s.consistent_detection;
+  j["detection_frame"] = s.detection_frame;
+  j["detection_time_s"] = s.detection_time_s;
+  j["detection_range_m"] = s.detection_range_m;
+  j["detection_time_to_impact_s"] = s.detection_tti_s;
+  j["detection_delta_dsnr_db"] = s.detection_delta_dsnr_db;
+  j["meets_12_5s_rule"] = s.meets_12_5s_rule;
+  j["operational_detection_frame"] = s.operational_detection_frame;
+  j["operational_detection_range_m"] = s.operational_range_m;
+  j["operational_time_to_impact_s"] = s.operational_tti_s;
+  j["false_alarms"] = s.false_alarms;
+  const double hours = s.frames / frame_rate_hz / 3600.0;
+  j["false_alarms_per_hour"] = hours > 0 ? s.false_alarms / hours : 0.0;
+  j["tracking_fraction"] = s.tracking_fraction;
+  j["mean_tdsnr_db"] = s.mean_tdsnr_db;
+  j["mean_fdsnr_db"] = s.mean_fdsnr_db;
+  j["mean_delta_dsnr_db"] = s.mean_delta_dsnr_db;
+  if (baseline) {
+    nlohmann::ordered_json r;
+    r["baseline_delta_dsnr_db"] = *baseline;
+    r["delta_dsnr_db"] = s.mean_delta_dsnr_db;
+    r["predicts_success"] = eval::RuleOfThumbPredictsSuccess(s.mean_delta_dsnr_db, *baseline);
+    r["tracking_succeeded"] = s.tracking_fraction >= 0.5;
+    j["rule_of_thumb"] = r;
+  }
+  return j;
+}
+
+}  // namespace
+
+struct EngagementRun::Impl {
+  const scenarios::ScenarioConfig& config;
+  RunOptions options;
+  DetectorSet detectors;
+  FrameMaker maker;
+  std::vector<eval::RunScorer> scorers;  // one per detector
+  std::unique_ptr<RunOutputs> outputs;   // null: nothing written
+  RunResult result;
+  FrameRecord record;
+  int done = 0;
+  bool finished = false;
+  Clock::time_point wall0;
+  app::ProgressBar progress;
+
+  // Stage 1 and its hand-over.
+  PacketRing ring;
+  FramePacket* current = nullptr;  // the packet of the frame last stepped (stage 2 holds it)
+  std::thread worker;
+  std::exception_ptr stage1_error;
+
+  static DetectorSet MakeDetectors(const scenarios::ScenarioConfig& config,
+                                   const RunOptions& options) {
+    config.Validate();
+    DetectorSetConfig c = DetectorSetConfigOf(config);
+    c.threads_per_detector = options.detector_threads;
+    return DetectorSet(c, c.hmm ? LoadLikelihoodTable(config) : detector::LikelihoodTable());
+  }
+
+  Impl(const scenarios::ScenarioConfig& c, const RunOptions& o)
+      : config(c),
+        options(o),
+        detectors(MakeDetectors(c, o)),
+        maker(WithModelLoaded(c)),
+        progress("run " + c.name, maker.frames(), app::ProgressBar::ShouldShow(o.quiet)),
+        ring(o.pipelined ? kPipelineDepth : 1) {
+    for (int i = 0; i < detectors.size(); ++i) scorers.emplace_back(config.eval);
+    result.hmm.enabled = detectors.Find("hmm") != nullptr;
+    result.hmm.threshold = config.detector.hmm_threshold;
+    result.viterbi.enabled = detectors.Find("viterbi") != nullptr;
+    result.viterbi.threshold = config.detector.viterbi_threshold;
+    app::InstallInterruptHandler();
+    // Inputs are open; now the outputs.
+    if (!options.out_dir.empty()) {
+      outputs = std::make_unique<RunOutputs>(config, options.out_dir, maker.intrinsics());
+    }
+    wall0 = Clock::now();
+    if (options.pipelined) worker = std::thread([this] { RunStage1(); });
+  }
+
+  ~Impl() {
+    ring.Cancel();
+    if (worker.joinable()) worker.join();
+  }
+
+  // Stage 1: step sim, render, CMO.
+  void MakeFrame(int k, FramePacket* p) {
+    maker.Make(k, &p->truth, &p->image, &p->cmo, &p->sim_s, &p->render_s, &p->cmo_s);
+    p->last = false;
+  }
+
+  void RunStage1() {
+    try {
+      for (int i = 0; i < maker.frames() && !app::Interrupted(); ++i) {
+        FramePacket* p = ring.AcquireFree();
+        if (!p) return;
+        MakeFrame(i, p);
+        ring.SubmitReady(p);
+      }
+    } catch (...) {
+      stage1_error = std::current_exception();
+    }
+    maker.ReleaseRenderer();
+    if (FramePacket* p = ring.AcquireFree()) {
+      p->last = true;
+      ring.SubmitReady(p);
+    }
+  }
+
+  // The next frame from stage 1 (made here when not pipelined); null at the end.
+  FramePacket* NextPacket() {
+    if (!options.pipelined) {
+      if (done == maker.frames() || app::Interrupted()) return nullptr;
+      FramePacket* p = ring.AcquireFree();
+      MakeFrame(done, p);
+      return p;
+    }
+    FramePacket* p = ring.AcquireReady();
+    if (!p || p->last) {
+      if (stage1_error) std::rethrow_exception(stage1_error);
+      return nullptr;
+    }
+    return p;
+  }
+
+  void Detect(const FramePacket& p) {
+    detectors.Step(p.cmo);
+    for (int i = 0; i < detectors.size(); ++i) {
+      const double s = detectors.last_step_s(i);
+      (detectors.at(i).name() == "hmm" ? result.times.hmm_s : result.times.viterbi_s) += s;
+    }
+  }
+
+  void Score(const FramePacket& p) {
+    record.truth = p.truth;
+    record.detections.resize(static_cast<size_t>(detectors.size()));
+    const eval::TruthSample ts = ToTruthSample(p.truth);
+    for (int i = 0; i < detectors.size(); ++i) {
+      const Detector& d = detectors.at(i);
+      FrameRecord::Detection& out = record.detections[static_cast<size_t>(i)];
+      out.algorithm = d.name();
+      out.estimate = d.estimate();
+      out.score = d.Score(ts, config.eval);
+      scorers[static_cast<size_t>(i)].Add(ts, out.score);
+    }
+  }
+
+  bool Step() {
+    DAASIM_REQUIRE(!finished, "EngagementRun::Step", done, "the run is finished");
+    if (current) {
+      ring.Release(current);
+      current = nullptr;
+    }
+    FramePacket* p = NextPacket();
+    if (!p) return false;
+    current = p;
+    StageTimes& times = result.times;
+    times.sim_s += p->sim_s;
+    times.render_s += p->render_s;
+    times.cmo_s += p->cmo_s;
+    Detect(*p);
+    const auto t0 = Clock::now();
+    Score(*p);
+    const auto t1 = Clock::now();
+    times.eval_s += std::chrono::duration<double>(t1 - t0).count();
+    if (outputs) outputs->WriteFrame(record, p->image, p->cmo, detectors);
+    times.write_s += Since(t1);
+    progress.Update(++done);
+    return true;
+  }
+
+  RunResult Finish() {
+    DAASIM_REQUIRE(!finished, "EngagementRun::Finish", done, "the run is finished");
+    finished = true;
+    if (current) ring.Release(current);
+    current = nullptr;
+    ring.Cancel();
+    if (worker.joinable()) worker.join();
+    progress.Finish();
+    if (stage1_error) std::rethrow_exception(stage1_error);
+    if (app::Interrupted()) throw Error("interrupted; no output written", "", options.out_dir);
+    result.times.frames = done;
+    result.times.wall_s = Since(wall0);
+    result.frames = done;
+    for (int i = 0; i < detectors.size(); ++i) {
+      AlgorithmResult& a = detectors.at(i).name() == "hmm" ? result.hmm : result.viterbi;
+      a.summary = scorers[static_cast<size_t>(i)].summary();
+    }
+    if (outputs) {
+      result.out_dir = outputs->Commit(RunSummaryJson(config, result, options));
+      outputs.reset();
+    }
+    return result;
+  }
+};
+
+EngagementRun::EngagementRun(const scenarios::ScenarioConfig& config, const RunOptions& options)
+    : impl_(std::make_unique<Impl>(config, options)) {}
+EngagementRun::~EngagementRun() = default;
+int EngagementRun::frames() const { return impl_->maker.frames(); }
+int EngagementRun::frames_done() const { return impl_->done; }
+bool EngagementRun::Step() { return impl_->Step(); }
+const FrameRecord& EngagementRun::last_frame() const { return impl_->record; }
+RunResult EngagementRun::Finish() { return impl_->Finish(); }
+
+void EngagementRun::CommandOwnship(const sim::FlightCommand& command, double max_accel_mps2) {
+  DAASIM_REQUIRE(!impl_->options.pipelined, "EngagementRun::CommandOwnship", "pipelined",
+                 "a closed loop needs RunOptions::pipelined = false (stage 1 runs ahead)");
+  impl_->maker.CommandOwnship(command, max_accel_mps2);
+}
+
+RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions& options) {
+  EngagementRun run(config, options);
+  while (run.Step()) {
+  }
+  return run.Finish();
+}
+
+nlohmann::ordered_json RunSummaryJson(const scenarios::ScenarioConfig& config,
+                                      const RunResult& result, const RunOptions& options) {
+  const sim::CameraIntrinsics k = config.sim.camera.Intrinsics();
+  nlohmann::ordered_json j;
+  j["software"] = {{"name", "daasim"}, {"version", Version()}};
+  j["scenario"] = {
+      {"name", config.name}, {"description", config.description}, {"seed", config.seed}};
+  j["image"] = {{"width", k.width}, {"height", k.height}, {"fx_px", k.fx}, {"fy_px", k.fy}};
+  j["frames"] = result.frames;
+  j["frame_rate_hz"] = config.sim.frame_rate_hz;
+  // What the ΔDSNR figures mean (docs/validation.md, "Which value is P_T").
+  j["eval"] = {{"target_value", eval::TargetValueName(config.eval.target_value)}};
+  j["algorithms"] = nlohmann::ordered_json::object();
+  if (result.hmm.enabled) {
+    j["algorithms"]["hmm"] =
+        AlgorithmJson(result.hmm, options.baseline_delta_dsnr_hmm_db, config.sim.frame_rate_hz);
+  }
+  if (result.viterbi.enabled) {
+    j["algorithms"]["viterbi"] = AlgorithmJson(
+        result.viterbi, options.baseline_delta_dsnr_viterbi_db, config.sim.frame_rate_hz);
+  }
+  const StageTimes& times = result.times;
+  j["timing"] = {{"wall_s", times.wall_s},
+                 {"frames_per_second", result.frames / std::max(times.wall_s, 1e-9)}};
+  j["inputs_yaml"] = scenarios::EmitScenario(config);
+  return j;
+}
+
+}  // namespace daasim::pipeline

@@ -1,0 +1,125 @@
+#include "run_outputs.h"
+
+#include <cstdio>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "daasim/pipeline/plots.h"
+#include "daasim/core/error.h"
+#include "daasim/detector/cv_interop.h"
+
+namespace daasim::pipeline {
+namespace {
+
+const eval::Estimate* EstimateOf(const FrameRecord& r, const char* algorithm) {
+  for (const auto& d : r.detections) {
+    if (d.algorithm == algorithm) return &d.estimate;
+  }
+  return nullptr;
+}
+
+// The camera frame with the truth (green circle), the HMM (blue cross) and Viterbi
+// (orange square) estimates, time, range and time to impact.
+void DrawOverlay(const Image8& image, const FrameRecord& r, cv::Mat* bgr) {
+  cv::cvtColor(detector::AsMat(image), *bgr, cv::COLOR_GRAY2BGR);
+  const sim::FrameTruth& t = r.truth;
+  const eval::Estimate* hmm = EstimateOf(r, "hmm");
+  const eval::Estimate* viterbi = EstimateOf(r, "viterbi");
+  if (t.in_view) {
+    cv::circle(*bgr, cv::Point2d(t.centre_px.u, t.centre_px.v), 9, cv::Scalar(0, 200, 0), 1,
+               cv::LINE_AA);
+  }
+  if (hmm) {
+    cv::drawMarker(*bgr, cv::Point(hmm->col, hmm->row), cv::Scalar(255, 120, 0), cv::MARKER_CROSS,
+                   14, 1);
+  }
+  if (viterbi) {
+    cv::drawMarker(*bgr, cv::Point(viterbi->col, viterbi->row), cv::Scalar(0, 140, 255),
+                   cv::MARKER_SQUARE, 12, 1);
+  }
+  char text[200];
+  std::snprintf(text, sizeof(text), "frame %d  t %.2f s  range %.0f m  TTI %.1f s", t.frame, t.t_s,
+                t.range_m, t.tti_s);
+  cv::putText(*bgr, text, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3,
+              cv::LINE_AA);
+  cv::putText(*bgr, text, {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(255, 255, 255), 1,
+              cv::LINE_AA);
+  int y = 40;
+  auto stat = [&](const char* name, const eval::Estimate* e, cv::Scalar colour) {
+    if (!e) return;
+    std::snprintf(text, sizeof(text), "%s %.4g", name, e->statistic);
+    cv::putText(*bgr, text, {8, y}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 3,
+                cv::LINE_AA);
+    cv::putText(*bgr, text, {8, y}, cv::FONT_HERSHEY_SIMPLEX, 0.5, colour, 1, cv::LINE_AA);
+    y += 20;
+  };
+  stat("HMM eta", hmm, cv::Scalar(255, 120, 0));
+  stat("Viterbi lambda", viterbi, cv::Scalar(0, 140, 255));
+}
+
+}  // namespace
+
+RunOutputs::RunOutputs(const scenarios::ScenarioConfig& config, const std::string& out_dir,
+                       const sim::CameraIntrinsics& intrinsics)
+    : config_(config), settings_(config.output), dir_(out_dir), truth_writer_(truth_file_) {
+  truth_file_.open(dir_.Path("truth.csv"), std::ios::binary);
+  truth_writer_.WriteHeader();
+  detections_file_.open(dir_.Path("detections.csv"), std::ios::binary);
+  detections_file_ << "frame,t_s,range_m,algorithm,statistic,row,col,error_px,tracked,declared,"
+                      "false_alarm,tdsnr_db,fdsnr_db,delta_dsnr_db\n";
+  if (settings_.video) {
+    const std::string path = dir_.Path("video.mp4");
+    video_.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
+                config.sim.frame_rate_hz, cv::Size(intrinsics.width, intrinsics.height), true);
+    if (!video_.isOpened()) throw Error("cannot open the video writer (FFmpeg mp4v)", "", path);
+  }
+}
+
+void RunOutputs::WriteFrame(const FrameRecord& r, const Image8& image, const Image8& cmo,
+                            const DetectorSet& detectors) {
+  const sim::FrameTruth& t = r.truth;
+  char line[320];
+  for (const auto& d : r.detections) {
+    const eval::Estimate& e = d.estimate;
+    const eval::FrameScore& s = d.score;
+    std::snprintf(line, sizeof(line), "%d,%.6f,%.4f,%s,%.17g,%d,%d,%.4f,%d,%d,%d,%.6f,%.6f,%.6f\n",
+                  t.frame, t.t_s, t.range_m, d.algorithm.c_str(), e.statistic, e.row, e.col,
+                  s.error_px, s.tracked, s.declared, s.false_alarm, s.tdsnr_db, s.fdsnr_db,
+                  s.delta_dsnr_db);
+    detections_file_ << line;
+  }
+  truth_writer_.WriteRow(t);
+  if (settings_.video) {
+    DrawOverlay(image, r, &overlay_);
+    video_.write(overlay_);
+  }
+  if (settings_.frames_png) {
+    char file[64];
+    std::snprintf(file, sizeof(file), "frames/frame_%06d.png", t.frame);
+    if (!cv::imwrite(dir_.Path(file), detector::AsMat(image))) {
+      throw Error("cannot write PNG frame", "", dir_.Path(file));
+    }
+  }
+  if (settings_.maps) {
+    app::WriteFloatMap(dir_, "cmo", t.frame, detector::AsMat(cmo));
+    for (int i = 0; i < detectors.size(); ++i) {
+      const ImageF map = detectors.at(i).OutputMap();
+      app::WriteFloatMap(dir_, detectors.at(i).name(), t.frame, detector::AsMat(map));
+    }
+  }
+}
+
+std::string RunOutputs::Commit(const nlohmann::ordered_json& summary) {
+  truth_file_.close();
+  detections_file_.close();
+  if (!truth_file_ || !detections_file_) {
+    throw Error("write failed (disk full?)", "", dir_.Path(""));
+  }
+  if (video_.isOpened()) video_.release();
+  app::WriteFileAtomically(dir_.Path("summary.json"), summary.dump(2) + "\n");
+  if (settings_.plots) MakeRunPlots(dir_.Path(""));
+  dir_.Commit();
+  return dir_.final_dir();
+}
+
+}  // namespace daasim::pipeline

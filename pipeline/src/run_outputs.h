@@ -1,0 +1,47 @@
+#pragma once
+// The files of one `daasim run` (truth.csv, detections.csv, video.mp4, frames/*.png,
+// maps/*.tiff, summary.json, plots), written into a staged folder that is moved into
+// place only by Commit().
+
+#include <fstream>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+#include <optional>
+#include <string>
+
+#include "daasim/app/output_dir.h"
+#include "daasim/core/image.h"
+#include "daasim/pipeline/detector_set.h"
+#include "daasim/pipeline/run.h"
+#include "daasim/scenarios/scenario.h"
+#include "daasim/sim/camera.h"
+#include "daasim/sim/truth.h"
+
+namespace daasim::pipeline {
+
+class RunOutputs {
+ public:
+  // Opens the staging folder and every stream the scenario's output settings ask for.
+  RunOutputs(const scenarios::ScenarioConfig& config, const std::string& out_dir,
+             const sim::CameraIntrinsics& intrinsics);
+
+  // One frame: its truth row, one detections row per detector, and the optional video
+  // frame, PNG and maps.
+  void WriteFrame(const FrameRecord& record, const Image8& image, const Image8& cmo,
+                  const DetectorSet& detectors);
+  // Closes the streams, writes summary.json and the plots, moves the folder into place;
+  // returns the final folder.
+  std::string Commit(const nlohmann::ordered_json& summary);
+
+ private:
+  const scenarios::ScenarioConfig& config_;
+  scenarios::OutputSettings settings_;
+  app::StagedOutputDir dir_;
+  std::ofstream truth_file_, detections_file_;
+  sim::TruthCsvWriter truth_writer_;
+  cv::VideoWriter video_;
+  cv::Mat overlay_;
+};
+
+}  // namespace daasim::pipeline

@@ -1,0 +1,8 @@
+daasim_add_test(pipeline_test
+  SOURCES detector_set_test.cc frame_source_test.cc
+  DEPS daasim::pipeline)
+target_include_directories(pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/app)
+# Runs whole (short) engagements: sim, render, detect, score.
+daasim_add_test(engagement_run_test
+  SOURCES engagement_run_test.cc
+  DEPS daasim::pipeline daasim::app LABELS e2e)
