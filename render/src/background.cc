@@ -79,7 +79,7 @@ void BackgroundSample::Prepare(const View& view, const glm::dmat3& R_WC,
   glow_ = float(s.sun_glow);
   inv_glow_ = float(1.0 / (1.0 - std::cos(DegToRad(s.sun_glow_width_deg))));
   side_ = float(s.sun_side);
-  beta_ = view.atmosphere.haze ? 3.912 / (view.atmosphere.visibility_km * 1000.0) : 0.0;
+  beta_ = view.atmosphere.ExtinctionPerM();
 
   const Terrain& t = view.terrain;
   terrain_ = t.enabled ? (t.curved_earth ? 2 : 1) : 0;

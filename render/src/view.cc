@@ -111,8 +111,9 @@ void Sensor::Validate(const std::string& where) const {
   DAASIM_REQUIRE(Finite(omega_C_radps), where + ".omega_C_radps", Text(omega_C_radps),
                  "must be finite");
   RequireRange(exposure_time_s, 0, 1, where + ".exposure_time_s");
-  DAASIM_REQUIRE(motion_samples >= 1 && motion_samples <= 32, where + ".motion_samples",
-                 motion_samples, "must be in [1, 32]");
+  DAASIM_REQUIRE(motion_samples >= 1 && motion_samples <= kMaxMotionSamples,
+                 where + ".motion_samples", motion_samples,
+                 "must be in [1, " + ToText(kMaxMotionSamples) + "]");
 }
 
 void TargetModel::Validate(const std::string& where) const {

@@ -76,8 +76,15 @@ struct Terrain {
 };
 
 struct Atmosphere {
+  // Koschmieder: the visibility V is where a black object's contrast has fallen to the 2 %
+  // threshold, exp(−β·V) = 0.02, so β = ln(50)/V; ln 50 = 3.91202, used as 3.912.
+  static constexpr double kKoschmiederConstant = 3.912;
   double visibility_km = 20.0;  // meteorological range: t = exp(−3.912·d/V)
   bool haze = true;
+  // Extinction coefficient β per metre (0 without haze).
+  double ExtinctionPerM() const {
+    return haze ? kKoschmiederConstant / (visibility_km * 1000.0) : 0.0;
+  }
   void Validate(const std::string& where = "view.atmosphere") const;
 };
 
@@ -99,8 +106,11 @@ struct Sensor {
   // Motion blur: camera angular velocity in the camera frame (rad/s) over the exposure.
   glm::dvec3 omega_C_radps{0.0};
   double exposure_time_s = 0.0;  // 0 = no motion blur
-  int motion_samples = 8;
+  int motion_samples = 8;  // 1 ... kMaxMotionSamples
   void Validate(const std::string& where = "view.sensor") const;
+  // The renderer holds one homography and one point-source position per sample in
+  // fixed arrays (nothing allocated per frame).
+  static constexpr int kMaxMotionSamples = 32;
 };
 
 // Point-target model: instances whose projected extent is below point_threshold_px are
