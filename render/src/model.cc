@@ -484,11 +484,6 @@ std::shared_ptr<const Model> ModelCache::Get(const std::string& path) {
   return models_.emplace(path, std::move(model)).first->second;
 }
 
-void ModelCache::Clear() {
-  std::lock_guard<std::mutex> lock(mu_);
-  models_.clear();
-}
-
 glm::dmat3 ModelFromBody() {
   // Columns: body x (forward) = model +Z; body y (right) = model −X; body z (down) = −Y.
   return glm::dmat3(glm::dvec3(0, 0, 1), glm::dvec3(-1, 0, 0), glm::dvec3(0, -1, 0));

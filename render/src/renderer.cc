@@ -718,13 +718,4 @@ Image8 RenderView(const View& view) {
   return img;
 }
 
-void WritePgm(const Image8& image, const std::string& path) {
-  FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw Error("cannot open for writing", "", path);
-  std::fprintf(f, "P5\n%d %d\n255\n", image.width(), image.height());
-  const size_t n = image.size();
-  const bool ok = std::fwrite(image.data(), 1, n, f) == n;
-  if (std::fclose(f) != 0 || !ok) throw Error("write failed", "", path);
-}
-
 }  // namespace daasim::render

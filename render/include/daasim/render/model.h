@@ -34,7 +34,6 @@ Model LoadModel(const std::string& path);
 class ModelCache {
  public:
   std::shared_ptr<const Model> Get(const std::string& path);
-  void Clear();
 
  private:
   std::mutex mu_;

@@ -60,7 +60,4 @@ class Renderer {
 // One-shot convenience: a fresh Renderer per call (slow: context creation).
 Image8 RenderView(const View& view);
 
-// Writes a binary PGM (P5) for people to look at; throws daasim::Error on I/O failure.
-void WritePgm(const Image8& image, const std::string& path);
-
 }  // namespace daasim::render
