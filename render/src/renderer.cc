@@ -9,23 +9,47 @@
 #include <cstdio>
 #include <map>
 
+#include "background.h"
+#include "composite.h"
 #include "daasim/core/error.h"
 #include "daasim/core/parallel.h"
 #include "daasim/core/rng.h"
 #include "daasim/core/units.h"
 #include "daasim/render/gl_context.h"
-#include "background.h"
 #include "procedural.h"
 #include "shaders.h"
 
 namespace daasim::render {
 namespace {
 
-using namespace internal;  // NOLINT: shader locations
+using namespace internal;  // NOLINT: shader locations, background, compositing
 
-constexpr int kPointTile = 64;      // point-model tile, texels per side
-constexpr int kMaxInstances = 64;   // point instances per frame (reduce texture width)
-constexpr int kMinTileSide = 1024;  // mesh tile; grows on demand
+constexpr int kPointTile = 64;                      // point-model tile, texels per side
+constexpr int kMaxInstances = View::kMaxInstances;  // drawn per frame; reduce texture width
+constexpr int kMinTileSide = 1024;                  // mesh tile; grows on demand
+constexpr int kMinAtlasSide = 256;                  // mesh ROI atlas at start; grows on demand
+constexpr int kMaxMotionSamples = Sensor::kMaxMotionSamples;
+
+// Depth range of a target's tile: the near plane never closer than this (a target that
+// reaches it is drawn over the whole frame: the partial case), and the bounding box's
+// depth range widened by these factors so its own corners are not clipped.
+constexpr double kMinNearM = 0.01;
+constexpr double kNearFactor = 0.999, kFarFactor = 1.001, kFarPadM = 1e-3;
+// Mesh supersampling: about this many samples along the target's projected extent
+// (thin parts such as wings edge-on need them while the target is small), at most
+// kMaxSupersample per pixel side.
+constexpr double kSupersampleAcrossExtent = 96.0;
+constexpr int kMaxSupersample = 16;
+// Half-side of the point tile's window over the projected bounding box's larger side:
+// 2 % margin so the silhouette never touches the tile edge.
+constexpr double kPointWindowHalf = 0.51;
+// The point source's geometric blur: σ_geo = e/4 for a projected extent e, capped at the
+// top of the blend band (docs/render.md, "Point source").
+constexpr double kGeoSigmaPerExtent = 0.25;
+// Pixels around the PSF's 4σ (or kernel radius) and the motion: the culling margin and
+// the redrawn rectangle's margin.
+constexpr double kPsfSigmas = 4.0;
+constexpr double kCullMarginPx = 2.0, kRectMarginPx = 1.0;
 
 // One line on stderr with GL's log, then an internal error (shaders are ours).
 template <class GetLog>
@@ -44,7 +68,8 @@ GLuint Compile(GLenum type, const std::string& src) {
   glCompileShader(s);
   GLint ok = 0;
   glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  CheckGl(ok, "shader compile", [&](GLsizei n, char* log) { glGetShaderInfoLog(s, n, nullptr, log); });
+  CheckGl(ok, "shader compile",
+          [&](GLsizei n, char* log) { glGetShaderInfoLog(s, n, nullptr, log); });
   return s;
 }
 
@@ -58,7 +83,8 @@ GLuint Link(const std::string& defines, const std::string& vs, const std::string
   glLinkProgram(p);
   GLint ok = 0;
   glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  CheckGl(ok, "program link", [&](GLsizei n, char* log) { glGetProgramInfoLog(p, n, nullptr, log); });
+  CheckGl(ok, "program link",
+          [&](GLsizei n, char* log) { glGetProgramInfoLog(p, n, nullptr, log); });
   glDeleteShader(a);
   glDeleteShader(b);
   return p;
@@ -134,23 +160,31 @@ glm::dmat3 Rodrigues(const glm::dvec3& w) {
   return glm::dmat3(1.0) + std::sin(th) * K + (1 - std::cos(th)) * (K * K);
 }
 
-struct Draw {  // one instance's work this frame
+// One instance's work this frame (Plan fills it; Tiles draws it; BuildComposites maps it).
+struct Draw {
   const GpuMesh* mesh = nullptr;
+  // Model → camera: x_C = R_CM·(model_scale·x_M) + origin_C_m.
   glm::mat3 R_CM;
-  glm::vec3 t_C;
-  float scale = 1;
-  double weight = 0;  // mesh weight
-  bool point = false, meshpart = false;
-  double u0 = 0, u1 = 0, v0 = 0, v1 = 0;  // point tile window
-  double near = 0, far = 0;
-  int c0 = 0, r0 = 0, cw = 0, rh = 0, ss = 1;  // mesh ROI
-  double u = 0, v = 0;                         // projected origin
-  double sigma = 0.5;
-  int reduce_index = 0;
-  int pos_n = 1;
-  int rect_x0 = 0, rect_y0 = 0, rect_x1 = 0, rect_y1 = 0;  // pixels redrawn
-  int atlas_x = 0;
-  std::array<glm::vec2, 32> pos;
+  glm::vec3 origin_C_m;          // the model origin in the camera frame
+  float model_scale = 1;         // model units → metres
+  double near_m = 0, far_m = 0;  // depth range of its tiles
+  // Share of the mesh in the blend band: 0 point source only, 1 mesh only.
+  double mesh_weight = 0;
+  bool has_point = false, has_mesh = false;
+  double origin_u_px = 0, origin_v_px = 0;  // projected model origin (unrotated camera)
+  // Point source: its tile's image-plane window (pixel-centre coordinates), its texel in
+  // the reduce texture, the Gaussian's σ, and the origin's path over the exposure.
+  double point_u0_px = 0, point_u1_px = 0, point_v0_px = 0, point_v1_px = 0;
+  int reduce_texel = 0;
+  double point_sigma_px = 0.5;
+  int path_n = 1;
+  std::array<glm::vec2, kMaxMotionSamples> path_px;
+  // Mesh: its pixel-aligned ROI, samples per pixel side in the tile, first atlas column.
+  PixelRect mesh_roi_px;
+  int supersample = 1;
+  int atlas_col = 0;
+  // The pixels its affine map covers (PSF, motion and culling margins included).
+  PixelRect composite_px;
 };
 
 }  // namespace
@@ -168,7 +202,7 @@ struct Renderer::Impl {
     point_tile.Create(GL_RG32F, GL_RG, GL_FLOAT, kPointTile, kPointTile);
     point_fb.Attach(point_tile, true);
     EnsureMeshTile(kMinTileSide, kMinTileSide);
-    EnsureAtlas(256, 256);
+    EnsureAtlas(kMinAtlasSide, kMinAtlasSide);
     glDisable(GL_CULL_FACE);
     glDisable(GL_DITHER);
     glDisable(GL_BLEND);
@@ -253,8 +287,7 @@ struct Renderer::Impl {
                 float(1.0 / std::sin(DegToRad(k.horizon_scale_deg))), float(k.sun_glow));
     glUniform4f(kLocSkyB, float(1.0 / (1.0 - std::cos(DegToRad(k.sun_glow_width_deg)))),
                 float(k.sun_side), 0.f, 0.f);
-    const double beta = view.atmosphere.haze ? 3.912 / (view.atmosphere.visibility_km * 1000.0) : 0;
-    glUniform1f(kLocBeta, float(beta));
+    glUniform1f(kLocBeta, float(view.atmosphere.ExtinctionPerM()));
   }
 
   // Pixel homographies H_k = K·ΔR_k·K⁻¹ over the exposure (camera rotation ω in C).
@@ -316,9 +349,8 @@ struct Renderer::Impl {
           vmax = std::max(vmax, v);
         }
       }
-      if (zmax <= 0.01) continue;  // behind the camera
-      const double near_min = 0.01;
-      const bool partial = zmin <= near_min;
+      if (zmax <= kMinNearM) continue;  // behind the camera
+      const bool partial = zmin <= kMinNearM;
       if (partial) {
         umin = -1;
         vmin = -1;
@@ -329,80 +361,83 @@ struct Renderer::Impl {
       d = Draw{};
       d.mesh = &gm;
       d.R_CM = glm::mat3(R_CM);
-      d.t_C = glm::vec3(t_C);
-      d.scale = float(scale);
-      d.u = st.u;
-      d.v = st.v;
-      d.near = partial ? near_min : zmin * 0.999;
-      d.far = zmax * 1.001 + 1e-3;
-      d.weight = partial               ? 1.0
-                 : st.extent_px <= thr ? 0.0
-                                       : std::clamp((st.extent_px - thr) / (hi - thr), 0.0, 1.0);
-      // The point's path during the exposure (for the splat and the ROI margin).
+      d.origin_C_m = glm::vec3(t_C);
+      d.model_scale = float(scale);
+      d.origin_u_px = st.u;
+      d.origin_v_px = st.v;
+      d.near_m = partial ? kMinNearM : zmin * kNearFactor;
+      d.far_m = zmax * kFarFactor + kFarPadM;
+      d.mesh_weight = partial ? 1.0
+                      : st.extent_px <= thr
+                          ? 0.0
+                          : std::clamp((st.extent_px - thr) / (hi - thr), 0.0, 1.0);
+      // The origin's path during the exposure (for the splat and the margins).
       const int nm = std::max(motion_n, 1);
       double motion = 0;
       for (int j = 0; j < nm; ++j) {
         glm::dvec3 q(st.u, st.v, 1.0);
         if (motion_n > 0) q = motion_G[j] * q;
-        d.pos[j] = glm::vec2(q.x / q.z, q.y / q.z);
+        d.path_px[j] = glm::vec2(q.x / q.z, q.y / q.z);
         motion = std::max(motion, std::hypot(q.x / q.z - st.u, q.y / q.z - st.v));
       }
-      for (int j = nm; j < 32; ++j) d.pos[j] = d.pos[0];
-      d.pos_n = nm;
-      const double sig_geo = 0.25 * std::min(st.extent_px, hi);
-      d.sigma = std::max(std::sqrt(s.psf_sigma_px * s.psf_sigma_px + sig_geo * sig_geo), 1e-3);
-      const int psf_r = psf.radius;
-      const double margin = std::max(4 * d.sigma, double(psf_r)) + 2 + motion;
+      for (int j = nm; j < kMaxMotionSamples; ++j) d.path_px[j] = d.path_px[0];
+      d.path_n = nm;
+      const double sig_geo = kGeoSigmaPerExtent * std::min(st.extent_px, hi);
+      d.point_sigma_px =
+          std::max(std::sqrt(s.psf_sigma_px * s.psf_sigma_px + sig_geo * sig_geo), 1e-3);
+      const int psf_r = psf.radius_px;
+      const double margin =
+          std::max(kPsfSigmas * d.point_sigma_px, double(psf_r)) + kCullMarginPx + motion;
       if (umax + margin < -0.5 || umin - margin > k.width - 0.5 || vmax + margin < -0.5 ||
           vmin - margin > k.height - 0.5)
         continue;  // off the image
       st.visible = true;
-      d.point = d.weight < 1.0 && reduce_next < kMaxInstances;
-      d.meshpart = d.weight > 0.0 || !d.point;
-      if (!d.point) d.weight = 1.0;
-      st.mesh_weight = d.weight;
+      d.has_point = d.mesh_weight < 1.0 && reduce_next < kMaxInstances;
+      d.has_mesh = d.mesh_weight > 0.0 || !d.has_point;
+      if (!d.has_point) d.mesh_weight = 1.0;
+      st.mesh_weight = d.mesh_weight;
       double x0 = umin, x1 = umax, y0 = vmin, y1 = vmax;
-      if (d.point) {
-        d.reduce_index = reduce_next++;
+      if (d.has_point) {
+        d.reduce_texel = reduce_next++;
         const double cu = 0.5 * (umin + umax), cv = 0.5 * (vmin + vmax);
-        const double half = 0.51 * std::max({umax - umin, vmax - vmin, 1e-4});
-        d.u0 = cu - half;
-        d.u1 = cu + half;
-        d.v0 = cv - half;
-        d.v1 = cv + half;
+        const double half = kPointWindowHalf * std::max({umax - umin, vmax - vmin, 1e-4});
+        d.point_u0_px = cu - half;
+        d.point_u1_px = cu + half;
+        d.point_v0_px = cv - half;
+        d.point_v1_px = cv + half;
         for (int j = 0; j < nm; ++j) {
-          x0 = std::min(x0, double(d.pos[j].x));
-          x1 = std::max(x1, double(d.pos[j].x));
-          y0 = std::min(y0, double(d.pos[j].y));
-          y1 = std::max(y1, double(d.pos[j].y));
+          x0 = std::min(x0, double(d.path_px[j].x));
+          x1 = std::max(x1, double(d.path_px[j].x));
+          y0 = std::min(y0, double(d.path_px[j].y));
+          y1 = std::max(y1, double(d.path_px[j].y));
         }
       }
-      if (d.meshpart) {
-        d.c0 = std::clamp(int(std::floor(umin + 0.5)) - 1, 0, k.width);
-        d.r0 = std::clamp(int(std::floor(vmin + 0.5)) - 1, 0, k.height);
-        const int c1 = std::clamp(int(std::ceil(umax + 0.5)) + 1, 0, k.width);
-        const int r1 = std::clamp(int(std::ceil(vmax + 0.5)) + 1, 0, k.height);
-        d.cw = c1 - d.c0;
-        d.rh = r1 - d.r0;
-        if (d.cw <= 0 || d.rh <= 0) {
-          d.meshpart = false;
+      if (d.has_mesh) {
+        PixelRect& roi = d.mesh_roi_px;
+        roi.x0 = std::clamp(int(std::floor(umin + 0.5)) - 1, 0, k.width);
+        roi.y0 = std::clamp(int(std::floor(vmin + 0.5)) - 1, 0, k.height);
+        roi.x1 = std::clamp(int(std::ceil(umax + 0.5)) + 1, 0, k.width);
+        roi.y1 = std::clamp(int(std::ceil(vmax + 0.5)) + 1, 0, k.height);
+        if (roi.empty()) {
+          d.has_mesh = false;
         } else {
-          // Thin parts (wings edge-on) need many samples while the target is small.
-          int ss = std::clamp(int(std::ceil(96.0 / std::max(st.extent_px, 1e-3))),
-                              view.target_model.min_supersample, 16);
-          ss = std::max(1, std::min(ss, kMinTileSide / std::max(d.cw, d.rh)));
-          d.ss = ss;
-          EnsureMeshTile(d.cw * ss, d.rh * ss);
-          d.atlas_x = atlas_x;
-          atlas_x += d.cw;
-          atlas_h = std::max(atlas_h, d.rh);
+          int ss =
+              std::clamp(int(std::ceil(kSupersampleAcrossExtent / std::max(st.extent_px, 1e-3))),
+                         view.target_model.min_supersample, kMaxSupersample);
+          ss = std::max(1, std::min(ss, kMinTileSide / std::max(roi.width(), roi.height())));
+          d.supersample = ss;
+          EnsureMeshTile(roi.width() * ss, roi.height() * ss);
+          d.atlas_col = atlas_x;
+          atlas_x += roi.width();
+          atlas_h = std::max(atlas_h, roi.height());
         }
       }
-      const double mg = std::max(4 * d.sigma, double(psf_r)) + 1 + motion;
-      d.rect_x0 = std::clamp(int(std::floor(x0 - mg)), 0, k.width);
-      d.rect_x1 = std::clamp(int(std::ceil(x1 + mg)) + 1, 0, k.width);
-      d.rect_y0 = std::clamp(int(std::floor(y0 - mg)), 0, k.height);
-      d.rect_y1 = std::clamp(int(std::ceil(y1 + mg)) + 1, 0, k.height);
+      const double mg =
+          std::max(kPsfSigmas * d.point_sigma_px, double(psf_r)) + kRectMarginPx + motion;
+      d.composite_px.x0 = std::clamp(int(std::floor(x0 - mg)), 0, k.width);
+      d.composite_px.x1 = std::clamp(int(std::ceil(x1 + mg)) + 1, 0, k.width);
+      d.composite_px.y0 = std::clamp(int(std::floor(y0 - mg)), 0, k.height);
+      d.composite_px.y1 = std::clamp(int(std::ceil(y1 + mg)) + 1, 0, k.height);
       ++draws_n;
     }
     EnsureAtlas(atlas_x, atlas_h);
@@ -416,8 +451,8 @@ struct Renderer::Impl {
     SetCommon(view);
     glUniformMatrix4fv(kMeshProj, 1, GL_FALSE, &proj[0][0]);
     glUniformMatrix3fv(kMeshRot, 1, GL_FALSE, &d.R_CM[0][0]);
-    glUniform3fv(kMeshTrans, 1, &d.t_C.x);
-    glUniform1f(kMeshScale, d.scale);
+    glUniform3fv(kMeshTrans, 1, &d.origin_C_m.x);
+    glUniform1f(kMeshScale, d.model_scale);
     const glm::vec3 sunC(glm::transpose(view.R_WC) * SunDirection(view.sun));
     glUniform3fv(kMeshSunC, 1, &sunC.x);
     const glm::mat3 R(view.R_WC);
@@ -440,35 +475,40 @@ struct Renderer::Impl {
     const Intrinsics& k = view.intrinsics;
     for (int i = 0; i < draws_n; ++i) {
       const Draw& d = draws[i];
-      if (d.point) {
+      if (d.has_point) {
         glBindFramebuffer(GL_FRAMEBUFFER, point_fb.id);
         glViewport(0, 0, kPointTile, kPointTile);
-        DrawMesh(d, view, WindowProjection(d.u0, d.u1, d.v0, d.v1, k, d.near, d.far));
+        DrawMesh(d, view,
+                 WindowProjection(d.point_u0_px, d.point_u1_px, d.point_v0_px, d.point_v1_px, k,
+                                  d.near_m, d.far_m));
         glBindFramebuffer(GL_FRAMEBUFFER, reduce_fb.id);
-        glViewport(d.reduce_index, 0, 1, 1);
+        glViewport(d.reduce_texel, 0, 1, 1);
         glUseProgram(reduce_prog);
         glUniform2i(kRedN, kPointTile, kPointTile);
-        const double area = (d.u1 - d.u0) * (d.v1 - d.v0) / double(kPointTile * kPointTile);
+        const double area = (d.point_u1_px - d.point_u0_px) * (d.point_v1_px - d.point_v0_px) /
+                            double(kPointTile * kPointTile);
         glUniform1f(kRedArea, float(area));
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D, point_tile.id);
         glDrawArrays(GL_TRIANGLES, 0, 3);
       }
-      if (d.meshpart) {
+      if (d.has_mesh) {
+        const PixelRect& roi = d.mesh_roi_px;
+        const int ss = d.supersample;
         glBindFramebuffer(GL_FRAMEBUFFER, mesh_fb.id);
-        glViewport(0, 0, d.cw * d.ss, d.rh * d.ss);
+        glViewport(0, 0, roi.width() * ss, roi.height() * ss);
         glEnable(GL_SCISSOR_TEST);
-        glScissor(0, 0, d.cw * d.ss, d.rh * d.ss);
+        glScissor(0, 0, roi.width() * ss, roi.height() * ss);
         DrawMesh(d, view,
-                 WindowProjection(d.c0 - 0.5, d.c0 + d.cw - 0.5, d.r0 - 0.5, d.r0 + d.rh - 0.5, k,
-                                  d.near, d.far));
+                 WindowProjection(roi.x0 - 0.5, roi.x1 - 0.5, roi.y0 - 0.5, roi.y1 - 0.5, k,
+                                  d.near_m, d.far_m));
         glDisable(GL_SCISSOR_TEST);
         glBindFramebuffer(GL_FRAMEBUFFER, atlas_fb.id);
-        glViewport(d.atlas_x, 0, d.cw, d.rh);
+        glViewport(d.atlas_col, 0, roi.width(), roi.height());
         glUseProgram(down_prog);
-        glUniform2i(kDownOrigin, d.atlas_x, 0);
-        glUniform1i(kDownSS, d.ss);
-        glUniform1f(kDownWeight, float(d.weight));
+        glUniform2i(kDownOrigin, d.atlas_col, 0);
+        glUniform1i(kDownSS, d.supersample);
+        glUniform1f(kDownWeight, float(d.mesh_weight));
         glActiveTexture(GL_TEXTURE0);
         glBindTexture(GL_TEXTURE_2D, mesh_tile.id);
         glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -495,91 +535,29 @@ struct Renderer::Impl {
   // (PSF-blurred coverage A and premultiplied radiance P: a = 1 − A, b = P) and the point
   // source (b += E · pixel-integrated Gaussian). Maps are applied far to near.
   void BuildComposites() {
-    ops.clear();
-    op_a.clear();
-    op_b.clear();
+    compositor.Clear();
     if (draws_n == 0) return;
-    const int psf_r = psf.radius;
-    const std::array<double, 24>& w = psf.weights;
     std::array<int, kMaxInstances> order{};
     for (int i = 0; i < draws_n; ++i) order[i] = i;
-    std::sort(order.begin(), order.begin() + draws_n,
-              [&](int a, int b) { return glm::length(draws[a].t_C) > glm::length(draws[b].t_C); });
-    const int nm = std::max(motion_n, 1);
+    std::sort(order.begin(), order.begin() + draws_n, [&](int a, int b) {
+      return glm::length(draws[a].origin_C_m) > glm::length(draws[b].origin_C_m);
+    });
     for (int oi = 0; oi < draws_n; ++oi) {
       const Draw& d = draws[order[oi]];
-      const int rw = d.rect_x1 - d.rect_x0, rh = d.rect_y1 - d.rect_y0;
-      if (rw <= 0 || rh <= 0) continue;
-      Composite op{d.rect_x0, d.rect_y0, d.rect_x1, d.rect_y1, op_a.size()};
-      op_a.resize(op.offset + static_cast<size_t>(rw) * rh, 1.0f);
-      op_b.resize(op.offset + static_cast<size_t>(rw) * rh, 0.0f);
-      float* a = &op_a[op.offset];
-      float* b = &op_b[op.offset];
-      if (d.meshpart) {
-        // The atlas ROI blurred by the separable PSF over the ROI grown by its radius.
-        const int ex0 = d.c0 - psf_r, ey0 = d.r0 - psf_r;
-        const int ew = d.cw + 2 * psf_r, eh = d.rh + 2 * psf_r;
-        blur_h.assign(static_cast<size_t>(ew) * d.rh * 2, 0.0);
-        for (int y = 0; y < d.rh; ++y)
-          for (int x = 0; x < d.cw; ++x) {
-            const float* src = &atlas_cpu[(static_cast<size_t>(y) * atlas_used_w + d.atlas_x + x) * 2];
-            for (int i = -psf_r; i <= psf_r; ++i) {
-              double* dst = &blur_h[(static_cast<size_t>(y) * ew + x + psf_r + i) * 2];
-              dst[0] += w[std::abs(i)] * src[0];
-              dst[1] += w[std::abs(i)] * src[1];
-            }
-          }
-        blur.assign(static_cast<size_t>(ew) * eh * 2, 0.0);
-        for (int y = 0; y < d.rh; ++y)
-          for (int j = -psf_r; j <= psf_r; ++j)
-            for (int x = 0; x < ew; ++x) {
-              const double* src = &blur_h[(static_cast<size_t>(y) * ew + x) * 2];
-              double* dst = &blur[(static_cast<size_t>(y + psf_r + j) * ew + x) * 2];
-              dst[0] += w[std::abs(j)] * src[0];
-              dst[1] += w[std::abs(j)] * src[1];
-            }
-        auto at = [&](int x, int y, double* pa) {
-          const int bx = x - ex0, by = y - ey0;
-          if (bx < 0 || by < 0 || bx >= ew || by >= eh) return;
-          pa[0] += blur[(static_cast<size_t>(by) * ew + bx) * 2];
-          pa[1] += blur[(static_cast<size_t>(by) * ew + bx) * 2 + 1];
-        };
-        for (int y = op.y0; y < op.y1; ++y)
-          for (int x = op.x0; x < op.x1; ++x) {
-            double pa[2] = {0, 0};
-            if (motion_n > 0) {
-              for (int k = 0; k < motion_n; ++k) {
-                const glm::dvec3 q = motion_H[k] * glm::dvec3(x, y, 1.0);
-                at(int(std::floor(q.x / q.z + 0.5)), int(std::floor(q.y / q.z + 0.5)), pa);
-              }
-              pa[0] /= motion_n;
-              pa[1] /= motion_n;
-            } else {
-              at(x, y, pa);
-            }
-            const size_t i = static_cast<size_t>(y - op.y0) * rw + (x - op.x0);
-            a[i] = float(1.0 - pa[1]);
-            b[i] = float(pa[0]);
-          }
+      if (!compositor.Begin(d.composite_px)) continue;
+      if (d.has_mesh) {
+        const MeshTile tile{atlas_cpu.data(), atlas_used_w, d.atlas_col, d.mesh_roi_px};
+        compositor.SetMesh(tile, psf, motion_H.data(), motion_n);
       }
-      if (d.point) {
-        const double sx = reduce_cpu[d.reduce_index * 2], sa = reduce_cpu[d.reduce_index * 2 + 1];
+      if (d.has_point) {
+        const double sum_la = reduce_cpu[d.reduce_texel * 2];     // Σ L·α·texel area
+        const double sum_a = reduce_cpu[d.reduce_texel * 2 + 1];  // Σ α·texel area
         // The background behind the point, for the unrotated camera.
-        const internal::BackgroundSample& centre = motion_n > 0 ? bg_centre : bg[0];
-        const double energy = (sx - sa * centre.At(d.u, d.v)) * (1.0 - d.weight);
-        const double kk = M_SQRT1_2 / d.sigma;
-        for (int y = op.y0; y < op.y1; ++y)
-          for (int x = op.x0; x < op.x1; ++x) {
-            double acc = 0;
-            for (int j = 0; j < nm; ++j) {
-              const double dx = x - d.pos[j].x, dy = y - d.pos[j].y;
-              acc += 0.25 * (std::erf((dx + 0.5) * kk) - std::erf((dx - 0.5) * kk)) *
-                     (std::erf((dy + 0.5) * kk) - std::erf((dy - 0.5) * kk));
-            }
-            b[static_cast<size_t>(y - op.y0) * rw + (x - op.x0)] += float(energy * acc / nm);
-          }
+        const BackgroundSample& centre = motion_n > 0 ? bg_centre : bg[0];
+        const double energy =
+            (sum_la - sum_a * centre.At(d.origin_u_px, d.origin_v_px)) * (1.0 - d.mesh_weight);
+        compositor.AddPoint(energy, d.point_sigma_px, d.path_px.data(), d.path_n);
       }
-      ops.push_back(op);
     }
   }
 
@@ -598,13 +576,7 @@ struct Renderer::Impl {
       const float inv = 1.0f / float(samples_n);
       for (int x = 0; x < W; ++x) L[x] *= inv;
     }
-    for (const Composite& op : ops) {
-      if (y < op.y0 || y >= op.y1) continue;
-      const int rw = op.x1 - op.x0;
-      const float* a = &op_a[op.offset + static_cast<size_t>(y - op.y0) * rw];
-      const float* b = &op_b[op.offset + static_cast<size_t>(y - op.y0) * rw];
-      for (int x = 0; x < rw; ++x) L[op.x0 + x] = a[x] * L[op.x0 + x] + b[x];
-    }
+    compositor.ApplyRow(y, L);
   }
 
   // Everything up to the radiance rows: validation, target tiles on GL, the background's
@@ -662,31 +634,13 @@ struct Renderer::Impl {
   int draws_n = 0;
   int motion_n = 0, samples_n = 1;
   int reduce_used = 0, atlas_used_w = 0, atlas_used_h = 0;
-  std::array<glm::dmat3, 32> motion_R, motion_H, motion_G;
+  // Per motion sample: the camera's rotation, and the pixel homographies image → rotated
+  // (H) and rotated → image (G = K·ΔRᵀ·K⁻¹, the point source's path).
+  std::array<glm::dmat3, kMaxMotionSamples> motion_R, motion_H, motion_G;
   std::vector<InstanceStats> stats;
-  std::vector<float> reduce_cpu, atlas_cpu, op_a, op_b;
-  std::vector<double> blur_h, blur;
-  struct Composite {
-    int x0, y0, x1, y1;
-    size_t offset;
-  };
-  std::vector<Composite> ops;
-  // The optics PSF as a discrete normalised kernel (radius ⌈3σ⌉ ≤ 23; σ = 0: identity).
-  struct PsfKernel {
-    int radius = 0;
-    std::array<double, 24> weights{};
-    void Set(double sigma) {
-      weights = {};
-      radius = sigma > 0 ? std::min(23, int(std::ceil(3 * sigma))) : 0;
-      if (radius == 0) {
-        weights[0] = 1;
-        return;
-      }
-      double sum = 0;
-      for (int j = -radius; j <= radius; ++j) sum += std::exp(-0.5 * j * j / (sigma * sigma));
-      for (int j = 0; j <= radius; ++j) weights[j] = std::exp(-0.5 * j * j / (sigma * sigma)) / sum;
-    }
-  } psf;
+  std::vector<float> reduce_cpu, atlas_cpu;  // the tiles read back (ReadTargets)
+  PsfKernel psf;
+  Compositor compositor;
   std::vector<internal::BackgroundSample> bg;
   internal::BackgroundSample bg_centre;
   internal::SensorParams sensor;
