@@ -3,10 +3,8 @@
 // style groundtruth.json — so that other people's detectors can be tested on generated
 // data and scored with `daasim score`.
 
-#include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "daasim/app/cli.h"
@@ -16,8 +14,8 @@
 #include "daasim/app/output_dir.h"
 #include "daasim/app/progress.h"
 #include "daasim/core/error.h"
-#include "daasim/core/version.h"
 #include "daasim/detector/cv_interop.h"
+#include "daasim/pipeline/groundtruth.h"
 #include "daasim/render/model.h"
 #include "daasim/scenarios/scenario.h"
 #include "daasim/sim/truth.h"
@@ -40,11 +38,6 @@ const std::vector<FlagSpec>& ExportFlags() {
 // AOT names objects by class and number ("Airplane1", "Drone1").
 std::string ObjectId(const scenarios::ScenarioConfig& config) {
   return config.intruder.airframe == "quadcopter" ? "Drone1" : "Airplane1";
-}
-
-bool FiniteBox(const sim::PixelBox& b) {
-  return std::isfinite(b.u_min) && std::isfinite(b.v_min) && std::isfinite(b.u_max) &&
-         std::isfinite(b.v_max);
 }
 
 }  // namespace
@@ -73,8 +66,28 @@ int ExportCommand(const std::vector<std::string>& args) {
   const int frames = maker.frames();
   const sim::CameraIntrinsics& k = maker.intrinsics();
   const double fps = config.sim.frame_rate_hz;
-  const std::string flight_id = config.name + "_seed" + std::to_string(config.seed);
-  const std::string object_id = ObjectId(config);
+  pipeline::GroundTruth gt;
+  gt.flight_id = config.name + "_seed" + std::to_string(config.seed);
+  pipeline::GroundTruthMetadata& meta = gt.metadata;
+  meta.scenario = config.name;
+  meta.description = config.description;
+  meta.seed = config.seed;
+  meta.engagement_frames = frames;
+  meta.every = every;
+  meta.engagement_frame_rate_hz = fps;
+  meta.frame_rate_hz = fps / every;
+  meta.width = k.width;
+  meta.height = k.height;
+  meta.fx_px = k.fx;
+  meta.fy_px = k.fy;
+  meta.cx_px = k.cx;
+  meta.cy_px = k.cy;
+  meta.k1 = k.k1;
+  meta.k2 = k.k2;
+  meta.fov_h_deg = config.sim.camera.fov_h_deg;
+  meta.fov_v_deg = config.sim.camera.fov_v_deg;
+  meta.object_id = ObjectId(config);
+  meta.intruder_airframe = config.intruder.airframe;
 
   InstallInterruptHandler();
   StagedOutputDir out(a.GetString("--out", ""));
@@ -82,7 +95,6 @@ int ExportCommand(const std::vector<std::string>& args) {
   sim::TruthCsvWriter truth_writer(truth_file);
   truth_writer.WriteHeader();
 
-  nlohmann::ordered_json entities = nlohmann::ordered_json::array();
   ProgressBar progress("export " + config.name, frames, ProgressBar::ShouldShow(quiet));
   sim::FrameTruth t;
   Image8 image;
@@ -91,38 +103,14 @@ int ExportCommand(const std::vector<std::string>& args) {
     const bool keep = f % every == 0;
     maker.Make(f, &t, keep ? &image : nullptr, nullptr);
     if (keep) {
-      char name[48];
-      std::snprintf(name, sizeof(name), "frame_%06d.png", f);
-      const std::string path = out.Path(std::string("frames/") + name);
+      pipeline::GroundTruthEntry entry = pipeline::EntryFromTruth(t);
+      entry.frame = f;
+      const std::string path = out.Path("frames/" + pipeline::FrameImageName(f));
       // The same call as `daasim run --frames-png`: the same bytes.
       if (!cv::imwrite(path, detector::AsMat(image)))
         throw Error("cannot write PNG frame", "", path);
       truth_writer.WriteRow(t);
-
-      nlohmann::ordered_json e;
-      e["time"] = static_cast<int64_t>(std::llround(t.t_s * 1e9));
-      e["blob"] = {{"frame", f}};
-      if (t.in_view) {
-        e["blob"]["range_distance_m"] = t.range_m;
-        e["id"] = object_id;
-        if (FiniteBox(t.bbox_px)) {
-          e["bb"] = {t.bbox_px.u_min, t.bbox_px.v_min, t.bbox_px.u_max - t.bbox_px.u_min,
-                     t.bbox_px.v_max - t.bbox_px.v_min};
-        }
-        e["labels"] = {{"is_above_horizon", t.above_horizon ? 1 : -1}};
-      }
-      e["flight_id"] = flight_id;
-      e["img_name"] = name;
-      nlohmann::ordered_json d;
-      d["t_s"] = t.t_s;
-      d["in_view"] = t.in_view;
-      d["center"] = {t.centre_px.u, t.centre_px.v};
-      if (!t.in_front) d["center"] = nullptr;
-      d["range_m"] = t.range_m;
-      d["tti_s"] = t.tti_s;
-      d["area_px2"] = t.area_px2;
-      e["daasim"] = d;
-      entities.push_back(std::move(e));
+      gt.entries.push_back(entry);
       ++exported;
       in_view += t.in_view;
     }
@@ -134,39 +122,7 @@ int ExportCommand(const std::vector<std::string>& args) {
   truth_file.close();
   if (!truth_file) throw Error("write failed (disk full?)", "", out.Path("truth.csv"));
 
-  nlohmann::ordered_json flight_meta;
-  flight_meta["flight_id"] = flight_id;
-  flight_meta["data_path"] = "frames/";
-  flight_meta["scenario"] = config.name;
-  flight_meta["description"] = config.description;
-  flight_meta["seed"] = config.seed;
-  flight_meta["frames"] = exported;
-  flight_meta["engagement_frames"] = frames;
-  flight_meta["every"] = every;
-  flight_meta["engagement_frame_rate_hz"] = fps;
-  flight_meta["frame_rate_hz"] = fps / every;
-  flight_meta["resolution"] = {{"width", k.width}, {"height", k.height}};
-  flight_meta["camera"] = {{"fx_px", k.fx},
-                           {"fy_px", k.fy},
-                           {"cx_px", k.cx},
-                           {"cy_px", k.cy},
-                           {"k1", k.k1},
-                           {"k2", k.k2},
-                           {"fov_h_deg", config.sim.camera.fov_h_deg},
-                           {"fov_v_deg", config.sim.camera.fov_v_deg}};
-  flight_meta["object_id"] = object_id;
-  flight_meta["intruder_airframe"] = config.intruder.airframe;
-  flight_meta["time_unit"] = "ns since the engagement start (frame 0)";
-  flight_meta["pixel_convention"] =
-      "pixel (row r, col c) has its centre at (x, y) = (c, r); image corner at (-0.5, -0.5)";
-  nlohmann::ordered_json gt;
-  gt["metadata"] = {{"format", "daasim-aot-groundtruth"},
-                    {"format_version", 1},
-                    {"software", std::string("daasim ") + Version()},
-                    {"documentation", "docs/formats.md"}};
-  gt["samples"] = nlohmann::ordered_json::object();
-  gt["samples"][flight_id] = {{"metadata", flight_meta}, {"entities", std::move(entities)}};
-  WriteFileAtomically(out.Path("groundtruth.json"), gt.dump(1) + "\n");
+  WriteFileAtomically(out.Path("groundtruth.json"), pipeline::GroundTruthJson(gt));
   WriteFileAtomically(out.Path("scenario.yaml"), scenarios::EmitScenario(config));
   out.Commit();
   std::printf("daasim export %s: %d frames (every %d of %d, %d with the intruder in view) -> %s/\n",

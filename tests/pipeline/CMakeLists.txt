@@ -1,0 +1,1 @@
+daasim_add_test(pipeline_test SOURCES groundtruth_test.cc DEPS daasim::pipeline)
