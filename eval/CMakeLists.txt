@@ -1,1 +1,2 @@
-daasim_add_module(eval SOURCES src/metrics.cc DEPS daasim::core)
+daasim_add_module(eval SOURCES src/metrics.cc src/detection_window.cc src/external_score.cc
+  DEPS daasim::core)

@@ -133,7 +133,15 @@ FrameScore ScoreFrame(const ScoredMap<uint16_t>& map, const TruthSample& truth,
   return ScoreMap(map, truth, estimate, threshold, config);
 }
 
-RunScorer::RunScorer(const EvalConfig& config) : config_(config) { config_.Validate(); }
+namespace {
+const EvalConfig& Validated(const EvalConfig& config) {
+  config.Validate();
+  return config;
+}
+}  // namespace
+
+RunScorer::RunScorer(const EvalConfig& config)
+    : config_(Validated(config)), window_(config_.consistent_frames) {}
 
 void RunScorer::Add(const TruthSample& truth, const FrameScore& score) {
   RunSummary& s = summary_;
@@ -151,30 +159,18 @@ void RunScorer::Add(const TruthSample& truth, const FrameScore& score) {
   s.tracking_fraction = s.frames_in_view > 0 ? static_cast<double>(tracked_) / s.frames_in_view : 0;
   if (score.false_alarm) ++s.false_alarms;
 
-  const int w = config_.consistent_frames;
-  window_.push_back({score.target_peak, score.p_f, score.delta_dsnr_db, score.in_view});
-  if (static_cast<int>(window_.size()) > w) window_.pop_front();
-  if (!s.consistent_detection && static_cast<int>(window_.size()) == w) {
-    bool all_in_view = true;
-    double min_target = 1e300, max_false = -1e300, delta_sum = 0;
-    for (const auto& e : window_) {
-      all_in_view &= e.in_view;
-      min_target = std::min(min_target, e.target_peak);
-      max_false = std::max(max_false, e.p_f);
-      delta_sum += e.delta_dsnr_db;
-    }
-    if (all_in_view && min_target > max_false) {
-      s.consistent_detection = true;
-      s.detection_frame = truth.frame;
-      s.detection_time_s = truth.t_s;
-      s.detection_range_m = truth.range_m;
-      s.detection_tti_s = truth.time_to_impact_s;
-      s.detection_delta_dsnr_db = delta_sum / w;
-      s.meets_12_5s_rule = truth.time_to_impact_s >= kRequiredTimeToImpact_s;
-    }
+  const auto events = window_.Add({score.target_peak, score.p_f, score.in_view,
+                                   score.declared && score.on_target, score.delta_dsnr_db});
+  if (events.consistent) {
+    s.consistent_detection = true;
+    s.detection_frame = truth.frame;
+    s.detection_time_s = truth.t_s;
+    s.detection_range_m = truth.range_m;
+    s.detection_tti_s = truth.time_to_impact_s;
+    s.detection_delta_dsnr_db = events.consistent->mean_delta_dsnr_db;
+    s.meets_12_5s_rule = truth.time_to_impact_s >= kRequiredTimeToImpact_s;
   }
-  operational_streak_ = (score.declared && score.on_target) ? operational_streak_ + 1 : 0;
-  if (s.operational_detection_frame < 0 && operational_streak_ >= w) {
+  if (events.operational) {
     s.operational_detection_frame = truth.frame;
     s.operational_range_m = truth.range_m;
     s.operational_tti_s = truth.time_to_impact_s;

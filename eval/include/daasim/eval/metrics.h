@@ -6,9 +6,9 @@
 // eval knows nothing of how the truth was made: the app fills TruthSample from sim.
 
 #include <span>
-#include <deque>
 
 #include "daasim/core/image.h"
+#include "daasim/eval/detection_window.h"
 
 namespace daasim::eval {
 
@@ -84,10 +84,10 @@ FrameScore ScoreFrame(const ScoredMap<uint16_t>& map, const TruthSample& truth,
 
 struct RunSummary {
   int frames = 0, frames_in_view = 0;
-  // Consistent detection in the paper's sense: the first window of W successive frames
-  // in which min(target peak) > max(highest non-target value), i.e. a threshold exists
-  // that detects the target in all W frames with zero false alarms. Detection is dated
-  // at the window's last frame: the moment the decision is available.
+  // Consistent detection in the paper's sense (DetectionWindow): the first window of W
+  // successive frames in which min(target peak) > max(highest non-target value), i.e. a
+  // threshold exists that detects the target in all W frames with zero false alarms.
+  // Detection is dated at the window's last frame: the moment the decision is available.
   bool consistent_detection = false;
   int detection_frame = -1;
   double detection_time_s = 0, detection_range_m = 0, detection_tti_s = 0;
@@ -110,14 +110,9 @@ class RunScorer {
   const RunSummary& summary() const { return summary_; }
 
  private:
-  struct WindowEntry {
-    double target_peak, p_f, delta_dsnr_db;
-    bool in_view;
-  };
   EvalConfig config_;
   RunSummary summary_;
-  std::deque<WindowEntry> window_;
-  int operational_streak_ = 0;
+  DetectionWindow window_;
   int tracked_ = 0;
   double sum_tdsnr_ = 0, sum_fdsnr_ = 0, sum_delta_ = 0;
 };
