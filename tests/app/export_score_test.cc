@@ -361,6 +361,7 @@ TEST_F(ExportScoreTest, CiExitStatusFollowsTheRequirements) {
 }
 
 TEST_F(ExportScoreTest, BadInputExitsTwoWithOneLine) {
+  using namespace std::string_literals;
   const std::string exp = " --truth " + D("exp");
   struct Case {
     std::string csv, expect;
@@ -374,6 +375,8 @@ TEST_F(ExportScoreTest, BadInputExitsTwoWithOneLine) {
       {"frame,x,y,score\n1.5,1,2,3\n", "bad4.csv:2: frame must be an integer (got 1.5)"},
       {"frame,x,y,score\n0,1,2\n", "bad5.csv:2: expected 4 columns frame,x,y,score (got 0,1,2)"},
       {"", "bad6.csv: empty file"},
+      // strtod stopped at the NUL: the row read as x = 1 and was scored.
+      {"frame,x,y,score\n0,1\0junk,2,3\n"s, "bad7.csv:2: NUL byte in the line"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
     const std::string path = D("bad" + std::to_string(i) + ".csv");
@@ -413,6 +416,48 @@ TEST_F(ExportScoreTest, BadInputExitsTwoWithOneLine) {
     EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << e.path();
     EXPECT_NE(e.path().filename().string(), "bad_out");
   }
+}
+
+// Ground truth files that crashed daasim score or ended in "internal error" (exit 1).
+TEST_F(ExportScoreTest, BadTruthFilesExitTwoWithOneLine) {
+  const std::string det = D("truth_centres.csv");
+  testing::WriteFile(det, "frame,x,y,score\n0,1,2,3\n");
+  auto score = [&](const std::string& dir) {
+    return RunCommand(kExe + " score --truth " + D(dir) + " --detections " + det);
+  };
+  // 150000 levels under metadata: nlohmann parsed them, and copying the metadata
+  // (json::value) recursed once per level until the stack overflowed (rc 139, silent).
+  fs::create_directories(D("deep"));
+  const std::string entity =
+      R"({"blob": {"frame": 0}, "daasim": {"t_s": 0, "in_view": true, "center": [1, 2],
+          "range_m": 5, "tti_s": 1}})";
+  testing::WriteFile(D("deep/groundtruth.json"),
+                     R"({"samples": {"f": {"metadata": {"frame_rate_hz": 10, "every": 1, "x": )" +
+                         std::string(150000, '[') + std::string(150000, ']') +
+                         R"(}, "entities": [)" + entity + "]}}}");
+  auto deep = score("deep");
+  EXPECT_EQ(deep.exit_code, 2) << deep.output;
+  EXPECT_THAT(deep.output, HasSubstr("deep/groundtruth.json: not valid JSON: nested deeper than "
+                                     "64 arrays/objects"));
+  EXPECT_EQ(Lines(deep.output), 1) << deep.output;
+  // groundtruth.json a directory: the read threw std::ios_base::failure.
+  fs::create_directories(D("dirgt/groundtruth.json"));
+  auto dir = score("dirgt");
+  EXPECT_EQ(dir.exit_code, 2) << dir.output;
+  EXPECT_THAT(dir.output, HasSubstr("dirgt/groundtruth.json: is a directory, not a file"));
+  EXPECT_EQ(Lines(dir.output), 1) << dir.output;
+  // A flight that is not an object: nlohmann's type_error escaped.
+  fs::create_directories(D("numgt"));
+  testing::WriteFile(D("numgt/groundtruth.json"), R"({"samples": {"f": 5}})");
+  auto num = score("numgt");
+  EXPECT_EQ(num.exit_code, 2) << num.output;
+  EXPECT_THAT(num.output,
+              HasSubstr("numgt/groundtruth.json: samples.f: a flight must be an object"));
+  EXPECT_EQ(Lines(num.output), 1) << num.output;
+  // The detections file a directory.
+  auto det_dir = RunCommand(kExe + " score --truth " + D("exp") + " --detections " + D("dirgt"));
+  EXPECT_EQ(det_dir.exit_code, 2) << det_dir.output;
+  EXPECT_THAT(det_dir.output, HasSubstr("dirgt: is a directory, not a file"));
 }
 
 // The window rule on a hand-made truth: 14 frames in view at ranges 1400, 1300, ... m.
