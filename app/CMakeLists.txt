@@ -12,7 +12,7 @@ daasim_embed_script(plots/report_plots.py kReportPlotsScript report_plots_script
 
 daasim_add_module(app
   SOURCES src/cli.cc src/frame_source.cc src/synthetic_sequence.cc src/output_dir.cc
-          src/progress.cc src/interrupt.cc src/plots.cc src/engagement_view.cc src/frame_maker.cc src/run.cc
+          src/plots.cc src/engagement_view.cc src/frame_maker.cc src/run.cc
           src/detect_command.cc src/run_command.cc src/train_command.cc
           src/sweep_command.cc src/report_command.cc
           src/export_command.cc src/score_command.cc

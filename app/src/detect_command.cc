@@ -12,11 +12,11 @@
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
 #include "daasim/app/frame_source.h"
-#include "daasim/app/interrupt.h"
 #include "daasim/app/output_dir.h"
-#include "daasim/app/progress.h"
 #include "daasim/app/synthetic_sequence.h"
 #include "daasim/core/error.h"
+#include "daasim/core/interrupt.h"
+#include "daasim/core/progress.h"
 #include "daasim/detector/cmo.h"
 #include "daasim/detector/cv_interop.h"
 #include "daasim/detector/hmm_bank.h"
@@ -35,6 +35,7 @@ const std::vector<FlagSpec>& DetectFlags() {
   static const std::vector<FlagSpec> flags = {
       {"--algo", "hmm|viterbi|both", "which detector(s) to run (default both)"},
       {"--out", "DIR", "output folder (default out/detect)"},
+      {"--force", "", "replace --out even if it holds files daasim did not write"},
       {"--maps", "", "also write 32-bit float TIFF maps per frame (CMO and filter outputs)"},
       {"--threshold-hmm", "X", "declare when the HMM statistic eta > X (default " +
                                    ToText(kDefaultThresholdHmm) + ")"},
@@ -117,7 +118,7 @@ int DetectCommand(const std::vector<std::string>& args) {
   if (run_viterbi) viterbi.emplace(viterbi_config);
 
   InstallInterruptHandler();
-  StagedOutputDir out(a.GetString("--out", "out/detect"));
+  StagedOutputDir out(a.GetString("--out", "out/detect"), a.Has("--force"));
   std::ofstream csv(out.Path("detections.csv"));
   csv << "frame,algorithm,statistic,row,col,declared\n";
   std::ofstream truth_csv;

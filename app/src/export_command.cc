@@ -12,10 +12,11 @@
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
 #include "daasim/app/frame_maker.h"
-#include "daasim/app/interrupt.h"
-#include "daasim/app/output_dir.h"
-#include "daasim/app/progress.h"
 #include "daasim/core/error.h"
+#include "daasim/core/files.h"
+#include "daasim/core/interrupt.h"
+#include "daasim/core/output_dir.h"
+#include "daasim/core/progress.h"
 #include "daasim/core/version.h"
 #include "daasim/detector/cv_interop.h"
 #include "daasim/render/model.h"
@@ -28,6 +29,7 @@ namespace {
 const std::vector<FlagSpec>& ExportFlags() {
   static const std::vector<FlagSpec> flags = {
       {"--out", "DIR", "output folder (required; written atomically)"},
+      {"--force", "", "replace --out even if it holds files daasim did not write"},
       {"--max-frames", "N", "stop after N frames of the engagement"},
       {"--every", "K", "export every K-th frame only (frames 0, K, 2K, ...; default 1)"},
       {"--seed", "N", "override the scenario's seed"},
@@ -77,7 +79,7 @@ int ExportCommand(const std::vector<std::string>& args) {
   const std::string object_id = ObjectId(config);
 
   InstallInterruptHandler();
-  StagedOutputDir out(a.GetString("--out", ""));
+  StagedOutputDir out(a.GetString("--out", ""), a.Has("--force"));
   std::ofstream truth_file(out.Path("truth.csv"), std::ios::binary);
   sim::TruthCsvWriter truth_writer(truth_file);
   truth_writer.WriteHeader();

@@ -1,44 +1,38 @@
 #include "daasim/app/plots.h"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 
+#include "daasim/core/error.h"
+#include "daasim/core/process.h"
 #include "run_plots_script.h"  // generated from app/plots/run_plots.py
 
 namespace daasim::app {
 
-const char* RunPlotsScript() { return kRunPlotsScript; }
-
 bool MakeRunPlots(const std::string& run_dir) {
-  const std::string script =
-      (std::filesystem::temp_directory_path() / ("daasim-plots-" + std::to_string(::getpid()) + ".py"))
-          .string();
-  {
-    std::ofstream f(script);
-    f << kRunPlotsScript;
-  }
   // Debian's interpreter has python3-matplotlib; a python3 earlier on PATH (pyenv, conda)
-  // may not.
-  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = python + " '" + script + "' '" + run_dir + "' > '" + script + ".log' 2>&1";
-  const int status = std::system(cmd.c_str());
-  const bool ok = status != -1 && WIFEXITED(status) && WEXITSTATUS(status) == 0;
-  if (!ok) {
-    std::string last;
-    std::ifstream log(script + ".log");
-    for (std::string line; std::getline(log, line);) {
-      if (!line.empty()) last = line;
+  // may not. The script goes in as `-c` text: no temporary file to leave behind.
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  std::string problem;
+  try {
+    const ProcessResult r = RunProcess({python, "-c", kRunPlotsScript, run_dir}, true);
+    if (r.ok()) return true;
+    std::istringstream lines(r.output);
+    for (std::string line; std::getline(lines, line);) {
+      if (!line.empty()) problem = line;
     }
-    std::fprintf(stderr, "daasim: warning: plots not made (python3-matplotlib): %s\n", last.c_str());
+    if (problem.empty()) {
+      problem = r.signal ? "killed by signal " + std::to_string(r.signal)
+                         : "exit status " + std::to_string(r.exit_code);
+    }
+  } catch (const Error& e) {
+    problem = e.what();
   }
-  std::remove(script.c_str());
-  std::remove((script + ".log").c_str());
-  return ok;
+  std::fprintf(stderr, "daasim: warning: plots not made (python3-matplotlib): %s\n",
+               problem.c_str());
+  return false;
 }
 
 }  // namespace daasim::app

@@ -18,9 +18,9 @@
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
-#include "daasim/app/output_dir.h"
 #include "daasim/app/sweep_results.h"
 #include "daasim/core/error.h"
+#include "daasim/core/files.h"
 #include "daasim/eval/metrics.h"
 #include "report_plots_script.h"  // generated from app/plots/report_plots.py
 

@@ -15,10 +15,11 @@
 
 #include "daasim/app/engagement_view.h"
 #include "daasim/app/frame_maker.h"
-#include "daasim/app/interrupt.h"
 #include "daasim/app/output_dir.h"
 #include "daasim/app/plots.h"
-#include "daasim/app/progress.h"
+#include "daasim/core/files.h"
+#include "daasim/core/interrupt.h"
+#include "daasim/core/progress.h"
 #include "daasim/core/rng.h"
 #include "daasim/core/version.h"
 #include "daasim/detector/cmo.h"
@@ -193,7 +194,7 @@ RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions&
 
   InstallInterruptHandler();
   std::optional<StagedOutputDir> staged;
-  if (files) staged.emplace(options.out_dir);
+  if (files) staged.emplace(options.out_dir, options.force);
   StagedOutputDir* out = files ? &*staged : nullptr;
   std::ofstream truth_file, det_file;
   sim::TruthCsvWriter truth_writer(truth_file);

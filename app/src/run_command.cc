@@ -8,9 +8,9 @@
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
 #include "daasim/app/frame_maker.h"
-#include "daasim/app/output_dir.h"
 #include "daasim/app/run.h"
 #include "daasim/core/error.h"
+#include "daasim/core/files.h"
 #include "daasim/detector/cv_interop.h"
 #include "daasim/eval/metrics.h"
 #include "daasim/scenarios/scenario.h"
@@ -21,6 +21,7 @@ namespace {
 const std::vector<FlagSpec>& RunFlags() {
   static const std::vector<FlagSpec> flags = {
       {"--out", "DIR", "output folder (default out/<scenario name>)"},
+      {"--force", "", "replace --out even if it holds files daasim did not write"},
       {"--video", "", "write video.mp4 with overlays"},
       {"--frames-png", "", "write every camera frame as PNG"},
       {"--maps", "", "write 32-bit float TIFF maps of the filter outputs"},
@@ -98,6 +99,7 @@ int RunCommand(const std::vector<std::string>& args) {
   if (a.Has("--seed")) config.seed = static_cast<uint64_t>(a.GetDouble("--seed", 0, 0, 9e15));
   RunOptions options;
   options.out_dir = a.GetString("--out", "out/" + config.name);
+  options.force = a.Has("--force");
   options.quiet = a.Has("--quiet");
   options.profile = a.Has("--profile");
   options.pipelined = !a.Has("--serial");

@@ -17,8 +17,8 @@
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
-#include "daasim/app/output_dir.h"
 #include "daasim/core/error.h"
+#include "daasim/core/files.h"
 #include "daasim/core/version.h"
 
 namespace daasim::app {

@@ -19,12 +19,12 @@
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
-#include "daasim/app/interrupt.h"
-#include "daasim/app/output_dir.h"
-#include "daasim/app/progress.h"
 #include "daasim/app/run.h"
 #include "daasim/app/sweep_results.h"
 #include "daasim/core/error.h"
+#include "daasim/core/files.h"
+#include "daasim/core/interrupt.h"
+#include "daasim/core/progress.h"
 #include "daasim/core/version.h"
 #include "daasim/scenarios/sweep.h"
 

@@ -1,5 +1,5 @@
 daasim_add_test(app_test
-  SOURCES cli_test.cc frame_source_test.cc output_dir_test.cc
+  SOURCES cli_test.cc frame_source_test.cc
   DEPS daasim::app)
 
 # End-to-end tests run the daasim binary itself (DAASIM_EXE).
@@ -10,6 +10,8 @@ function(daasim_add_binary_test name)
 endfunction()
 
 daasim_add_binary_test(detect_command_test DEPS daasim::app)
+daasim_add_binary_test(output_dir_test)
+daasim_add_binary_test(main_test)
 daasim_add_binary_test(run_command_test DEPS daasim::app nlohmann_json::nlohmann_json LABELS e2e)
 daasim_add_binary_test(export_score_test
   DEPS daasim::app nlohmann_json::nlohmann_json ${OpenCV_LIBS} LABELS e2e)

@@ -11,7 +11,4 @@ namespace daasim::app {
 // `run_dir`. Returns false (after one line on stderr) when python3/matplotlib failed.
 bool MakeRunPlots(const std::string& run_dir);
 
-// The embedded script's text (for `daasim plots --print-script` and tests).
-const char* RunPlotsScript();
-
 }  // namespace daasim::app

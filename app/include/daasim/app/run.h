@@ -20,6 +20,7 @@ struct RunOptions {
   // Final output folder (staged, moved into place at the end); empty: write nothing and
   // only return the RunResult (sweeps).
   std::string out_dir;
+  bool force = false;        // replace out_dir even if it holds files daasim did not write
   bool quiet = false;        // no progress bar
   bool profile = false;      // print the per-stage time breakdown
   int detector_threads = 1;  // threads inside each filter

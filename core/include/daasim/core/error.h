@@ -14,6 +14,10 @@ class Error : public std::runtime_error {
   // value: the offending value as text ("4"); may be empty.
   // where: a file:line:column, a flag ("--threshold-hmm"), a config field
   //        ("CmoConfig.length") or an asset path; may be empty.
+  // what() reads "where: what (got value)" and is safe to print: bytes that are not
+  // printable UTF-8 appear escaped (\x00, \n, \u{202e}), and a value longer than 80
+  // characters is cut ("…(N bytes)"), so binary or huge input never floods a terminal.
+  // The accessors below return the parts as given.
   Error(std::string what, std::string value = {}, std::string where = {});
 
   const std::string& problem() const { return what_; }

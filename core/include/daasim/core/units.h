@@ -12,6 +12,5 @@ inline constexpr double kFoot_m = 0.3048;
 
 constexpr double DegToRad(double deg) { return deg * (kPi / 180.0); }
 constexpr double RadToDeg(double rad) { return rad * (180.0 / kPi); }
-constexpr double FeetToMetres(double ft) { return ft * kFoot_m; }
 
 }  // namespace daasim

@@ -4,7 +4,7 @@
 #include <chrono>
 #include <string>
 
-namespace daasim::app {
+namespace daasim {
 
 class ProgressBar {
  public:
@@ -23,4 +23,4 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_, last_draw_;
 };
 
-}  // namespace daasim::app
+}  // namespace daasim

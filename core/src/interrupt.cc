@@ -1,8 +1,8 @@
-#include "daasim/app/interrupt.h"
+#include "daasim/core/interrupt.h"
 
 #include <csignal>
 
-namespace daasim::app {
+namespace daasim {
 namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
 extern "C" void OnSignal(int) { g_interrupted = 1; }
@@ -15,4 +15,4 @@ void InstallInterruptHandler() {
 
 bool Interrupted() { return g_interrupted != 0; }
 
-}  // namespace daasim::app
+}  // namespace daasim

@@ -1,10 +1,10 @@
-#include "daasim/app/progress.h"
+#include "daasim/core/progress.h"
 
 #include <unistd.h>
 
 #include <cstdio>
 
-namespace daasim::app {
+namespace daasim {
 
 ProgressBar::ProgressBar(std::string label, int total, bool enabled)
     : label_(std::move(label)), total_(total), enabled_(enabled),
@@ -41,4 +41,4 @@ void ProgressBar::Finish() {
   std::fprintf(stderr, "\n");
 }
 
-}  // namespace daasim::app
+}  // namespace daasim
