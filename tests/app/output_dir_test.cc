@@ -1,6 +1,7 @@
 // The --out rules end to end, through the daasim binary: a folder holding files daasim
 // did not write is refused before any work (--force overrides), an earlier daasim output
-// is replaced, and a killed run's staging folder is removed by the next run.
+// is replaced, a killed run's staging folder is removed by the next run, and the plots
+// get the folder's name verbatim (no shell in between).
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -83,6 +84,27 @@ TEST(OutputFolderTest, AKilledRunsStagingFolderIsRemovedByTheNext) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_FALSE(fs::exists(stale));
   EXPECT_TRUE(fs::exists(dir / "out/detections.csv"));
+}
+
+// `s` as one word for the shell that RunCommand starts.
+std::string ShellWord(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+TEST(OutputFolderTest, PlotsAreMadeWhateverCharactersTheFolderNameHas) {
+  if (RunCommand("/usr/bin/python3 -c 'import matplotlib'").exit_code != 0) {
+    GTEST_SKIP() << "no python3-matplotlib";
+  }
+  testing::ScratchDir dir("outrule");
+  const std::string out = dir / "it's a \"run\"; $HOME `x`";
+  const auto r = RunCommand(kExe + " run --quiet --max-frames 3 --out " + ShellWord(out));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("warning")));
+  for (const char* png : {"statistic_vs_range.png", "delta_dsnr_vs_time.png", "image_track.png"}) {
+    EXPECT_TRUE(fs::exists(out + "/" + png)) << png << "\n" << r.output;
+  }
 }
 
 }  // namespace
