@@ -1,7 +1,7 @@
 daasim_embed_script(plots/report_plots.py kReportPlotsScript report_plots_script.h)
 
 daasim_add_module(app
-  SOURCES src/cli.cc src/output_dir.cc src/progress.cc src/interrupt.cc
+  SOURCES src/cli.cc
           src/detect_command.cc src/run_command.cc src/train_command.cc
           src/sweep_command.cc src/report_command.cc
           src/export_command.cc src/score_command.cc

@@ -7,7 +7,7 @@
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
-#include "daasim/app/interrupt.h"
+#include "daasim/core/interrupt.h"
 #include "daasim/core/error.h"
 #include "daasim/detector/likelihood.h"
 #include "daasim/pipeline/detect.h"
@@ -26,6 +26,7 @@ const std::vector<FlagSpec>& DetectFlags() {
   static const std::vector<FlagSpec> flags = {
       {"--algo", "hmm|viterbi|both", "which detector(s) to run (default both)"},
       {"--out", "DIR", "output folder (default out/detect)"},
+      {"--force", "", "replace --out even if it holds files daasim did not write"},
       {"--maps", "", "also write 32-bit float TIFF maps per frame (CMO and filter outputs)"},
       {"--threshold-hmm", "X", "declare when the HMM statistic eta > X (default " +
                                    ToText(kDefaultThresholdHmm) + ")"},
@@ -94,6 +95,7 @@ int DetectCommand(const std::vector<std::string>& args) {
   options.write_maps = a.Has("--maps");
   options.quiet = a.Has("--quiet");
   options.out_dir = a.GetString("--out", "out/detect");
+  options.force = a.Has("--force");
 
   const pipeline::DetectResult r = pipeline::DetectFootage(source.get(), synth, table, options);
   if (r.interrupted) {

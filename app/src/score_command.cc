@@ -13,8 +13,8 @@
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
-#include "daasim/app/output_dir.h"
 #include "daasim/core/error.h"
+#include "daasim/core/files.h"
 #include "daasim/core/version.h"
 #include "daasim/eval/external_score.h"
 #include "daasim/pipeline/groundtruth.h"

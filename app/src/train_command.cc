@@ -13,10 +13,10 @@
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
-#include "daasim/app/interrupt.h"
-#include "daasim/app/output_dir.h"
-#include "daasim/app/progress.h"
 #include "daasim/core/error.h"
+#include "daasim/core/files.h"
+#include "daasim/core/interrupt.h"
+#include "daasim/core/progress.h"
 #include "daasim/detector/likelihood.h"
 #include "daasim/pipeline/detector_set.h"
 #include "daasim/pipeline/frame_maker.h"

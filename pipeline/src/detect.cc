@@ -9,9 +9,10 @@
 #include <optional>
 #include <thread>
 
-#include "daasim/app/interrupt.h"
-#include "daasim/app/output_dir.h"
-#include "daasim/app/progress.h"
+#include "daasim/core/interrupt.h"
+#include "daasim/core/output_dir.h"
+#include "daasim/pipeline/float_map.h"
+#include "daasim/core/progress.h"
 #include "daasim/core/error.h"
 #include "daasim/detector/cv_interop.h"
 
@@ -126,8 +127,8 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
     result.algorithms.push_back(s);
   }
 
-  app::InstallInterruptHandler();
-  app::StagedOutputDir out(options.out_dir);
+  InstallInterruptHandler();
+  StagedOutputDir out(options.out_dir, options.force);
   std::ofstream csv(out.Path("detections.csv"), std::ios::binary);
   csv << "frame,algorithm,statistic,row,col,declared\n";
   std::ofstream truth_csv;
@@ -136,15 +137,15 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
     truth_csv << "frame,u_px,v_px\n";
   }
 
-  app::ProgressBar progress("detect", source->FrameCount(),
-                            app::ProgressBar::ShouldShow(options.quiet));
+  ProgressBar progress("detect", source->FrameCount(),
+                            ProgressBar::ShouldShow(options.quiet));
   FrameReader reader(source, options.cmo, options.overlap_decode);
   DetectProfile& prof = result.profile;
   const auto wall0 = Clock::now();
   char line[160];
   int k = 0;
   while (const DecodedFrame* d = reader.Next()) {
-    if (app::Interrupted()) {
+    if (Interrupted()) {
       result.interrupted = true;
       return result;
     }
@@ -176,10 +177,10 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
       truth_csv << line;
     }
     if (options.write_maps) {
-      app::WriteFloatMap(out, "cmo", k, detector::AsMat(d->cmo));
+      WriteFloatMap(out, "cmo", k, detector::AsMat(d->cmo));
       for (int i = 0; i < detectors.size(); ++i) {
         const ImageF map = detectors.at(i).OutputMap();
-        app::WriteFloatMap(out, detectors.at(i).name(), k, detector::AsMat(map));
+        WriteFloatMap(out, detectors.at(i).name(), k, detector::AsMat(map));
       }
     }
     prof.write_s += Seconds(t1, Clock::now());

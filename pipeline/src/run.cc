@@ -6,8 +6,8 @@
 #include <mutex>
 #include <thread>
 
-#include "daasim/app/interrupt.h"
-#include "daasim/app/progress.h"
+#include "daasim/core/interrupt.h"
+#include "daasim/core/progress.h"
 #include "daasim/core/version.h"
 #include "daasim/pipeline/detector_set.h"
 #include "daasim/pipeline/engagement_view.h"
@@ -127,7 +127,7 @@ struct EngagementRun::Impl {
   int done = 0;
   bool finished = false;
   Clock::time_point wall0;
-  app::ProgressBar progress;
+  ProgressBar progress;
 
   // Stage 1 and its hand-over.
   PacketRing ring;
@@ -148,17 +148,18 @@ struct EngagementRun::Impl {
         options(o),
         detectors(MakeDetectors(c, o)),
         maker(WithModelLoaded(c)),
-        progress("run " + c.name, maker.frames(), app::ProgressBar::ShouldShow(o.quiet)),
+        progress("run " + c.name, maker.frames(), ProgressBar::ShouldShow(o.quiet)),
         ring(o.pipelined ? kPipelineDepth : 1) {
     for (int i = 0; i < detectors.size(); ++i) scorers.emplace_back(config.eval);
     result.hmm.enabled = detectors.Find("hmm") != nullptr;
     result.hmm.threshold = config.detector.hmm_threshold;
     result.viterbi.enabled = detectors.Find("viterbi") != nullptr;
     result.viterbi.threshold = config.detector.viterbi_threshold;
-    app::InstallInterruptHandler();
+    InstallInterruptHandler();
     // Inputs are open; now the outputs.
     if (!options.out_dir.empty()) {
-      outputs = std::make_unique<RunOutputs>(config, options.out_dir, maker.intrinsics());
+      outputs = std::make_unique<RunOutputs>(config, options.out_dir, options.force,
+                                             maker.intrinsics());
     }
     wall0 = Clock::now();
     if (options.pipelined) worker = std::thread([this] { RunStage1(); });
@@ -177,7 +178,7 @@ struct EngagementRun::Impl {
 
   void RunStage1() {
     try {
-      for (int i = 0; i < maker.frames() && !app::Interrupted(); ++i) {
+      for (int i = 0; i < maker.frames() && !Interrupted(); ++i) {
         FramePacket* p = ring.AcquireFree();
         if (!p) return;
         MakeFrame(i, p);
@@ -196,7 +197,7 @@ struct EngagementRun::Impl {
   // The next frame from stage 1 (made here when not pipelined); null at the end.
   FramePacket* NextPacket() {
     if (!options.pipelined) {
-      if (done == maker.frames() || app::Interrupted()) return nullptr;
+      if (done == maker.frames() || Interrupted()) return nullptr;
       FramePacket* p = ring.AcquireFree();
       MakeFrame(done, p);
       return p;
@@ -264,7 +265,7 @@ struct EngagementRun::Impl {
     if (worker.joinable()) worker.join();
     progress.Finish();
     if (stage1_error) std::rethrow_exception(stage1_error);
-    if (app::Interrupted()) throw Error("interrupted; no output written", "", options.out_dir);
+    if (Interrupted()) throw Error("interrupted; no output written", "", options.out_dir);
     result.times.frames = done;
     result.times.wall_s = Since(wall0);
     result.frames = done;

@@ -4,6 +4,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "daasim/core/files.h"
+#include "daasim/pipeline/float_map.h"
 #include "daasim/pipeline/plots.h"
 #include "daasim/core/error.h"
 #include "daasim/detector/cv_interop.h"
@@ -60,8 +62,8 @@ void DrawOverlay(const Image8& image, const FrameRecord& r, cv::Mat* bgr) {
 }  // namespace
 
 RunOutputs::RunOutputs(const scenarios::ScenarioConfig& config, const std::string& out_dir,
-                       const sim::CameraIntrinsics& intrinsics)
-    : config_(config), settings_(config.output), dir_(out_dir), truth_writer_(truth_file_) {
+                       bool force, const sim::CameraIntrinsics& intrinsics)
+    : config_(config), settings_(config.output), dir_(out_dir, force), truth_writer_(truth_file_) {
   truth_file_.open(dir_.Path("truth.csv"), std::ios::binary);
   truth_writer_.WriteHeader();
   detections_file_.open(dir_.Path("detections.csv"), std::ios::binary);
@@ -101,10 +103,10 @@ void RunOutputs::WriteFrame(const FrameRecord& r, const Image8& image, const Ima
     }
   }
   if (settings_.maps) {
-    app::WriteFloatMap(dir_, "cmo", t.frame, detector::AsMat(cmo));
+    WriteFloatMap(dir_, "cmo", t.frame, detector::AsMat(cmo));
     for (int i = 0; i < detectors.size(); ++i) {
       const ImageF map = detectors.at(i).OutputMap();
-      app::WriteFloatMap(dir_, detectors.at(i).name(), t.frame, detector::AsMat(map));
+      WriteFloatMap(dir_, detectors.at(i).name(), t.frame, detector::AsMat(map));
     }
   }
 }
@@ -116,7 +118,7 @@ std::string RunOutputs::Commit(const nlohmann::ordered_json& summary) {
     throw Error("write failed (disk full?)", "", dir_.Path(""));
   }
   if (video_.isOpened()) video_.release();
-  app::WriteFileAtomically(dir_.Path("summary.json"), summary.dump(2) + "\n");
+  WriteFileAtomically(dir_.Path("summary.json"), summary.dump(2) + "\n");
   if (settings_.plots) MakeRunPlots(dir_.Path(""));
   dir_.Commit();
   return dir_.final_dir();

@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "daasim/app/output_dir.h"
+#include "daasim/core/output_dir.h"
 #include "daasim/core/image.h"
 #include "daasim/pipeline/detector_set.h"
 #include "daasim/pipeline/run.h"
@@ -23,7 +23,8 @@ namespace daasim::pipeline {
 class RunOutputs {
  public:
   // Opens the staging folder and every stream the scenario's output settings ask for.
-  RunOutputs(const scenarios::ScenarioConfig& config, const std::string& out_dir,
+  // force: replace out_dir even if it holds files daasim did not write.
+  RunOutputs(const scenarios::ScenarioConfig& config, const std::string& out_dir, bool force,
              const sim::CameraIntrinsics& intrinsics);
 
   // One frame: its truth row, one detections row per detector, and the optional video
@@ -37,7 +38,7 @@ class RunOutputs {
  private:
   const scenarios::ScenarioConfig& config_;
   scenarios::OutputSettings settings_;
-  app::StagedOutputDir dir_;
+  StagedOutputDir dir_;
   std::ofstream truth_file_, detections_file_;
   sim::TruthCsvWriter truth_writer_;
   cv::VideoWriter video_;

@@ -5,4 +5,4 @@ target_include_directories(pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/app
 # Runs whole (short) engagements: sim, render, detect, score.
 daasim_add_test(engagement_run_test
   SOURCES engagement_run_test.cc
-  DEPS daasim::pipeline daasim::app LABELS e2e)
+  DEPS daasim::pipeline LABELS e2e)
