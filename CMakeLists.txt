@@ -41,6 +41,7 @@ add_subdirectory(render)
 add_subdirectory(detector)
 add_subdirectory(eval)
 add_subdirectory(scenarios)
+add_subdirectory(study)
 add_subdirectory(app)
 add_subdirectory(assets)
 

@@ -31,9 +31,10 @@
 #include <vector>
 
 #include "bench_stats.h"
-#include "daasim/app/commands.h"
+#include "daasim/scenarios/sweep.h"
+#include "daasim/study/sweep_runner.h"
 
-namespace daasim::app {
+namespace daasim::study {
 namespace {
 
 namespace fs = std::filesystem;
@@ -66,10 +67,17 @@ class SweepFixture {
     const fs::path out = dir_ / ("out" + std::to_string(workers));
     fs::remove_all(out);
     const auto t0 = Clock::now();
-    const int rc = SweepCommand({(dir_ / "sweep.yaml").string(), "--out", out.string(), "--workers",
-                                 std::to_string(workers), "--quiet"});
+    SweepOptions options;
+    options.dir = out.string();
+    options.workers = workers;
     Timing t;
-    if (rc != 0) return t;
+    try {
+      const SweepOutcome o =
+          RunSweep(scenarios::LoadSweepFile((dir_ / "sweep.yaml").string()), options);
+      if (o.failed != 0 || o.interrupted) return t;
+    } catch (const std::exception&) {
+      return t;
+    }
     t.wall_s = Seconds(t0);
     std::ifstream csv(out / "timing.csv");  // case,rank,worker,frames,wall_s
     std::string line;
@@ -178,4 +186,4 @@ BENCHMARK(BM_HostMemoryScaling)
     ->ComputeStatistics("min", bench::Min);
 
 }  // namespace
-}  // namespace daasim::app
+}  // namespace daasim::study

@@ -13,7 +13,7 @@ daasim_add_binary_test(detect_command_test DEPS daasim::app)
 daasim_add_binary_test(run_command_test DEPS daasim::app nlohmann_json::nlohmann_json LABELS e2e)
 daasim_add_binary_test(export_score_test
   DEPS daasim::app nlohmann_json::nlohmann_json ${OpenCV_LIBS} LABELS e2e)
-daasim_add_binary_test(sweep_command_test DEPS daasim::app nlohmann_json::nlohmann_json LABELS e2e)
+daasim_add_binary_test(sweep_command_test DEPS daasim::study nlohmann_json::nlohmann_json LABELS e2e)
 if(DAASIM_WITH_MPI AND MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(sweep_command_test PRIVATE DAASIM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()

@@ -1,15 +1,18 @@
 // `daasim sweep` / `daasim merge` end to end: the real binary on tiny sweeps (small
 // images, a dozen frames). The same results with 1 and 2 workers, 2 MPI ranks and 2
-// shards merged; SIGKILL and --resume; bad files; a failing case recorded, not fatal.
+// shards merged; SIGKILL and --resume; bad files; a failing case recorded, not fatal; a
+// full disk fatal (exit 2) and left to --resume; damaged results.csv refused by report.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -17,7 +20,7 @@
 #include <sstream>
 #include <thread>
 
-#include "daasim/app/sweep_results.h"
+#include "daasim/study/results_log.h"
 #include "test_util.h"
 
 namespace daasim {
@@ -28,7 +31,10 @@ using ::testing::Not;
 using testing::RunCommand;
 namespace fs = std::filesystem;
 
-const std::string kExe = DAASIM_EXE;
+// DAASIM_TEST_EXE runs these tests against another build (e.g. to see a test fail on the
+// code before a fix).
+const std::string kExe =
+    std::getenv("DAASIM_TEST_EXE") ? std::getenv("DAASIM_TEST_EXE") : DAASIM_EXE;
 const std::string kLibrary = std::string(DAASIM_SOURCE_DIR) + "/scenarios/library/";
 
 // Four cases of the jitter-study geometry at 320x240: two jitter levels x two draws.
@@ -38,6 +44,15 @@ std::string SmallSweep(int repetitions = 2, int frames = 12) {
          "\nset:\n  max_frames: " + std::to_string(frames) +
          "\n  camera.width: 320\n  camera.height: 240\ngrid:\n  jitter.level: [low, extreme]\n"
          "random:\n  engagement.encounter.intruder_speed_mps: {uniform: [24, 25]}\n";
+}
+
+// Tiny cases with custom jitter of max_px 2, and `tail`: a case with jitter.min_px 5 (> max_px)
+// is a bad combination and fails.
+std::string CustomJitterSweep(const std::string& tail) {
+  return "base: " + kLibrary +
+         "jitter_study_low.yaml\nset:\n  max_frames: 4\n  camera.width: 160\n"
+         "  camera.height: 120\n  jitter.level: custom\n  jitter.max_px: 2\n" +
+         tail;
 }
 
 // results.csv's rows (header excluded), sorted: the order of completion does not matter.
@@ -63,6 +78,42 @@ void Sweep(const std::string& args) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
 }
 
+size_t Lines(const std::string& s) {
+  return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
+}
+
+// Runs daasim with every file it writes limited to `bytes` (RLIMIT_FSIZE, SIGXFSZ
+// ignored): a write past the limit fails (EFBIG) as a write to a full disk does (ENOSPC).
+testing::CommandResult RunWithFileSizeLimit(const std::vector<std::string>& args, rlim_t bytes) {
+  testing::CommandResult r;
+  int out[2];
+  if (::pipe(out) != 0) return r;
+  const pid_t pid = ::fork();
+  if (pid < 0) return r;
+  if (pid == 0) {
+    ::dup2(out[1], 1);
+    ::dup2(out[1], 2);
+    ::close(out[0]);
+    const rlimit limit{bytes, bytes};
+    ::setrlimit(RLIMIT_FSIZE, &limit);
+    ::signal(SIGXFSZ, SIG_IGN);
+    std::vector<char*> argv = {const_cast<char*>(kExe.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(kExe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  ::close(out[1]);
+  char buf[4096];
+  ssize_t n;
+  while ((n = ::read(out[0], buf, sizeof(buf))) > 0) r.output.append(buf, static_cast<size_t>(n));
+  ::close(out[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
 TEST(SweepCommandTest, SameResultsWithOneAndTwoWorkersMpiRanksAndMergedShards) {
   testing::ScratchDir dir("sweep");
   const std::string sweep = dir / "small.yaml";
@@ -80,8 +131,7 @@ TEST(SweepCommandTest, SameResultsWithOneAndTwoWorkersMpiRanksAndMergedShards) {
   EXPECT_EQ(CaseIndices(SortedRows(dir / "s1")), (std::vector<int>{0, 2}));
   const auto partial = RunCommand(kExe + " merge " + (dir / "s1") + " --out " + (dir / "bad"));
   EXPECT_EQ(partial.exit_code, 2);
-  EXPECT_THAT(partial.output, HasSubstr("cases missing"));
-  EXPECT_THAT(partial.output, HasSubstr("1, 3"));
+  EXPECT_THAT(partial.output, HasSubstr("2 of 4 cases missing: 1, 3 (run their shards"));
   const auto twice = RunCommand(kExe + " merge " + (dir / "s1") + " " + (dir / "s1") + " " +
                                 (dir / "s2") + " --out " + (dir / "bad"));
   EXPECT_EQ(twice.exit_code, 2);
@@ -175,21 +225,16 @@ TEST(SweepCommandTest, SigkillAndResumeGivesTheUninterruptedResults) {
 
 TEST(SweepCommandTest, AFailingCaseIsRecordedAndTheSweepGoesOn) {
   testing::ScratchDir dir("sweep-fail");
-  // Custom jitter with min_px 5 > max_px 2 is a bad combination: case 1 fails.
-  testing::WriteFile(dir / "f.yaml",
-                     "base: " + kLibrary +
-                         "jitter_study_low.yaml\nset:\n  max_frames: 4\n  camera.width: 160\n"
-                         "  camera.height: 120\n  jitter.level: custom\n  jitter.max_px: 2\n"
-                         "grid:\n  jitter.min_px: [1, 5]\n");
+  testing::WriteFile(dir / "f.yaml", CustomJitterSweep("grid:\n  jitter.min_px: [1, 5]\n"));
   Sweep((dir / "f.yaml") + " --out " + (dir / "out"));
-  const app::SweepResults r = app::ReadSweepResults(dir / "out", false);
+  const study::SweepResults r = study::ReadSweepResults(dir / "out", false);
   ASSERT_EQ(r.rows.size(), 2u);
-  const auto ok = app::RowCells(r, r.rows.at(0)), failed = app::RowCells(r, r.rows.at(1));
-  EXPECT_EQ(ok.at("status"), "ok");
-  EXPECT_EQ(ok.at("frames"), "4");
-  EXPECT_EQ(failed.at("status"), "failed");
-  EXPECT_THAT(failed.at("error"), HasSubstr("must be >= min_px"));
-  EXPECT_EQ(failed.at("jitter.min_px"), "5");
+  const study::ResultRow &ok = r.rows.at(0), &failed = r.rows.at(1);
+  EXPECT_EQ(ok.status, study::CaseStatus::kOk);
+  EXPECT_EQ(ok.frames, 4);
+  EXPECT_EQ(failed.status, study::CaseStatus::kFailed);
+  EXPECT_THAT(failed.error, HasSubstr("must be >= min_px"));
+  EXPECT_EQ(r.schema->Value(failed, "jitter.min_px"), "5");
 }
 
 TEST(SweepCommandTest, BadSweepFilesGiveFileLineErrors) {
@@ -219,25 +264,170 @@ TEST(SweepCommandTest, AnEmittedCaseRerunsAloneToTheSameFigures) {
   const std::string sweep = dir / "small.yaml";
   testing::WriteFile(sweep, SmallSweep());
   Sweep(sweep + " --out " + (dir / "out"));
-  const app::SweepResults r = app::ReadSweepResults(dir / "out", false);
+  const study::SweepResults r = study::ReadSweepResults(dir / "out", false);
   auto e =
       RunCommand(kExe + " sweep " + sweep + " --case 3 --emit-scenario > " + (dir / "c3.yaml"));
   ASSERT_EQ(e.exit_code, 0) << e.output;
   e = RunCommand(kExe + " run " + (dir / "c3.yaml") + " --quiet --no-plots --out " + (dir / "run"));
   ASSERT_EQ(e.exit_code, 0) << e.output;
   const auto summary = nlohmann::json::parse(testing::ReadFile(dir / "run/summary.json"));
-  const auto row = app::RowCells(r, r.rows.at(3));
-  EXPECT_EQ(summary["scenario"]["seed"].get<uint64_t>(), std::stoull(row.at("seed")));
-  for (const char* algo : {"hmm", "viterbi"}) {
+  const study::ResultRow& row = r.rows.at(3);
+  EXPECT_EQ(summary["scenario"]["seed"].get<uint64_t>(), row.seed);
+  for (int a = 0; a < 2; ++a) {
+    const char* algo = study::kAlgorithms[a];
     SCOPED_TRACE(algo);
     const auto& s = summary["algorithms"][algo];
-    for (const char* f :
-         {"mean_tdsnr_db", "mean_fdsnr_db", "mean_delta_dsnr_db", "tracking_fraction"}) {
-      EXPECT_EQ(s[f].get<double>(), std::stod(row.at(std::string(algo) + "_" + f))) << f;
-    }
-    EXPECT_EQ(s["false_alarms"].get<int>(), std::stoi(row.at(std::string(algo) + "_false_alarms")));
-    EXPECT_EQ(s["consistent_detection"].get<bool>(),
-              row.at(std::string(algo) + "_consistent_detection") == "1");
+    ASSERT_TRUE(row.algorithms[a]);
+    const study::AlgorithmFigures& f = *row.algorithms[a];
+    EXPECT_EQ(s["mean_tdsnr_db"].get<double>(), f.mean_tdsnr_db);
+    EXPECT_EQ(s["mean_fdsnr_db"].get<double>(), f.mean_fdsnr_db);
+    EXPECT_EQ(s["mean_delta_dsnr_db"].get<double>(), f.mean_delta_dsnr_db);
+    EXPECT_EQ(s["tracking_fraction"].get<double>(), f.tracking_fraction);
+    EXPECT_EQ(s["false_alarms"].get<int>(), f.false_alarms);
+    EXPECT_EQ(s["consistent_detection"].get<bool>(), f.consistent_detection);
+  }
+}
+
+// The status is a field of its own: a failed case of a part called "ok" is counted failed.
+TEST(SweepCommandTest, AFailedCaseOfAPartNamedOkCountsAsFailed) {
+  testing::ScratchDir dir("sweep-ok-part");
+  testing::WriteFile(dir / "f.yaml",
+                     CustomJitterSweep("parts:\n  - name: ok\n    set:\n      jitter.min_px: 5\n"));
+  const auto r =
+      RunCommand(kExe + " sweep " + (dir / "f.yaml") + " --quiet --out " + (dir / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("1 cases run (0 ok, 1 failed)"));
+}
+
+// A --detail output that cannot be written is no result of the case: the sweep stops with
+// one line and exit 2, records no case as failed, and --resume runs the cases it left.
+TEST(SweepCommandTest, AFullDiskStopsTheSweepAndResumeRunsTheCasesItLeft) {
+  testing::ScratchDir dir("sweep-full");
+  const std::string sweep = dir / "small.yaml";
+  testing::WriteFile(sweep, SmallSweep());
+  Sweep(sweep + " --workers 1 --out " + (dir / "ref"));
+  const auto reference = SortedRows(dir / "ref");
+  const std::string out = dir / "out";
+  const auto full = RunWithFileSizeLimit(
+      {"sweep", sweep, "--workers", "1", "--detail", "--quiet", "--out", out}, 4096);
+  EXPECT_EQ(full.exit_code, 2) << full.output;
+  EXPECT_EQ(Lines(full.output), 1u) << full.output;
+  EXPECT_THAT(full.output, HasSubstr("daasim: error: "));
+  const auto before = SortedRows(out);
+  EXPECT_LT(before.size(), reference.size());
+  for (const auto& row : before) EXPECT_THAT(row, Not(HasSubstr(",failed,")));
+  Sweep(sweep + " --workers 1 --detail --resume --out " + out);
+  EXPECT_EQ(SortedRows(out), reference);
+  for (const char* c : {"0000", "0001", "0002", "0003"})
+    EXPECT_TRUE(fs::exists(out + "/cases/" + c + "/truth.csv")) << c;
+}
+
+// timing.csv is written as checked as results.csv: a full disk there stops the sweep too.
+TEST(SweepCommandTest, ATimingCsvOnAFullDiskFailsTheSweep) {
+  testing::ScratchDir dir("sweep-timing-full");
+  const std::string sweep = dir / "small.yaml";
+  testing::WriteFile(sweep, SmallSweep(1));
+  const std::string out = dir / "out";
+  fs::create_directories(out);
+  fs::create_symlink("/dev/full", out + "/timing.csv");
+  const auto r = RunCommand(kExe + " sweep " + sweep + " --workers 1 --quiet --out " + out);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("timing.csv: write failed: No space left on device"));
+  fs::remove(out + "/timing.csv");
+  Sweep(sweep + " --workers 1 --resume --out " + out);
+  EXPECT_EQ(SortedRows(out).size(), 2u);
+}
+
+// A case killed with its sweep leaves cases/NNNN.partial-PID; --resume removes it.
+TEST(SweepCommandTest, ResumeRemovesTheStagingFoldersOfKilledCases) {
+  testing::ScratchDir dir("sweep-partial");
+  const std::string sweep = dir / "small.yaml";
+  testing::WriteFile(sweep, SmallSweep(1));
+  const std::string out = dir / "out";
+  Sweep(sweep + " --workers 1 --detail --out " + out);
+  fs::create_directories(out + "/cases/0001.partial-999999");
+  testing::WriteFile(out + "/cases/0001.partial-999999/truth.csv", "frame\n");
+  fs::create_directories(out + "/cases/0000.old-999998");
+  Sweep(sweep + " --workers 1 --detail --resume --out " + out);
+  EXPECT_FALSE(fs::exists(out + "/cases/0001.partial-999999"));
+  EXPECT_FALSE(fs::exists(out + "/cases/0000.old-999998"));
+  EXPECT_TRUE(fs::exists(out + "/cases/0001/truth.csv"));
+}
+
+// report reads results.csv through the same checks as --resume and merge.
+TEST(SweepCommandTest, ReportRefusesADamagedResultsCsv) {
+  testing::ScratchDir dir("sweep-report-damaged");
+  const std::string sweep = dir / "small.yaml";
+  testing::WriteFile(sweep, SmallSweep(1));
+  const std::string out = dir / "out";
+  Sweep(sweep + " --workers 1 --out " + out);
+  const std::string results = out + "/results.csv";
+  const std::string text = testing::ReadFile(results);
+  const size_t first = text.find('\n') + 1, second = text.find('\n', first) + 1;
+  const std::string header = text.substr(0, first), row1 = text.substr(first, second - first),
+                    row2 = text.substr(second);
+  auto report = [&]() { return RunCommand(kExe + " report --no-plots " + out); };
+
+  testing::WriteFile(results, row1 + row2);  // the header deleted
+  auto r = report();
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("results.csv:1: not a results.csv header"));
+
+  // A figure that is not a number.
+  const auto columns = study::SplitCsvLine(header.substr(0, header.size() - 1));
+  auto cells = study::SplitCsvLine(row2.substr(0, row2.size() - 1));
+  const size_t tdsnr =
+      std::find(columns.begin(), columns.end(), "hmm_mean_tdsnr_db") - columns.begin();
+  ASSERT_LT(tdsnr, cells.size());
+  cells[tdsnr] = "nan";
+  std::string nan_row;
+  for (const auto& c : cells) {
+    if (!nan_row.empty()) nan_row += ',';
+    nan_row += study::CsvCell(c);
+  }
+  testing::WriteFile(results, header + row1 + nan_row + "\n");
+  r = report();
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("results.csv:3: results column hmm_mean_tdsnr_db"));
+  EXPECT_THAT(r.output, Not(HasSubstr("nan +- nan")));
+
+  testing::WriteFile(results, header + "garbage\n" + row2);
+  r = report();
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("results.csv:2: "));
+}
+
+// A folder that cannot be made is bad input (one line, exit 2), not an internal error.
+TEST(SweepCommandTest, UnwritableReportAndMergeFoldersAreOneLineErrors) {
+  testing::ScratchDir dir("sweep-unwritable");
+  const std::string sweep = dir / "small.yaml";
+  testing::WriteFile(sweep, SmallSweep(1));
+  const std::string out = dir / "out";
+  Sweep(sweep + " --workers 1 --out " + out);
+  testing::WriteFile(out + "/report", "a file where the report folder goes");
+  // The tables go to stdout before the folder is made; the error is stderr's one line.
+  auto r = RunCommand("(" + kExe + " report --no-plots " + out + " > /dev/null)");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("daasim: error: "));
+  r = RunCommand(kExe + " merge " + out + " --out /proc/mm");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(Lines(r.output), 1u) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("daasim: error: /proc/mm: cannot create the merged folder"));
+}
+
+TEST(SweepCommandTest, MergeAndReportWithoutAFolderPrintTheirUsageOnStderr) {
+  for (const std::string cmd : {"merge", "report", "sweep"}) {
+    SCOPED_TRACE(cmd);
+    auto r = RunCommand("(" + kExe + " " + cmd + " 2> /dev/null)");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.output, "") << "nothing on stdout";
+    r = RunCommand(kExe + " " + cmd);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.output, HasSubstr("usage: daasim " + cmd));
   }
 }
 
@@ -306,10 +496,10 @@ TEST(SweepCommandTest, ReportDrawsOnlyItsSectionsAndReplacesOldPlots) {
   const auto r = RunCommand(kExe + " report " + (dir / "out"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, Not(HasSubstr("Detection (consistent detection")));
-  const app::SweepResults results = app::ReadSweepResults(dir / "out", false);
+  const study::SweepResults results = study::ReadSweepResults(dir / "out", false);
   bool detected = false;
-  for (const auto& [i, line] : results.rows)
-    detected |= !app::RowCells(results, line).at("hmm_detection_range_m").empty();
+  for (const auto& [i, row] : results.rows)
+    detected |= row.algorithms[0] && row.algorithms[0]->detection_range_m.has_value();
   ASSERT_TRUE(detected) << "the check below needs a range to plot";
   EXPECT_TRUE(fs::exists(dir / "out/report/delta_dsnr_by_level.png")) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out/report/detection_range.png"));

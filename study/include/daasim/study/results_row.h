@@ -1,0 +1,97 @@
+#pragma once
+// One results.csv row as a typed struct, with its one writer and its one parser. The
+// columns: case, part, seed, status (ok|failed), error, one per varied key of the sweep,
+// frames, then per algorithm (hmm, viterbi) the figures of VisitFigures below.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace daasim::study {
+
+// RFC 4180 cells: quoted when they hold a comma, quote or line break (line breaks are
+// written as spaces so that every row is one line).
+std::string CsvCell(const std::string& s);
+std::vector<std::string> SplitCsvLine(const std::string& line);
+
+enum class CaseStatus { kOk, kFailed };
+
+// One algorithm's figures as results.csv holds them (eval::RunSummary's per-run figures).
+struct AlgorithmFigures {
+  bool consistent_detection = false;
+  // Set with a consistent detection only.
+  std::optional<double> detection_range_m, detection_time_s, detection_tti_s,
+      detection_delta_dsnr_db;
+  bool meets_12_5s_rule = false;
+  // Set with an operational detection only.
+  std::optional<double> operational_range_m, operational_tti_s;
+  int false_alarms = 0;
+  double tracking_fraction = 0, mean_tdsnr_db = 0, mean_fdsnr_db = 0, mean_delta_dsnr_db = 0;
+  int frames_in_view = 0;
+};
+
+// The figures' columns (after the "hmm_" / "viterbi_" prefix), in file order: the one
+// list that the header, the writer and the parser all walk.
+template <class Figures, class Fn>
+void VisitFigures(Figures& f, Fn&& fn) {
+  fn("consistent_detection", f.consistent_detection);
+  fn("detection_range_m", f.detection_range_m);
+  fn("detection_time_s", f.detection_time_s);
+  fn("detection_tti_s", f.detection_tti_s);
+  fn("detection_delta_dsnr_db", f.detection_delta_dsnr_db);
+  fn("meets_12_5s_rule", f.meets_12_5s_rule);
+  fn("operational_range_m", f.operational_range_m);
+  fn("operational_tti_s", f.operational_tti_s);
+  fn("false_alarms", f.false_alarms);
+  fn("tracking_fraction", f.tracking_fraction);
+  fn("mean_tdsnr_db", f.mean_tdsnr_db);
+  fn("mean_fdsnr_db", f.mean_fdsnr_db);
+  fn("mean_delta_dsnr_db", f.mean_delta_dsnr_db);
+  fn("frames_in_view", f.frames_in_view);
+}
+
+inline constexpr const char* kAlgorithms[] = {"hmm", "viterbi"};
+
+struct ResultRow {
+  int index = 0;
+  std::string part;
+  uint64_t seed = 0;
+  CaseStatus status = CaseStatus::kOk;
+  std::string error;                // failed rows: why
+  std::vector<std::string> values;  // one per varied key (empty: its part does not vary it)
+  int frames = 0;                   // ok rows (a failed row's cell is empty)
+  // Per kAlgorithms entry; empty for an algorithm the case did not run, and in failed rows.
+  std::optional<AlgorithmFigures> algorithms[2];
+  bool ok() const { return status == CaseStatus::kOk; }
+};
+
+// The columns of one sweep's results.csv: the fixed ones around its varied keys.
+class ResultsSchema {
+ public:
+  explicit ResultsSchema(std::vector<std::string> varied);
+  // Reads results.csv's first line; throws daasim::Error naming `where` (file:line) when it
+  // is not a results header.
+  static ResultsSchema FromHeader(const std::string& line, const std::string& where);
+
+  const std::vector<std::string>& varied() const { return varied_; }
+  // Index into ResultRow::values of a varied key, or -1.
+  int VariedIndex(const std::string& key) const;
+  // The row's value of a varied key; nullopt when the sweep does not vary it.
+  std::optional<std::string> Value(const ResultRow& row, const std::string& key) const;
+
+  std::string Header() const;
+  size_t NumColumns() const { return columns_; }
+  // The results.csv line of `row` (no '\n'); row.values must have one entry per varied key.
+  std::string FormatRow(const ResultRow& row) const;
+  // The row of a results.csv line; throws daasim::Error naming `where` (file:line) for a
+  // wrong cell count, a NUL byte, an unknown status, a number that does not parse (or is
+  // not finite) or figures in a failed row.
+  ResultRow ParseRow(const std::string& line, const std::string& where) const;
+
+ private:
+  std::vector<std::string> varied_;
+  size_t columns_ = 0;
+};
+
+}  // namespace daasim::study

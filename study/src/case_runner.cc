@@ -1,0 +1,117 @@
+#include "case_runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <type_traits>
+
+#include "daasim/app/interrupt.h"
+#include "daasim/app/run.h"
+#include "daasim/core/error.h"
+
+namespace daasim::study {
+namespace fs = std::filesystem;
+namespace {
+
+// The figures of one algorithm's run summary (only the ones a detection defines).
+std::optional<AlgorithmFigures> Figures(const app::AlgorithmResult& a) {
+  if (!a.enabled) return std::nullopt;
+  const eval::RunSummary& s = a.summary;
+  const bool det = s.consistent_detection, op = s.operational_detection_frame >= 0;
+  AlgorithmFigures f;
+  f.consistent_detection = det;
+  if (det) {
+    f.detection_range_m = s.detection_range_m;
+    f.detection_time_s = s.detection_time_s;
+    f.detection_tti_s = s.detection_tti_s;
+    f.detection_delta_dsnr_db = s.detection_delta_dsnr_db;
+  }
+  f.meets_12_5s_rule = det && s.meets_12_5s_rule;
+  if (op) {
+    f.operational_range_m = s.operational_range_m;
+    f.operational_tti_s = s.operational_tti_s;
+  }
+  f.false_alarms = s.false_alarms;
+  f.tracking_fraction = s.tracking_fraction;
+  f.mean_tdsnr_db = s.mean_tdsnr_db;
+  f.mean_fdsnr_db = s.mean_fdsnr_db;
+  f.mean_delta_dsnr_db = s.mean_delta_dsnr_db;
+  f.frames_in_view = s.frames_in_view;
+  // results.csv holds finite numbers only (its reader refuses others).
+  VisitFigures(f, [](const char* name, const auto& v) {
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<T, double>) {
+      if (!std::isfinite(v)) throw std::runtime_error(std::string(name) + " is not finite");
+    } else if constexpr (std::is_same_v<T, std::optional<double>>) {
+      if (v && !std::isfinite(*v)) throw std::runtime_error(std::string(name) + " is not finite");
+    }
+  });
+  return f;
+}
+
+bool Under(const std::string& path, const std::string& dir) {
+  auto inside = [](const std::string& p, const std::string& d) {
+    return !d.empty() && p.compare(0, d.size(), d) == 0;
+  };
+  std::error_code ec;
+  const std::string abs = fs::absolute(dir, ec).lexically_normal().string();
+  return inside(path, dir) || inside(path, abs);
+}
+
+// True when `e` is about writing the case's --detail outputs (below `cases_dir`), not
+// about the case: the run's writers name the output path in every error they throw.
+bool IsOutputFailure(const std::exception& e, const std::string& cases_dir) {
+  if (const auto* fe = dynamic_cast<const fs::filesystem_error*>(&e))
+    return Under(fe->path1().string(), cases_dir);
+  if (const auto* de = dynamic_cast<const Error*>(&e)) return Under(de->where(), cases_dir);
+  return false;
+}
+
+}  // namespace
+
+CaseOutcome RunCase(const scenarios::SweepSpec& spec, int index, const CaseSettings& settings) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const scenarios::SweepCase c = scenarios::ExpandCase(spec, index);
+  ResultRow row;
+  row.index = index;
+  row.part = spec.parts[static_cast<size_t>(c.part)].name;
+  row.seed = c.seed;
+  row.values = c.values;
+  CaseOutcome out;
+  const std::string cases_dir = (fs::path(settings.dir) / "cases").string();
+  try {
+    scenarios::ScenarioConfig config = scenarios::CaseScenario(spec, c);
+    app::RunOptions options;
+    options.quiet = true;
+    options.pipelined = settings.pipelined;
+    config.output = {false, false, false, false};
+    if (settings.detail) {
+      char sub[32];
+      std::snprintf(sub, sizeof(sub), "%04d", index);
+      options.out_dir = (fs::path(cases_dir) / sub).string();
+    }
+    const app::RunResult r = app::RunScenario(config, options);
+    row.status = CaseStatus::kOk;
+    row.frames = r.frames;
+    row.algorithms[0] = Figures(r.hmm);
+    row.algorithms[1] = Figures(r.viterbi);
+    out.frames = r.frames;
+  } catch (const std::exception& e) {
+    if (app::Interrupted()) return out;
+    if (settings.detail && IsOutputFailure(e, cases_dir))
+      throw Error(std::string("case ") + std::to_string(index) +
+                  ": its --detail outputs could not be written (left for --resume): " + e.what());
+    const bool bad_input = dynamic_cast<const Error*>(&e) != nullptr;
+    row.status = CaseStatus::kFailed;
+    row.error = std::string(bad_input ? "" : "internal error: ") + e.what();
+    row.frames = 0;
+    for (auto& a : row.algorithms) a.reset();
+  }
+  out.row = std::move(row);
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace daasim::study

@@ -1,0 +1,246 @@
+#include "daasim/study/results_row.h"
+
+#include <charconv>
+#include <cmath>
+#include <type_traits>
+
+#include "daasim/core/error.h"
+#include "daasim/scenarios/schema.h"
+
+namespace daasim::study {
+namespace {
+
+constexpr const char* kFixedHead[] = {"case", "part", "seed", "status", "error"};
+constexpr size_t kHead = std::size(kFixedHead);
+
+size_t FiguresPerAlgorithm() {
+  size_t n = 0;
+  AlgorithmFigures f;
+  VisitFigures(f, [&n](const char*, const auto&) { ++n; });
+  return n;
+}
+
+// The header's tail after the varied keys: "frames" and every algorithm's figures.
+std::vector<std::string> TailColumns() {
+  std::vector<std::string> t = {"frames"};
+  for (const char* algo : kAlgorithms) {
+    AlgorithmFigures f;
+    VisitFigures(
+        f, [&](const char* name, const auto&) { t.push_back(std::string(algo) + "_" + name); });
+  }
+  return t;
+}
+
+std::string Number(double v) { return scenarios::FormatDouble(v); }
+
+// Strict parses: the whole cell, no spaces or signs that the writer never writes.
+template <class Int>
+bool ParseInt(const std::string& s, Int* out) {
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), *out);
+  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+bool ParseFinite(const std::string& s, double* out) {
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), *out);
+  return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(*out);
+}
+
+}  // namespace
+
+std::string CsvCell(const std::string& in) {
+  std::string s = in;
+  for (char& ch : s) {
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  }
+  if (s.find_first_of(",\"") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char ch : s) {
+    if (ch == '"') q += '"';
+    q += ch;
+  }
+  return q + "\"";
+}
+
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cur;
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted) {
+      if (ch == '"') {
+        if (i + 1 < line.size() && line[i + 1] == '"') {
+          cur += '"';
+          ++i;
+        } else {
+          quoted = false;
+        }
+      } else {
+        cur += ch;
+      }
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',') {
+      cells.push_back(cur);
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  cells.push_back(cur);
+  return cells;
+}
+
+ResultsSchema::ResultsSchema(std::vector<std::string> varied)
+    : varied_(std::move(varied)),
+      columns_(kHead + varied_.size() + 1 + std::size(kAlgorithms) * FiguresPerAlgorithm()) {}
+
+ResultsSchema ResultsSchema::FromHeader(const std::string& line, const std::string& where) {
+  const std::vector<std::string> cells = SplitCsvLine(line);
+  const std::vector<std::string> tail = TailColumns();
+  bool ok = cells.size() >= kHead + tail.size();
+  for (size_t i = 0; ok && i < kHead; ++i) ok = cells[i] == kFixedHead[i];
+  for (size_t i = 0; ok && i < tail.size(); ++i)
+    ok = cells[cells.size() - tail.size() + i] == tail[i];
+  if (!ok || line.find('\0') != std::string::npos) {
+    throw Error("not a results.csv header (expected case,part,seed,status,error,...,frames,...)",
+                line.substr(0, 40), where);
+  }
+  return ResultsSchema(std::vector<std::string>(cells.begin() + kHead,
+                                                cells.end() - static_cast<long>(tail.size())));
+}
+
+int ResultsSchema::VariedIndex(const std::string& key) const {
+  for (size_t i = 0; i < varied_.size(); ++i) {
+    if (varied_[i] == key) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::optional<std::string> ResultsSchema::Value(const ResultRow& row,
+                                                const std::string& key) const {
+  const int i = VariedIndex(key);
+  if (i < 0) return std::nullopt;
+  return row.values.at(static_cast<size_t>(i));
+}
+
+std::string ResultsSchema::Header() const {
+  std::string h;
+  auto cell = [&h](const std::string& c) {
+    if (!h.empty()) h += ',';
+    h += c;
+  };
+  for (const char* c : kFixedHead) cell(c);
+  for (const auto& c : varied_) cell(CsvCell(c));
+  for (const auto& c : TailColumns()) cell(c);
+  return h;
+}
+
+std::string ResultsSchema::FormatRow(const ResultRow& row) const {
+  if (row.values.size() != varied_.size())
+    throw std::logic_error("results row has " + std::to_string(row.values.size()) + " values for " +
+                           std::to_string(varied_.size()) + " varied keys");
+  std::string s;
+  auto cell = [&s](const std::string& c) {
+    s += ',';
+    s += c;
+  };
+  s = std::to_string(row.index);
+  cell(CsvCell(row.part));
+  cell(std::to_string(row.seed));
+  cell(row.ok() ? "ok" : "failed");
+  cell(CsvCell(row.error));
+  for (const auto& v : row.values) cell(CsvCell(v));
+  s += ',';
+  if (row.ok()) s += std::to_string(row.frames);
+  for (const auto& algo : row.algorithms) {
+    if (!algo) {
+      s.append(FiguresPerAlgorithm(), ',');
+      continue;
+    }
+    VisitFigures(*algo, [&s](const char*, const auto& v) {
+      using T = std::decay_t<decltype(v)>;
+      s += ',';
+      if constexpr (std::is_same_v<T, bool>) {
+        s += v ? "1" : "0";
+      } else if constexpr (std::is_same_v<T, int>) {
+        s += std::to_string(v);
+      } else if constexpr (std::is_same_v<T, double>) {
+        s += Number(v);
+      } else {
+        if (v) s += Number(*v);
+      }
+    });
+  }
+  return s;
+}
+
+ResultRow ResultsSchema::ParseRow(const std::string& line, const std::string& where) const {
+  if (line.find('\0') != std::string::npos) throw Error("results row holds NUL bytes", "", where);
+  const std::vector<std::string> cells = SplitCsvLine(line);
+  if (cells.size() != columns_) {
+    throw Error("results row has " + std::to_string(cells.size()) + " cells, the header " +
+                    std::to_string(columns_),
+                line.substr(0, 40), where);
+  }
+  auto bad = [&](size_t c, const std::string& what) {
+    const std::string name = c < kHead ? kFixedHead[c]
+                             : c < kHead + varied_.size()
+                                 ? varied_[c - kHead]
+                                 : TailColumns()[c - kHead - varied_.size()];
+    return Error("results column " + name + ": " + what, cells[c].substr(0, 40), where);
+  };
+  ResultRow r;
+  if (!ParseInt(cells[0], &r.index) || r.index < 0) throw bad(0, "expected a case index");
+  r.part = cells[1];
+  if (!ParseInt(cells[2], &r.seed)) throw bad(2, "expected a seed");
+  if (cells[3] == "ok") {
+    r.status = CaseStatus::kOk;
+  } else if (cells[3] == "failed") {
+    r.status = CaseStatus::kFailed;
+  } else {
+    throw bad(3, "expected ok or failed");
+  }
+  r.error = cells[4];
+  size_t c = kHead;
+  for (size_t i = 0; i < varied_.size(); ++i) r.values.push_back(cells[c++]);
+  if (!r.ok()) {
+    for (; c < cells.size(); ++c) {
+      if (!cells[c].empty()) throw bad(c, "a failed case has no figures");
+    }
+    return r;
+  }
+  if (!ParseInt(cells[c], &r.frames) || r.frames < 0) throw bad(c, "expected a frame count");
+  ++c;
+  for (auto& algo : r.algorithms) {
+    const size_t first = c, n = FiguresPerAlgorithm();
+    bool empty = true;
+    for (size_t i = 0; i < n; ++i) empty &= cells[first + i].empty();
+    c += n;
+    if (empty) continue;  // the case did not run this algorithm
+    algo.emplace();
+    size_t at = first;
+    VisitFigures(*algo, [&](const char*, auto& v) {
+      using T = std::decay_t<decltype(v)>;
+      const std::string& cell = cells[at];
+      if constexpr (std::is_same_v<T, bool>) {
+        if (cell != "0" && cell != "1") throw bad(at, "expected 0 or 1");
+        v = cell == "1";
+      } else if constexpr (std::is_same_v<T, int>) {
+        if (!ParseInt(cell, &v)) throw bad(at, "expected a whole number");
+      } else if constexpr (std::is_same_v<T, double>) {
+        if (!ParseFinite(cell, &v)) throw bad(at, "expected a finite number");
+      } else {
+        if (!cell.empty()) {
+          double x = 0;
+          if (!ParseFinite(cell, &x)) throw bad(at, "expected a finite number or nothing");
+          v = x;
+        }
+      }
+      ++at;
+    });
+  }
+  return r;
+}
+
+}  // namespace daasim::study

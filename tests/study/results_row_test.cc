@@ -1,0 +1,150 @@
+// The typed results row: its writer gives the bytes results.csv has always had, its
+// parser reads them back to the same row and refuses anything else with file:line.
+
+#include "daasim/study/results_row.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "daasim/core/error.h"
+
+namespace daasim::study {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string Tail() {
+  std::string t = ",frames";
+  for (const char* a : {"hmm", "viterbi"}) {
+    for (const char* f :
+         {"consistent_detection", "detection_range_m", "detection_time_s", "detection_tti_s",
+          "detection_delta_dsnr_db", "meets_12_5s_rule", "operational_range_m", "operational_tti_s",
+          "false_alarms", "tracking_fraction", "mean_tdsnr_db", "mean_fdsnr_db",
+          "mean_delta_dsnr_db", "frames_in_view"})
+      t += std::string(",") + a + "_" + f;
+  }
+  return t;
+}
+
+ResultRow OkRow() {
+  ResultRow r;
+  r.index = 3;
+  r.part = "levels";
+  r.seed = 18446744073709551615ull;
+  r.values = {"moderate", "[1, 2]"};
+  r.frames = 150;
+  AlgorithmFigures f;
+  f.consistent_detection = true;
+  f.detection_range_m = 251.5;
+  f.detection_time_s = 0.4;
+  f.detection_tti_s = 19.6;
+  f.detection_delta_dsnr_db = 3.25;
+  f.meets_12_5s_rule = true;
+  f.false_alarms = 2;
+  f.tracking_fraction = 0.1;
+  f.mean_tdsnr_db = -1e-7;
+  f.mean_fdsnr_db = 12.3;
+  f.mean_delta_dsnr_db = -0.1;
+  f.frames_in_view = 150;
+  r.algorithms[0] = f;  // viterbi not run
+  return r;
+}
+
+const ResultsSchema kSchema({"jitter.level", "a,b"});
+
+TEST(ResultsRowTest, HeaderHasTheFixedColumnsAroundTheVariedOnes) {
+  EXPECT_EQ(kSchema.Header(), "case,part,seed,status,error,jitter.level,\"a,b\"" + Tail());
+  EXPECT_EQ(kSchema.NumColumns(), 5u + 2 + 1 + 28);
+  const ResultsSchema back = ResultsSchema::FromHeader(kSchema.Header(), "f:1");
+  EXPECT_EQ(back.varied(), kSchema.varied());
+  EXPECT_EQ(ResultsSchema({}).Header(), "case,part,seed,status,error" + Tail());
+}
+
+TEST(ResultsRowTest, WritesTheBytesOfTheOldWriterAndReadsThemBack) {
+  const std::string line = kSchema.FormatRow(OkRow());
+  EXPECT_EQ(line,
+            "3,levels,18446744073709551615,ok,,moderate,\"[1, 2]\",150,"
+            "1,251.5,0.4,19.6,3.25,1,,,2,0.1,-1e-07,12.3,-0.1,150" +
+                std::string(14, ','));
+  const ResultRow back = kSchema.ParseRow(line, "f:2");
+  EXPECT_EQ(kSchema.FormatRow(back), line);
+  EXPECT_TRUE(back.ok());
+  ASSERT_TRUE(back.algorithms[0]);
+  EXPECT_FALSE(back.algorithms[1]);
+  EXPECT_EQ(*back.algorithms[0]->detection_range_m, 251.5);
+  EXPECT_FALSE(back.algorithms[0]->operational_range_m);
+  EXPECT_EQ(back.algorithms[0]->mean_tdsnr_db, -1e-7);
+  EXPECT_EQ(back.values[1], "[1, 2]");
+}
+
+TEST(ResultsRowTest, AFailedRowHasItsErrorAndNoFigures) {
+  ResultRow r;
+  r.index = 1;
+  r.part = "ok";  // a part may be called "ok": the status is its own field
+  r.seed = 9;
+  r.status = CaseStatus::kFailed;
+  r.error = "jitter.max_px: must be >= min_px, \"5\"\nnext";
+  r.values = {"custom", ""};
+  const std::string line = kSchema.FormatRow(r);
+  EXPECT_EQ(line, "1,ok,9,failed,\"jitter.max_px: must be >= min_px, \"\"5\"\" next\",custom,," +
+                      std::string(28, ','));
+  const ResultRow back = kSchema.ParseRow(line, "f:2");
+  EXPECT_EQ(back.status, CaseStatus::kFailed);
+  EXPECT_EQ(back.part, "ok");
+  EXPECT_EQ(back.error, "jitter.max_px: must be >= min_px, \"5\" next");
+  EXPECT_FALSE(back.algorithms[0]);
+}
+
+void ExpectRefused(const std::string& line, const std::string& what) {
+  try {
+    kSchema.ParseRow(line, "results.csv:7");
+    ADD_FAILURE() << "accepted: " << line;
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("results.csv:7")) << line;
+    EXPECT_THAT(e.what(), HasSubstr(what)) << line;
+  }
+}
+
+TEST(ResultsRowTest, RefusesDamagedRowsNamingFileAndLine) {
+  const std::string good = kSchema.FormatRow(OkRow());
+  ExpectRefused(good.substr(0, good.size() - 1), "cells, the header");
+  ExpectRefused(good + ",", "37 cells, the header 36");
+  std::string nul = good;
+  nul[8] = '\0';
+  ExpectRefused(nul, "NUL");
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    s.replace(s.find(from), from.size(), to);
+    return s;
+  };
+  ExpectRefused(with(",ok,", ",done,"), "status");
+  ExpectRefused(with(",0.1,", ",nan,"), "hmm_tracking_fraction: expected a finite number");
+  ExpectRefused(with(",12.3,", ",inf,"), "hmm_mean_fdsnr_db");
+  ExpectRefused(with(",12.3,", ",12.3x,"), "hmm_mean_fdsnr_db");
+  ExpectRefused(with(",251.5,", ",nan,"), "hmm_detection_range_m");
+  ExpectRefused(with("3,levels", "-3,levels"), "case");
+  ExpectRefused(with(",150,1,", ",abc,1,"), "frames");
+  ExpectRefused(with(",150,1,", ",150,2,"), "hmm_consistent_detection: expected 0 or 1");
+  ExpectRefused(with(",2,0.1,", ",2.5,0.1,"), "hmm_false_alarms");
+  ExpectRefused(with(",ok,", ",failed,"), "a failed case has no figures");
+}
+
+TEST(ResultsRowTest, RefusesAHeaderThatIsNotOne) {
+  EXPECT_THROW(ResultsSchema::FromHeader(kSchema.FormatRow(OkRow()), "f:1"), Error);
+  EXPECT_THROW(ResultsSchema::FromHeader("case,part,seed", "f:1"), Error);
+  try {
+    ResultsSchema::FromHeader("garbage", "results.csv:1");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("results.csv:1: not a results.csv header"));
+  }
+}
+
+TEST(ResultsRowTest, CsvCellsRoundTrip) {
+  for (const std::string s : {"", "a", "a,b", "say \"hi\"", "\"", ",,"}) {
+    EXPECT_EQ(SplitCsvLine(CsvCell(s) + "," + CsvCell(s)), (std::vector<std::string>{s, s}));
+  }
+}
+
+}  // namespace
+}  // namespace daasim::study
