@@ -114,6 +114,18 @@ testing::CommandResult RunWithFileSizeLimit(const std::vector<std::string>& args
   return r;
 }
 
+// A scratch folder with small.yaml (SmallSweep(1): 2 cases) already swept into DIR/out by
+// one worker, with `flags`.
+struct SweptFolder {
+  SweptFolder(const std::string& tag, const std::string& flags = "")
+      : dir(tag), sweep(dir / "small.yaml"), out(dir / "out") {
+    testing::WriteFile(sweep, SmallSweep(1));
+    Sweep(sweep + " --workers 1 " + flags + " --out " + out);
+  }
+  testing::ScratchDir dir;
+  std::string sweep, out;
+};
+
 TEST(SweepCommandTest, SameResultsWithOneAndTwoWorkersMpiRanksAndMergedShards) {
   testing::ScratchDir dir("sweep");
   const std::string sweep = dir / "small.yaml";
@@ -341,15 +353,12 @@ TEST(SweepCommandTest, ATimingCsvOnAFullDiskFailsTheSweep) {
 
 // A case killed with its sweep leaves cases/NNNN.partial-PID; --resume removes it.
 TEST(SweepCommandTest, ResumeRemovesTheStagingFoldersOfKilledCases) {
-  testing::ScratchDir dir("sweep-partial");
-  const std::string sweep = dir / "small.yaml";
-  testing::WriteFile(sweep, SmallSweep(1));
-  const std::string out = dir / "out";
-  Sweep(sweep + " --workers 1 --detail --out " + out);
+  const SweptFolder f("sweep-partial", "--detail");
+  const std::string& out = f.out;
   fs::create_directories(out + "/cases/0001.partial-999999");
   testing::WriteFile(out + "/cases/0001.partial-999999/truth.csv", "frame\n");
   fs::create_directories(out + "/cases/0000.old-999998");
-  Sweep(sweep + " --workers 1 --detail --resume --out " + out);
+  Sweep(f.sweep + " --workers 1 --detail --resume --out " + out);
   EXPECT_FALSE(fs::exists(out + "/cases/0001.partial-999999"));
   EXPECT_FALSE(fs::exists(out + "/cases/0000.old-999998"));
   EXPECT_TRUE(fs::exists(out + "/cases/0001/truth.csv"));
@@ -357,11 +366,8 @@ TEST(SweepCommandTest, ResumeRemovesTheStagingFoldersOfKilledCases) {
 
 // report reads results.csv through the same checks as --resume and merge.
 TEST(SweepCommandTest, ReportRefusesADamagedResultsCsv) {
-  testing::ScratchDir dir("sweep-report-damaged");
-  const std::string sweep = dir / "small.yaml";
-  testing::WriteFile(sweep, SmallSweep(1));
-  const std::string out = dir / "out";
-  Sweep(sweep + " --workers 1 --out " + out);
+  const SweptFolder f("sweep-report-damaged");
+  const std::string& out = f.out;
   const std::string results = out + "/results.csv";
   const std::string text = testing::ReadFile(results);
   const size_t first = text.find('\n') + 1, second = text.find('\n', first) + 1;
@@ -402,11 +408,8 @@ TEST(SweepCommandTest, ReportRefusesADamagedResultsCsv) {
 
 // A folder that cannot be made is bad input (one line, exit 2), not an internal error.
 TEST(SweepCommandTest, UnwritableReportAndMergeFoldersAreOneLineErrors) {
-  testing::ScratchDir dir("sweep-unwritable");
-  const std::string sweep = dir / "small.yaml";
-  testing::WriteFile(sweep, SmallSweep(1));
-  const std::string out = dir / "out";
-  Sweep(sweep + " --workers 1 --out " + out);
+  const SweptFolder f("sweep-unwritable");
+  const std::string& out = f.out;
   testing::WriteFile(out + "/report", "a file where the report folder goes");
   // The tables go to stdout before the folder is made; the error is stderr's one line.
   auto r = RunCommand("(" + kExe + " report --no-plots " + out + " > /dev/null)");
