@@ -42,6 +42,7 @@ add_subdirectory(detector)
 add_subdirectory(eval)
 add_subdirectory(scenarios)
 add_subdirectory(pipeline)
+add_subdirectory(study)
 add_subdirectory(app)
 add_subdirectory(assets)
 

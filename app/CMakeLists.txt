@@ -5,15 +5,9 @@ daasim_add_module(app
           src/detect_command.cc src/run_command.cc src/train_command.cc
           src/sweep_command.cc src/report_command.cc
           src/export_command.cc src/score_command.cc
-  DEPS daasim::pipeline daasim::core daasim::detector daasim::sim daasim::render daasim::eval
+  DEPS daasim::study daasim::pipeline daasim::core daasim::detector daasim::sim daasim::render daasim::eval
        daasim::scenarios ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 target_include_directories(daasim_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 add_executable(daasim src/main.cc)
 target_link_libraries(daasim PRIVATE daasim::app daasim_options)
-# Sweeps: the results folder (shared by sweep, merge and report) and MPI when found.
-target_sources(daasim_app PRIVATE src/sweep_results.cc)
-if(DAASIM_WITH_MPI AND MPI_C_FOUND)
-  target_link_libraries(daasim_app PRIVATE MPI::MPI_C)
-  target_compile_definitions(daasim_app PRIVATE DAASIM_WITH_MPI)
-endif()
