@@ -1,7 +1,6 @@
 // daasim run / schema / render: the scenario-driven commands.
 
 #include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -12,6 +11,7 @@
 #include "daasim/detector/cv_interop.h"
 #include "daasim/eval/metrics.h"
 #include "daasim/pipeline/frame_maker.h"
+#include "daasim/pipeline/json_file.h"
 #include "daasim/pipeline/run.h"
 #include "daasim/scenarios/scenario.h"
 
@@ -45,15 +45,6 @@ scenarios::ScenarioConfig LoadOrDefault(const ParsedArgs& a) {
   return scenarios::LoadScenarioFile(a.positional()[0]);
 }
 
-nlohmann::json ReadJson(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw Error("cannot open file", "", path);
-  try {
-    return nlohmann::json::parse(f);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("not valid JSON: ") + e.what(), "", path);
-  }
-}
 
 // The P_T definition a summary's ΔDSNR used: recorded since 0.2.0; before, the inputs
 // echo names it if it was set, and otherwise it was the mean.
@@ -152,7 +143,7 @@ int RunCommand(const std::vector<std::string>& args) {
   options.pipelined = !a.Has("--serial");
   options.detector_threads = a.GetInt("--threads", 1, 1, 64);
   if (auto path = a.Get("--calibration")) {
-    const nlohmann::json j = ReadJson(*path);
+    const nlohmann::json j = pipeline::ReadJsonFile(*path);
     for (const char* algo : {"hmm", "viterbi"}) {
       if (!j.contains("thresholds") || !j["thresholds"].contains(algo) ||
           !j["thresholds"][algo].is_number()) {
@@ -163,7 +154,7 @@ int RunCommand(const std::vector<std::string>& args) {
     config.detector.viterbi_threshold = j["thresholds"]["viterbi"].get<double>();
   }
   if (auto path = a.Get("--baseline")) {
-    const nlohmann::json j = ReadJson(*path);
+    const nlohmann::json j = pipeline::ReadJsonFile(*path);
     const std::string baseline_pt = SummaryTargetValue(j);
     const std::string run_pt = eval::TargetValueName(config.eval.target_value);
     if (baseline_pt != run_pt) {

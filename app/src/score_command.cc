@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -84,14 +85,14 @@ int ScoreCommand(const std::vector<std::string>& args) {
   required.min_encounter_detection_rate = a.GetDouble("--min-encounter-detection-rate", kNaN, 0, 1);
 
   const std::string truth_path = a.GetString("--truth", "") + "/groundtruth.json";
-  const pipeline::GroundTruth truth = pipeline::ParseGroundTruth(
-      pipeline::ReadInputFile(truth_path,
-                              "cannot open file (is --truth a folder written by daasim export?)"),
-      truth_path);
+  if (!std::filesystem::exists(truth_path)) {
+    throw Error("no such file (is --truth a folder written by daasim export?)", "", truth_path);
+  }
+  const pipeline::GroundTruth truth = pipeline::ReadGroundTruthFile(truth_path);
   const std::vector<eval::TruthSample> samples = pipeline::TruthSamples(truth);
   const std::string det_path = a.GetString("--detections", "");
   const eval::DetectionsTable dets = eval::ParseDetectionsCsv(
-      pipeline::ReadInputFile(det_path), det_path, samples, truth.metadata.every);
+      ReadFile(det_path), det_path, samples, truth.metadata.every);
   const double fps = truth.metadata.frame_rate_hz;
   const eval::ExternalScore r = eval::ScoreDetections(samples, dets.per_frame, fps, s);
   const int rows = dets.rows;

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "daasim/core/error.h"
+#include "daasim/core/files.h"
 #include "daasim/core/version.h"
 #include "daasim/pipeline/json_file.h"
 
@@ -275,7 +276,7 @@ GroundTruth ParseGroundTruth(std::string_view text, const std::string& path) {
 }
 
 GroundTruth ReadGroundTruthFile(const std::string& path) {
-  return ParseGroundTruth(ReadInputFile(path), path);
+  return ParseGroundTruth(ReadFile(path), path);
 }
 
 std::vector<eval::TruthSample> TruthSamples(const GroundTruth& truth) {

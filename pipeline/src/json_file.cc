@@ -1,24 +1,10 @@
 #include "daasim/pipeline/json_file.h"
 
-#include <filesystem>
-#include <fstream>
 
 #include "daasim/core/error.h"
+#include "daasim/core/files.h"
 
 namespace daasim::pipeline {
-
-std::string ReadInputFile(const std::string& path, const std::string& cannot_open) {
-  std::error_code ec;
-  // An ifstream opens a directory and then throws from inside the read.
-  if (std::filesystem::is_directory(path, ec)) throw Error("is a directory, not a file", "", path);
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(cannot_open, "", path);
-  std::string text;
-  char buf[1 << 16];
-  while (f.read(buf, sizeof(buf)) || f.gcount() > 0) text.append(buf, f.gcount());
-  if (f.bad()) throw Error("read failed", "", path);
-  return text;
-}
 
 nlohmann::json ParseJson(std::string_view text, const std::string& where) {
   // depth counts the containers already open around the value that starts.
@@ -41,7 +27,7 @@ nlohmann::json ParseJson(std::string_view text, const std::string& where) {
 }
 
 nlohmann::json ReadJsonFile(const std::string& path) {
-  return ParseJson(ReadInputFile(path), path);
+  return ParseJson(ReadFile(path), path);
 }
 
 }  // namespace daasim::pipeline

@@ -389,11 +389,11 @@ TEST_F(ExportScoreTest, BadInputExitsTwoWithOneLine) {
   auto missing =
       RunCommand(kExe + " score --truth " + D("nowhere") + " --detections " + D("bad1.csv"));
   EXPECT_EQ(missing.exit_code, 2);
-  EXPECT_THAT(missing.output, HasSubstr("nowhere/groundtruth.json: cannot open file"));
+  EXPECT_THAT(missing.output, HasSubstr("nowhere/groundtruth.json: no such file"));
   EXPECT_EQ(Lines(missing.output), 1) << missing.output;
   auto no_det = RunCommand(kExe + " score" + exp + " --detections " + D("none.csv"));
   EXPECT_EQ(no_det.exit_code, 2);
-  EXPECT_THAT(no_det.output, HasSubstr("none.csv: cannot open file"));
+  EXPECT_THAT(no_det.output, HasSubstr("none.csv: no such file"));
   auto no_flag = RunCommand(kExe + " score" + exp);
   EXPECT_EQ(no_flag.exit_code, 2);
   EXPECT_THAT(no_flag.output, HasSubstr("--detections: is required"));
@@ -444,7 +444,7 @@ TEST_F(ExportScoreTest, BadTruthFilesExitTwoWithOneLine) {
   fs::create_directories(D("dirgt/groundtruth.json"));
   auto dir = score("dirgt");
   EXPECT_EQ(dir.exit_code, 2) << dir.output;
-  EXPECT_THAT(dir.output, HasSubstr("dirgt/groundtruth.json: is a directory, not a file"));
+  EXPECT_THAT(dir.output, HasSubstr("dirgt/groundtruth.json: is a directory, expected a file"));
   EXPECT_EQ(Lines(dir.output), 1) << dir.output;
   // A flight that is not an object: nlohmann's type_error escaped.
   fs::create_directories(D("numgt"));
@@ -457,7 +457,7 @@ TEST_F(ExportScoreTest, BadTruthFilesExitTwoWithOneLine) {
   // The detections file a directory.
   auto det_dir = RunCommand(kExe + " score --truth " + D("exp") + " --detections " + D("dirgt"));
   EXPECT_EQ(det_dir.exit_code, 2) << det_dir.output;
-  EXPECT_THAT(det_dir.output, HasSubstr("dirgt: is a directory, not a file"));
+  EXPECT_THAT(det_dir.output, HasSubstr("dirgt: is a directory, expected a file"));
 }
 
 // The window rule on a hand-made truth: 14 frames in view at ranges 1400, 1300, ... m.

@@ -249,16 +249,16 @@ TEST(JsonFileTest, ADirectoryOrAMissingFileIsOneError) {
   const std::string dir = ::testing::TempDir() + "/json_file_test_dir";
   std::filesystem::create_directories(dir);
   try {
-    ReadInputFile(dir);
+    ReadJsonFile(dir);
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), dir + ": is a directory, not a file");
+    EXPECT_EQ(std::string(e.what()), dir + ": is a directory, expected a file");
   }
   try {
     ReadJsonFile(dir + "/missing.json");
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), dir + "/missing.json: cannot open file");
+    EXPECT_EQ(std::string(e.what()), dir + "/missing.json: no such file");
   }
   std::filesystem::remove_all(dir);
 }

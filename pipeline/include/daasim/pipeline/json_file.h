@@ -15,17 +15,13 @@ namespace daasim::pipeline {
 // At most this many arrays/objects inside one another (the top-level value counts).
 inline constexpr int kMaxJsonDepth = 64;
 
-// The whole file. Error(cannot_open, "", path) when it cannot be opened; an Error naming
-// the path when it is a directory or reading fails.
-std::string ReadInputFile(const std::string& path,
-                          const std::string& cannot_open = "cannot open file");
-
 // Parses JSON text; `where` (a path) prefixes every error. Malformed text: "not valid
 // JSON: <nlohmann's message>"; nesting deeper than kMaxJsonDepth: "not valid JSON:
 // nested deeper than 64 arrays/objects".
 nlohmann::json ParseJson(std::string_view text, const std::string& where);
 
-// ParseJson(ReadInputFile(path), path).
+// ParseJson(ReadFile(path), path) (core/files.h: a missing file, a directory, a failed
+// read are one Error naming the path).
 nlohmann::json ReadJsonFile(const std::string& path);
 
 }  // namespace daasim::pipeline
