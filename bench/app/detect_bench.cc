@@ -12,7 +12,6 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <thread>
 
 #include "bench_stats.h"
 #include "daasim/detector/cv_interop.h"
@@ -64,7 +63,9 @@ void OpenCvCmo(const cv::Mat& src, cv::Mat* y) {
   cv::min(cmo[0], cmo[1], *y);
 }
 
-void DetectAgainstOpenCvCmo(benchmark::State& state, bool serial) {
+// threads: 1 = everything on the calling thread; 2 = decoding ahead on a second thread,
+// the filters one after the other; 3 = decoding ahead and the filters side by side.
+void DetectAgainstOpenCvCmo(benchmark::State& state, int threads) {
   const std::string frames = FrameFolder();
   std::vector<cv::Mat> decoded;
   for (const auto& e : fs::directory_iterator(frames)) {
@@ -74,9 +75,8 @@ void DetectAgainstOpenCvCmo(benchmark::State& state, bool serial) {
   DetectOptions options;
   options.out_dir = out.string();
   options.quiet = true;
-  const bool spare_core = std::thread::hardware_concurrency() >= 2;
-  options.detectors.concurrent = !serial && spare_core;
-  options.overlap_decode = !serial && spare_core;
+  options.overlap_decode = threads >= 2;
+  options.detectors.concurrent = threads >= 3;
   const detector::LikelihoodTable table = detector::LikelihoodTable::Default();
   using Clock = std::chrono::steady_clock;
   double whole_s = 0, cmo_s = 0;
@@ -102,11 +102,17 @@ void DetectAgainstOpenCvCmo(benchmark::State& state, bool serial) {
   fs::remove_all(out);
 }
 
-void BM_DetectBothWholeProcess(benchmark::State& state) { DetectAgainstOpenCvCmo(state, false); }
-BENCHMARK(BM_DetectBothWholeProcess)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
-
-void BM_DetectBothSerial(benchmark::State& state) { DetectAgainstOpenCvCmo(state, true); }
-BENCHMARK(BM_DetectBothSerial)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+void BM_DetectBoth(benchmark::State& state) {
+  DetectAgainstOpenCvCmo(state, static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_DetectBoth)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 }  // namespace
 }  // namespace daasim::pipeline
