@@ -446,8 +446,8 @@ std::string ScenarioDocMarkdown() {
       return s;
     };
     md += "| `" + r.key + "` | " + cell(r.type) + " | " + r.unit + " | " +
-          (r.default_value.empty() ? "" : "`" + cell(r.default_value) + "`") + " | " + r.range +
-          " | " + cell(r.doc) + " |\n";
+          (r.default_value.empty() ? "" : "`" + cell(r.default_value) + "`") + " | " +
+          (r.range.IsAny() ? "" : r.range.ToString()) + " | " + cell(r.doc) + " |\n";
   }
   return md;
 }

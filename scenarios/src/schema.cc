@@ -20,6 +20,17 @@ std::string FormatDouble(double v) {
   return s;
 }
 
+std::string ChoicesText(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : "|") + n;
+  return s;
+}
+
+bool Range::IsAny() const {
+  return min == -std::numeric_limits<double>::infinity() &&
+         max == std::numeric_limits<double>::infinity();
+}
+
 bool Range::Contains(double v) const {
   if (min_exclusive ? !(v > min) : !(v >= min)) return false;
   if (max_exclusive ? !(v < max) : !(v <= max)) return false;

@@ -67,64 +67,54 @@ const DocRow& CheckKey(const std::string& key, const std::string& where) {
   return it->second;
 }
 
-Range ParseRangeText(const std::string& s) {
-  Range r;
-  if (s.size() < 5) return r;
-  const size_t comma = s.find(", ");
-  if (comma == std::string::npos) return r;
-  auto num = [](const std::string& t) {
-    if (t == "inf") return std::numeric_limits<double>::infinity();
-    if (t == "-inf") return -std::numeric_limits<double>::infinity();
-    return std::stod(t);
-  };
-  r.min = num(s.substr(1, comma - 1));
-  r.max = num(s.substr(comma + 2, s.size() - comma - 3));
-  r.min_exclusive = s.front() == '(' && !std::isinf(r.min);
-  r.max_exclusive = s.back() == ')' && !std::isinf(r.max);
-  return r;
-}
-
-bool IsEnumType(const std::string& type) {
-  return type.find('|') != std::string::npos && type.rfind("list", 0) != 0;
-}
-
 // Checks one value against the key's type and range (what can be checked without the rest
 // of the scenario); `where` is the value's place in the sweep file.
 void CheckValue(const DocRow& row, const YAML::Node& v, const std::string& where) {
   const std::string what = row.key + ": ";
-  if (row.type == "number" || row.type == "integer") {
-    if (!v.IsScalar()) throw Error(what + "expected a " + row.type, "a list or map", where);
-    double x = 0;
-    try {
-      x = v.as<double>();
-    } catch (const YAML::Exception&) {
-      throw Error(what + "expected a " + row.type, v.Scalar(), where);
+  switch (row.kind) {
+    case ValueKind::kNumber:
+    case ValueKind::kInteger: {
+      if (!v.IsScalar()) throw Error(what + "expected a " + row.type, "a list or map", where);
+      double x = 0;
+      try {
+        x = v.as<double>();
+      } catch (const YAML::Exception&) {
+        throw Error(what + "expected a " + row.type, v.Scalar(), where);
+      }
+      if (!std::isfinite(x)) throw Error(what + "expected a finite number", v.Scalar(), where);
+      if (row.kind == ValueKind::kInteger && x != std::floor(x)) {
+        throw Error(what + "expected an integer", v.Scalar(), where);
+      }
+      if (!row.range.Contains(x)) {
+        throw Error(what + "expected a value in " + row.range.ToString(), v.Scalar(), where);
+      }
+      break;
     }
-    if (!std::isfinite(x)) throw Error(what + "expected a finite number", v.Scalar(), where);
-    if (row.type == "integer" && x != std::floor(x)) {
-      throw Error(what + "expected an integer", v.Scalar(), where);
+    case ValueKind::kBool: {
+      bool b = false;
+      if (!v.IsScalar() || !YAML::convert<bool>::decode(v, b)) {
+        throw Error(what + "expected a bool", NodeText(v), where);
+      }
+      break;
     }
-    if (!row.range.empty()) {
-      const Range r = ParseRangeText(row.range);
-      if (!r.Contains(x)) throw Error(what + "expected a value in " + row.range, v.Scalar(), where);
+    case ValueKind::kEnum: {
+      const std::string s = v.IsScalar() ? v.Scalar() : NodeText(v);
+      if (std::find(row.choices.begin(), row.choices.end(), s) == row.choices.end()) {
+        throw Error(
+            what + "expected one of " + ChoicesText(row.choices) + DidYouMean(s, row.choices), s,
+            where);
+      }
+      break;
     }
-  } else if (row.type == "bool") {
-    bool b = false;
-    if (!v.IsScalar() || !YAML::convert<bool>::decode(v, b)) {
-      throw Error(what + "expected a bool", NodeText(v), where);
-    }
-  } else if (IsEnumType(row.type)) {
-    std::vector<std::string> names;
-    std::stringstream ss(row.type);
-    for (std::string n; std::getline(ss, n, '|');) names.push_back(n);
-    const std::string s = v.IsScalar() ? v.Scalar() : NodeText(v);
-    if (std::find(names.begin(), names.end(), s) == names.end()) {
-      throw Error(what + "expected one of " + row.type + DidYouMean(s, names), s, where);
-    }
-  } else if (row.type == "string") {
-    if (!v.IsScalar()) throw Error(what + "expected a string", NodeText(v), where);
-  } else if (row.type.rfind("list", 0) == 0) {
-    if (!v.IsSequence()) throw Error(what + "expected a list", NodeText(v), where);
+    case ValueKind::kString:
+      if (!v.IsScalar()) throw Error(what + "expected a string", NodeText(v), where);
+      break;
+    case ValueKind::kNumbers:
+    case ValueKind::kListOfMaps:
+      if (!v.IsSequence()) throw Error(what + "expected a list", NodeText(v), where);
+      break;
+    case ValueKind::kMap:  // checked by the scenario loader when the case is built
+      break;
   }
 }
 
@@ -161,7 +151,7 @@ NewParameterResult NewParameter(const std::string& key, const std::string& file,
   p.key = key;
   p.where = Where(file, key_node);
   const DocRow& row = CheckKey(key, p.where);
-  p.integer = row.type == "integer";
+  p.integer = row.kind == ValueKind::kInteger;
   return {std::move(p), row};
 }
 
@@ -238,7 +228,7 @@ SweepParameter ParseRandom(const std::string& key, const YAML::Node& v, const st
                   arg_where);
   };
   auto numeric = [&]() {
-    if (row.type != "number" && row.type != "integer") {
+    if (row.kind != ValueKind::kNumber && row.kind != ValueKind::kInteger) {
       throw Error(dist + " draws numbers; " + row.key + " is a " + row.type + " (use choice)", "",
                   arg_where);
     }
@@ -301,10 +291,6 @@ SweepParameter ParseRandom(const std::string& key, const YAML::Node& v, const st
   }
   return p;
 }
-
-struct PartSource {
-  YAML::Node node;  // the top level or one parts[] entry
-};
 
 const std::vector<std::string> kTopKeys = {"name", "description", "base",   "seed", "repetitions",
                                            "set",  "grid",        "random", "link", "parts"};

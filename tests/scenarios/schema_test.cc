@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
+
 namespace daasim::scenarios {
 namespace {
 
@@ -110,10 +113,39 @@ TEST(SchemaTest, DocumentListsEveryKeyWithDefault) {
   for (const auto& r : rows) {
     if (r.key == "inner.speed_mps") {
       EXPECT_EQ(r.default_value, "20");
-      EXPECT_EQ(r.range, "(0, inf)");
+      EXPECT_EQ(r.range.ToString(), "(0, inf)");
       EXPECT_EQ(r.unit, "m/s");
     }
   }
+}
+
+// The sweep loader checks values by these fields, so they must say what the loader does.
+TEST(SchemaTest, DocumentRowsCarryTypedRangesAndChoices) {
+  std::vector<DocRow> rows;
+  const Outer defaults;
+  MakeSchema().Document(rows, defaults, "");
+  std::map<std::string, DocRow> by_key;
+  for (const auto& r : rows) by_key[r.key] = r;
+  const DocRow& speed = by_key.at("inner.speed_mps");
+  EXPECT_EQ(speed.kind, ValueKind::kNumber);
+  EXPECT_EQ(speed.range.min, 0);
+  EXPECT_TRUE(speed.range.min_exclusive);
+  EXPECT_TRUE(std::isinf(speed.range.max));
+  const DocRow& frames = by_key.at("frames");
+  EXPECT_EQ(frames.kind, ValueKind::kInteger);
+  EXPECT_EQ(frames.range.min, 1);
+  EXPECT_FALSE(frames.range.min_exclusive);
+  EXPECT_EQ(by_key.at("seed").kind, ValueKind::kInteger);
+  EXPECT_TRUE(by_key.at("seed").range.IsAny());
+  const DocRow& level = by_key.at("level");
+  EXPECT_EQ(level.kind, ValueKind::kEnum);
+  EXPECT_EQ(level.choices, (std::vector<std::string>{"low", "high"}));
+  EXPECT_EQ(level.type, "low|high");
+  EXPECT_EQ(by_key.at("video").kind, ValueKind::kBool);
+  EXPECT_EQ(by_key.at("name").kind, ValueKind::kString);
+  EXPECT_EQ(by_key.at("inner.p").kind, ValueKind::kNumbers);
+  EXPECT_EQ(by_key.at("inner").kind, ValueKind::kMap);
+  EXPECT_EQ(by_key.at("points").kind, ValueKind::kListOfMaps);
 }
 
 }  // namespace

@@ -184,6 +184,21 @@ TEST(SweepTest, BadFilesGiveFileLineErrors) {
   EXPECT_THAT(LoadError("link: {jitter.min_px: jitter.max_px}\n"), HasSubstr("link source"));
 }
 
+// Values are checked by the schema's typed ranges and names (not by re-reading its text).
+TEST(SweepTest, ValuesAreCheckedAgainstTheSchemasRanges) {
+  EXPECT_THAT(LoadError("grid:\n  jitter.extreme_max_px: [5, 4]\n"),
+              HasSubstr("t.yaml:2:30: grid.jitter.extreme_max_px: jitter.extreme_max_px: "
+                        "expected a value in (4, inf) (got 4)"));
+  EXPECT_THAT(LoadError("set:\n  max_frames: -1\n"), HasSubstr("expected a value in [0, inf)"));
+  EXPECT_THAT(LoadError("random:\n  eval.target_value: {choice: [mean, average]}\n"),
+              HasSubstr("eval.target_value: expected one of mean|peak (got average)"));
+  EXPECT_THAT(
+      LoadError("random:\n  jitter.level: {uniform: [0, 1]}\n"),
+      HasSubstr("uniform draws numbers; jitter.level is a none|low|moderate|extreme|custom"));
+  EXPECT_EQ(LoadError("grid:\n  jitter.extreme_max_px: [4.5]\n  detector.cmo.length: [3, 63]\n"),
+            "");
+}
+
 TEST(SweepTest, HashChangesWithTheFile) {
   EXPECT_EQ(Load(kGrid).Hash(), Load(kGrid).Hash());
   EXPECT_NE(Load(kGrid).Hash(), Load(std::string(kGrid) + "# changed\n").Hash());

@@ -22,6 +22,9 @@
 
 namespace daasim::scenarios {
 
+// "a|b|c": how an enum's names are shown (its type in the docs, its error messages).
+std::string ChoicesText(const std::vector<std::string>& names);
+
 // Where a node came from: "file.yaml:12:5" (1-based line and column).
 std::string Where(const std::string& file, const YAML::Node& node);
 // Shortest text that reads back to exactly `v`.
@@ -37,11 +40,19 @@ struct Range {
   static Range Between(double lo, double hi) { return {lo, hi}; }
   static Range Open(double lo, double hi) { return {lo, hi, true, true}; }
   bool Contains(double v) const;
+  bool IsAny() const;
   std::string ToString() const;  // "[0, 1]", "(0, inf)"
 };
 
+// What a key takes; code that checks values (the sweep loader) goes by this and the typed
+// fields of DocRow, never by its display text.
+enum class ValueKind { kNumber, kInteger, kBool, kString, kEnum, kNumbers, kMap, kListOfMaps };
+
 struct DocRow {
-  std::string key, type, unit, default_value, range, doc;
+  std::string key, type, unit, default_value, doc;  // type: display text ("integer", "a|b")
+  ValueKind kind = ValueKind::kMap;
+  Range range;                       // kNumber, kInteger: the allowed values
+  std::vector<std::string> choices;  // kEnum: the names, in schema order
 };
 
 struct LoadContext {
@@ -80,25 +91,22 @@ class Schema {
     f->doc = doc;
     f->range = range;
     f->type = TypeName<V>();
+    f->kind = KindOf<V>();
     f->load = [member, range, key](const YAML::Node& n, T& obj, const LoadContext& ctx,
                                    const std::string& path) {
       Access(member, obj) = ParseScalar<V>(n, ctx, path, range);
     };
     f->emit = [member](YAML::Emitter& out, const T& obj) { out << ScalarText(Access(member, obj)); };
-    f->document = [member, fp = f.get()](std::vector<DocRow>& rows, const T& defaults, const std::string& path) {
-      rows.push_back({path, fp->type, fp->unit, ScalarText(Access(member, defaults)),
-                      fp->range.min == -std::numeric_limits<double>::infinity() &&
-                              fp->range.max == std::numeric_limits<double>::infinity()
-                          ? ""
-                          : fp->range.ToString(),
-                      fp->doc});
+    f->document = [member, fp = f.get()](std::vector<DocRow>& rows, const T& defaults,
+                                         const std::string& path) {
+      rows.push_back(fp->Row(path, ScalarText(Access(member, defaults))));
     };
     fields_.push_back(f);
     return *this;
   }
 
-  // (Document lambdas hold a raw Field pointer: the Field owns them, and a shared_ptr
-  // capture would be a reference cycle that never frees.)
+  // (Lambdas that read their Field hold a raw pointer to it: the Field owns them, and a
+  // shared_ptr capture would be a reference cycle that never frees.)
 
   // A list of numbers (e.g. a 3-vector) of fixed length `size` (0: any length).
   template <class M>
@@ -109,6 +117,7 @@ class Schema {
     f->unit = unit;
     f->doc = doc;
     f->type = size ? "list of " + std::to_string(size) + " numbers" : "list of numbers";
+    f->kind = ValueKind::kNumbers;
     f->load = [member, size](const YAML::Node& n, T& obj, const LoadContext& ctx,
                              const std::string& path) {
       if (!n.IsSequence() || (size && n.size() != size)) {
@@ -131,7 +140,7 @@ class Schema {
     f->document = [member, fp = f.get()](std::vector<DocRow>& rows, const T& d, const std::string& path) {
       std::string s = "[";
       for (double x : Access(member, d)) s += (s.size() > 1 ? ", " : "") + FormatDouble(x);
-      rows.push_back({path, fp->type, fp->unit, s + "]", "", fp->doc});
+      rows.push_back(fp->Row(path, s + "]"));
     };
     fields_.push_back(f);
     return *this;
@@ -144,21 +153,19 @@ class Schema {
     auto f = std::make_shared<Field>();
     f->key = key;
     f->doc = doc;
-    std::string choices;
-    for (const auto& [name, value] : names) choices += (choices.empty() ? "" : "|") + name;
-    f->type = choices;
-    f->load = [member, names, choices](const YAML::Node& n, T& obj, const LoadContext& ctx,
-                                       const std::string& path) {
+    for (const auto& [name, value] : names) f->choices.push_back(name);
+    f->type = ChoicesText(f->choices);
+    f->kind = ValueKind::kEnum;
+    f->load = [member, names, fp = f.get()](const YAML::Node& n, T& obj, const LoadContext& ctx,
+                                            const std::string& path) {
       const std::string s = ParseScalar<std::string>(n, ctx, path, Range::Any());
-      std::vector<std::string> all;
       for (const auto& [name, value] : names) {
         if (name == s) {
           Access(member, obj) = value;
           return;
         }
-        all.push_back(name);
       }
-      throw Error("expected one of " + choices + DidYouMean(s, all), s,
+      throw Error("expected one of " + fp->type + DidYouMean(s, fp->choices), s,
                   Where(ctx.file, n) + ": " + path);
     };
     auto name_of = [names](E e) {
@@ -168,8 +175,9 @@ class Schema {
       return std::string("?");
     };
     f->emit = [member, name_of](YAML::Emitter& out, const T& obj) { out << name_of(Access(member, obj)); };
-    f->document = [member, name_of, fp = f.get()](std::vector<DocRow>& rows, const T& d, const std::string& path) {
-      rows.push_back({path, fp->type, "", name_of(Access(member, d)), "", fp->doc});
+    f->document = [member, name_of, fp = f.get()](std::vector<DocRow>& rows, const T& d,
+                                                  const std::string& path) {
+      rows.push_back(fp->Row(path, name_of(Access(member, d))));
     };
     fields_.push_back(f);
     return *this;
@@ -182,11 +190,13 @@ class Schema {
     f->key = key;
     f->doc = sub.doc();
     f->type = "map";
+    f->kind = ValueKind::kMap;
     f->load = [member, sub](const YAML::Node& n, T& obj, const LoadContext& ctx,
                             const std::string& path) { sub.Load(n, Access(member, obj), ctx, path); };
     f->emit = [member, sub](YAML::Emitter& out, const T& obj) { sub.Emit(out, Access(member, obj)); };
-    f->document = [member, sub, fp = f.get()](std::vector<DocRow>& rows, const T& d, const std::string& path) {
-      rows.push_back({path, "map", "", "", "", fp->doc});
+    f->document = [member, sub, fp = f.get()](std::vector<DocRow>& rows, const T& d,
+                                              const std::string& path) {
+      rows.push_back(fp->Row(path, ""));
       sub.Document(rows, Access(member, d), path);
     };
     fields_.push_back(f);
@@ -200,6 +210,7 @@ class Schema {
     f->key = key;
     f->doc = sub.doc();
     f->type = "list of maps";
+    f->kind = ValueKind::kListOfMaps;
     f->load = [member, sub](const YAML::Node& n, T& obj, const LoadContext& ctx,
                             const std::string& path) {
       if (!n.IsSequence()) throw Error("expected a list", Dump(n), Where(ctx.file, n) + ": " + path);
@@ -214,9 +225,9 @@ class Schema {
       for (const auto& item : Access(member, obj)) sub.Emit(out, item);
       out << YAML::EndSeq;
     };
-    f->document = [member, sub, fp = f.get()](std::vector<DocRow>& rows, const T& d, const std::string& path) {
-      rows.push_back({path, "list of maps", "", std::to_string(Access(member, d).size()) + " items", "",
-                      fp->doc});
+    f->document = [member, sub, fp = f.get()](std::vector<DocRow>& rows, const T& d,
+                                              const std::string& path) {
+      rows.push_back(fp->Row(path, std::to_string(Access(member, d).size()) + " items"));
       S item{};
       if (!Access(member, d).empty()) item = Access(member, d)[0];
       sub.Document(rows, item, path + "[]");
@@ -256,13 +267,11 @@ class Schema {
     for (const auto& f : fields_) {
       out << YAML::Key << f->key << YAML::Value;
       f->emit(out, obj);
+      // Maps and lists carry their doc in the key reference, not as a comment.
+      if (f->kind == ValueKind::kMap || f->kind == ValueKind::kListOfMaps) continue;
       std::string comment = f->unit.empty() ? "" : "[" + f->unit + "]";
-      if (f->type != "map" && f->type != "list of maps" && !f->doc.empty()) {
-        comment += (comment.empty() ? "" : " ") + f->doc;
-      }
-      if (!comment.empty() && f->type != "map" && f->type != "list of maps") {
-        out << YAML::Comment(comment);
-      }
+      if (!f->doc.empty()) comment += (comment.empty() ? "" : " ") + f->doc;
+      if (!comment.empty()) out << YAML::Comment(comment);
     }
     out << YAML::EndMap;
   }
@@ -274,7 +283,12 @@ class Schema {
  private:
   struct Field {
     std::string key, unit, doc, type;
+    ValueKind kind = ValueKind::kMap;
     Range range;
+    std::vector<std::string> choices;
+    DocRow Row(const std::string& path, std::string default_value) const {
+      return {path, type, unit, std::move(default_value), doc, kind, range, choices};
+    }
     std::function<void(const YAML::Node&, T&, const LoadContext&, const std::string&)> load;
     std::function<void(YAML::Emitter&, const T&)> emit;
     std::function<void(std::vector<DocRow>&, const T&, const std::string&)> document;
@@ -288,11 +302,30 @@ class Schema {
   }
 
   template <class V>
+  static ValueKind KindOf() {
+    if constexpr (std::is_same_v<V, bool>) {
+      return ValueKind::kBool;
+    } else if constexpr (std::is_same_v<V, std::string>) {
+      return ValueKind::kString;
+    } else if constexpr (std::is_integral_v<V>) {
+      return ValueKind::kInteger;
+    } else {
+      return ValueKind::kNumber;
+    }
+  }
+
+  template <class V>
   static std::string TypeName() {
-    if constexpr (std::is_same_v<V, bool>) return "bool";
-    else if constexpr (std::is_same_v<V, std::string>) return "string";
-    else if constexpr (std::is_integral_v<V>) return "integer";
-    else return "number";
+    switch (KindOf<V>()) {
+      case ValueKind::kBool:
+        return "bool";
+      case ValueKind::kString:
+        return "string";
+      case ValueKind::kInteger:
+        return "integer";
+      default:
+        return "number";
+    }
   }
 
   static std::string WithArticle(const std::string& type) {
