@@ -142,22 +142,23 @@ std::string SizeText(int w, int h) { return std::to_string(w) + "x" + std::to_st
 // ---------------------------------------------------------------------------------------
 // Configuration and patches
 
-void HmmConfig::Validate() const {
-  DAASIM_REQUIRE(patch_radius >= 1 && patch_radius <= 3, "HmmConfig.patch_radius", patch_radius,
-                 "must be 1, 2 or 3 (3x3, 5x5 or 7x7 transition patch)");
+void HmmConfig::Validate(std::string_view where) const {
+  const auto field = [&](const char* name) { return std::string(where) + "." + name; };
+  DAASIM_REQUIRE(patch_radius >= 1 && patch_radius <= kHmmMaxPatchRadius, field("patch_radius"),
+                 patch_radius, "must be 1, 2 or 3 (3x3, 5x5 or 7x7 transition patch)");
   DAASIM_REQUIRE(std::isfinite(patch_bias_px) && std::abs(patch_bias_px) <= patch_radius,
-                 "HmmConfig.patch_bias_px", patch_bias_px,
+                 field("patch_bias_px"), patch_bias_px,
                  "must be finite with |bias| <= patch_radius");
   DAASIM_REQUIRE(patch_sigma_px == 0 || (std::isfinite(patch_sigma_px) && patch_sigma_px >= 0.05 &&
                                          patch_sigma_px <= 10),
-                 "HmmConfig.patch_sigma_px", patch_sigma_px,
+                 field("patch_sigma_px"), patch_sigma_px,
                  "must be 0 (means patch_radius / 2) or in [0.05, 10]");
   DAASIM_REQUIRE(std::isfinite(ewma_length) && ewma_length >= 1 && ewma_length <= 1e6,
-                 "HmmConfig.ewma_length", ewma_length, "must be in [1, 1e6]");
-  DAASIM_REQUIRE(std::isfinite(eta0), "HmmConfig.eta0", eta0, "must be finite");
+                 field("ewma_length"), ewma_length, "must be in [1, 1e6]");
+  DAASIM_REQUIRE(std::isfinite(eta0), field("eta0"), eta0, "must be finite");
   DAASIM_REQUIRE(std::isfinite(floor_relative) && floor_relative > 0 && floor_relative <= 1e-2,
-                 "HmmConfig.floor_relative", floor_relative, "must be in (0, 1e-2]");
-  DAASIM_REQUIRE(num_threads >= 1 && num_threads <= 64, "HmmConfig.num_threads", num_threads,
+                 field("floor_relative"), floor_relative, "must be in (0, 1e-2]");
+  DAASIM_REQUIRE(num_threads >= 1 && num_threads <= 64, field("num_threads"), num_threads,
                  "must be in 1..64");
 }
 

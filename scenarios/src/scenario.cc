@@ -245,9 +245,12 @@ Schema<DetectorSettings> DetectorSchema() {
             Range::Between(3, 63));
   Schema<detector::HmmConfig> hmm("HMM filter bank");
   hmm.Value("patch_radius", &detector::HmmConfig::patch_radius, "px",
-            "transition patch radius: 1, 2 (5x5) or 3", Range::Between(1, 3));
+            "transition patch radius: 1, 2 (5x5) or 3",
+            Range::Between(1, detector::kHmmMaxPatchRadius));
+  // The bound the detector enforces with any radius; Validate checks the radius in use.
   hmm.Value("patch_bias_px", &detector::HmmConfig::patch_bias_px, "px/frame",
-            "mean motion of each quadrant's patch", Range::AtLeast(0));
+            "mean motion of each quadrant's patch",
+            Range::Between(0, detector::kHmmMaxPatchRadius));
   hmm.Value("patch_sigma_px", &detector::HmmConfig::patch_sigma_px, "px",
             "patch spread (0: radius/2)", Range::AtLeast(0));
   hmm.Value("ewma_length", &detector::HmmConfig::ewma_length, "frames",
@@ -382,7 +385,7 @@ void ScenarioConfig::Validate() const {
   v.intrinsics = {};
   v.Validate("scene");
   detector.cmo.Validate();
-  detector.hmm.Validate();
+  detector.hmm.Validate("detector.hmm");
   detector.viterbi.Validate();
   eval.Validate();
   DAASIM_REQUIRE(sim.camera.k1 == 0 && sim.camera.k2 == 0, "camera.k1/k2", sim.camera.k1,

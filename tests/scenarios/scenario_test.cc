@@ -75,6 +75,31 @@ TEST(ScenarioTest, BadInputNamesFileLineAndKeyPath) {
               HasSubstr("scene.atmosphere.visibility_km"));
 }
 
+// The schema admitted any bias >= 0 and HmmConfig::Validate then refused it under its own
+// name (HmmConfig.patch_bias_px), not the scenario's key.
+TEST(ScenarioTest, HmmValuesTheDetectorRefusesAreRefusedUnderTheirKey) {
+  EXPECT_EQ(ErrorOf("detector:\n  hmm:\n    patch_bias_px: 5\n"),
+            "s.yaml:3:20: detector.hmm.patch_bias_px: expected a value in [0, 3] (got 5)");
+  EXPECT_EQ(
+      ErrorOf("detector:\n  hmm:\n    patch_radius: 1\n    patch_bias_px: 2\n"),
+      "s.yaml: detector.hmm.patch_bias_px: must be finite with |bias| <= patch_radius (got 2)");
+  EXPECT_EQ(ErrorOf("detector:\n  hmm:\n    patch_sigma_px: 0.01\n"),
+            "s.yaml: detector.hmm.patch_sigma_px: must be 0 (means patch_radius / 2) or in "
+            "[0.05, 10] (got 0.01)");
+  // The largest bias the schema admits is one the detector takes at the largest radius.
+  detector::HmmConfig hmm;
+  hmm.patch_radius = detector::kHmmMaxPatchRadius;
+  for (const DocRow& r : DocumentScenario()) {
+    if (r.key == "detector.hmm.patch_bias_px") hmm.patch_bias_px = r.range.max;
+    if (r.key == "detector.hmm.patch_radius") {
+      EXPECT_EQ(r.range.max, hmm.patch_radius);
+    }
+  }
+  EXPECT_EQ(hmm.patch_bias_px, detector::kHmmMaxPatchRadius);
+  EXPECT_NO_THROW(hmm.Validate());
+  EXPECT_EQ(ErrorOf("detector:\n  hmm:\n    patch_radius: 3\n    patch_bias_px: 3\n"), "");
+}
+
 TEST(ScenarioTest, KeyReferenceCoversEveryKey) {
   const std::string md = ScenarioDocMarkdown();
   for (const char* key : {"`engagement.encounter.encounter_angle_deg`", "`jitter.level`",

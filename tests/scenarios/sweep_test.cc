@@ -189,6 +189,8 @@ TEST(SweepTest, ValuesAreCheckedAgainstTheSchemasRanges) {
   EXPECT_THAT(LoadError("grid:\n  jitter.extreme_max_px: [5, 4]\n"),
               HasSubstr("t.yaml:2:30: grid.jitter.extreme_max_px: jitter.extreme_max_px: "
                         "expected a value in (4, inf) (got 4)"));
+  EXPECT_THAT(LoadError("set:\n  detector.hmm.patch_bias_px: 3.5\n"),
+              HasSubstr("detector.hmm.patch_bias_px: expected a value in [0, 3] (got 3.5)"));
   EXPECT_THAT(LoadError("set:\n  max_frames: -1\n"), HasSubstr("expected a value in [0, inf)"));
   EXPECT_THAT(LoadError("random:\n  eval.target_value: {choice: [mean, average]}\n"),
               HasSubstr("eval.target_value: expected one of mean|peak (got average)"));

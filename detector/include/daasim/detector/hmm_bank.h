@@ -18,6 +18,7 @@
 #include <array>
 #include <memory>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "daasim/core/image.h"
@@ -27,6 +28,8 @@
 namespace daasim::detector {
 
 inline constexpr int kHmmNumFilters = 4;
+// Largest transition patch radius (7×7). The scenario schema takes its ranges from it.
+inline constexpr int kHmmMaxPatchRadius = 3;
 
 // Filter index = 2·(row direction is down) + (column direction is right).
 enum class HmmQuadrant : int { kUpLeft = 0, kUpRight = 1, kDownLeft = 2, kDownRight = 3 };
@@ -41,7 +44,8 @@ struct HmmConfig {
   // state recoverable and every float far from denormal. In (0, 1e-2].
   double floor_relative = 1e-6;
   int num_threads = 1;  // row strips over a WorkerPool, 1..64
-  void Validate() const;
+  // Errors name the field as "<where>.patch_radius" (the scenario loader passes its key).
+  void Validate(std::string_view where = "HmmConfig") const;
 
   // The 2R+1 weights P(move d), d = −R..R, of a kernel biased towards +d (sums to 1).
   std::vector<double> ForwardKernel() const;
