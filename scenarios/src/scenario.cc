@@ -414,7 +414,7 @@ ScenarioConfig DefaultScenario() {
 }
 
 ScenarioConfig LoadScenarioFile(const std::string& path) {
-  const YAML::Node root = LoadYamlFile(path);
+  const YAML::Node root = LoadYamlFile(path, "a scenario YAML file");
   std::string dir = fs::path(path).parent_path().string();
   if (dir.empty()) dir = ".";
   return LoadNode(root, path, dir);

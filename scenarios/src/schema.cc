@@ -1,10 +1,12 @@
 #include "daasim/scenarios/schema.h"
 
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace daasim::scenarios {
+namespace fs = std::filesystem;
 
 std::string Where(const std::string& file, const YAML::Node& node) {
   const YAML::Mark m = node.Mark();
@@ -57,12 +59,24 @@ YAML::Node Parse(const std::string& text, const std::string& name) {
 }
 }  // namespace
 
-YAML::Node LoadYamlFile(const std::string& path) {
+std::string ReadTextFile(const std::string& path, const std::string& expected) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  // (An ifstream opens a folder without complaint and reads it as empty, which would run
+  // the default scenario.)
+  if (fs::is_directory(st)) throw Error("is a directory, expected " + expected, "", path);
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    throw Error("is not a regular file, expected " + expected, "", path);
+  }
   std::ifstream f(path, std::ios::binary);
   if (!f) throw Error("cannot open file", "", path);
   std::stringstream s;
   s << f.rdbuf();
-  return Parse(s.str(), path);
+  return s.str();
+}
+
+YAML::Node LoadYamlFile(const std::string& path, const std::string& expected) {
+  return Parse(ReadTextFile(path, expected), path);
 }
 
 YAML::Node LoadYamlString(const std::string& text, const std::string& name) {

@@ -18,14 +18,6 @@ namespace daasim::scenarios {
 namespace fs = std::filesystem;
 namespace {
 
-std::string ReadText(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error("cannot open file", "", path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
-
 // Every scenario key with its documentation row, by normalised path ("a.b[].c").
 const std::map<std::string, DocRow>& ScenarioKeys() {
   static const std::map<std::string, DocRow> keys = [] {
@@ -318,7 +310,12 @@ void LoadBase(const YAML::Node& base, const std::string& file, const std::string
                                                              : fs::path(dir) / base.Scalar();
     if (!fs::exists(p))
       throw Error("base scenario file not found", p.string(), Where(file, base) + ": base");
-    const std::string t = ReadText(p.string());
+    std::string t;
+    try {
+      t = ReadTextFile(p.string(), "a scenario YAML file");
+    } catch (const Error& e) {
+      throw Error(e.problem(), p.string(), Where(file, base) + ": base");
+    }
     *text += std::string("\0base\0", 6) + t;
     part->base = LoadYamlString(t, p.string());
     if (part->base.IsNull()) part->base = YAML::Node(YAML::NodeType::Map);
@@ -598,7 +595,7 @@ SweepSpec LoadSweepString(const std::string& text, const std::string& name,
 SweepSpec LoadSweepFile(const std::string& path) {
   std::string dir = fs::path(path).parent_path().string();
   if (dir.empty()) dir = ".";
-  return LoadSweepString(ReadText(path), path, dir);
+  return LoadSweepString(ReadTextFile(path, "a sweep YAML file"), path, dir);
 }
 
 SweepCase ExpandCase(const SweepSpec& spec, int index) {

@@ -100,6 +100,24 @@ TEST(ScenarioTest, HmmValuesTheDetectorRefusesAreRefusedUnderTheirKey) {
   EXPECT_EQ(ErrorOf("detector:\n  hmm:\n    patch_radius: 3\n    patch_bias_px: 3\n"), "");
 }
 
+std::string FileErrorOf(const std::string& path) {
+  try {
+    LoadScenarioFile(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// An ifstream reads a folder as empty, and an empty file is the default scenario: `daasim
+// run DIR` ran the default and exited 0.
+TEST(ScenarioTest, AFolderOrDeviceIsNotAScenarioFile) {
+  const std::string dir = std::string(DAASIM_SOURCE_DIR) + "/scenarios/library";
+  EXPECT_EQ(FileErrorOf(dir), dir + ": is a directory, expected a scenario YAML file");
+  EXPECT_EQ(FileErrorOf("/dev/null"),
+            "/dev/null: is not a regular file, expected a scenario YAML file");
+}
+
 TEST(ScenarioTest, KeyReferenceCoversEveryKey) {
   const std::string md = ScenarioDocMarkdown();
   for (const char* key : {"`engagement.encounter.encounter_angle_deg`", "`jitter.level`",

@@ -148,5 +148,24 @@ TEST(SchemaTest, DocumentRowsCarryTypedRangesAndChoices) {
   EXPECT_EQ(by_key.at("points").kind, ValueKind::kListOfMaps);
 }
 
+std::string YamlFileError(const std::string& path) {
+  try {
+    LoadYamlFile(path, "a test file");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// An ifstream opens a folder or a device and reads nothing: that must not pass for an empty
+// (all-defaults) file.
+TEST(SchemaTest, ReadingAFolderOrDeviceIsAnError) {
+  const std::string dir = std::string(DAASIM_SOURCE_DIR) + "/scenarios";
+  EXPECT_EQ(YamlFileError(dir), dir + ": is a directory, expected a test file");
+  EXPECT_EQ(YamlFileError("/dev/null"), "/dev/null: is not a regular file, expected a test file");
+  EXPECT_EQ(YamlFileError(dir + "/no_such.yaml"), dir + "/no_such.yaml: cannot open file");
+  EXPECT_THAT(ReadTextFile(dir + "/studies/jitter.yaml", "a test file"), HasSubstr("grid:"));
+}
+
 }  // namespace
 }  // namespace daasim::scenarios

@@ -184,6 +184,20 @@ TEST(SweepTest, BadFilesGiveFileLineErrors) {
   EXPECT_THAT(LoadError("link: {jitter.min_px: jitter.max_px}\n"), HasSubstr("link source"));
 }
 
+// An ifstream reads a folder as empty: `daasim sweep DIR` said "a sweep file is a map of
+// keys", and a folder as the base scenario ran the default scenario.
+TEST(SweepTest, AFolderIsNotASweepOrBaseFile) {
+  const std::string dir = std::string(DAASIM_SOURCE_DIR) + "/scenarios/studies";
+  try {
+    LoadSweepFile(dir);
+    FAIL() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), dir + ": is a directory, expected a sweep YAML file");
+  }
+  EXPECT_EQ(LoadError("base: " + dir + "\n"),
+            "t.yaml:1:7: base: is a directory, expected a scenario YAML file (got " + dir + ")");
+}
+
 // Values are checked by the schema's typed ranges and names (not by re-reading its text).
 TEST(SweepTest, ValuesAreCheckedAgainstTheSchemasRanges) {
   EXPECT_THAT(LoadError("grid:\n  jitter.extreme_max_px: [5, 4]\n"),

@@ -366,8 +366,14 @@ class Schema {
   std::vector<std::shared_ptr<Field>> fields_;
 };
 
-// Parses a YAML file; syntax errors become daasim::Error with file:line:column.
-YAML::Node LoadYamlFile(const std::string& path);
+// The text of the file at `path`. Anything but a readable regular file (a folder, a
+// device, a pipe) is a daasim::Error that says what it is and that `expected` ("a
+// scenario YAML file") was expected.
+std::string ReadTextFile(const std::string& path, const std::string& expected);
+
+// Parses a YAML file (ReadTextFile, then LoadYamlString).
+YAML::Node LoadYamlFile(const std::string& path, const std::string& expected);
+// Parses YAML text; syntax errors become daasim::Error with name:line:column.
 YAML::Node LoadYamlString(const std::string& text, const std::string& name);
 
 }  // namespace daasim::scenarios
