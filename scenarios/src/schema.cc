@@ -1,5 +1,8 @@
 #include "daasim/scenarios/schema.h"
 
+// (depthguard.h, and with it the parser's depth limit, came with yaml-cpp 0.7.)
+#include <yaml-cpp/depthguard.h>
+
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -49,13 +52,8 @@ std::string Range::ToString() const {
 }
 
 namespace {
-YAML::Node Parse(const std::string& text, const std::string& name) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw Error("YAML syntax error: " + e.msg, "",
-                name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1));
-  }
+std::string Position(const std::string& name, const YAML::Mark& mark) {
+  return name + ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
 }
 }  // namespace
 
@@ -75,12 +73,20 @@ std::string ReadTextFile(const std::string& path, const std::string& expected) {
   return s.str();
 }
 
-YAML::Node LoadYamlFile(const std::string& path, const std::string& expected) {
-  return Parse(ReadTextFile(path, expected), path);
+YAML::Node LoadYamlString(const std::string& text, const std::string& name) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::DeepRecursion& e) {
+    throw Error("YAML nested more than " + std::to_string(e.depth()) +
+                    " levels deep, expected a scenario or sweep file of a few levels",
+                "", Position(name, e.mark));
+  } catch (const YAML::ParserException& e) {
+    throw Error("YAML syntax error: " + e.msg, "", Position(name, e.mark));
+  }
 }
 
-YAML::Node LoadYamlString(const std::string& text, const std::string& name) {
-  return Parse(text, name);
+YAML::Node LoadYamlFile(const std::string& path, const std::string& expected) {
+  return LoadYamlString(ReadTextFile(path, expected), path);
 }
 
 }  // namespace daasim::scenarios

@@ -118,6 +118,33 @@ TEST(ScenarioTest, AFolderOrDeviceIsNotAScenarioFile) {
             "/dev/null: is not a regular file, expected a scenario YAML file");
 }
 
+TEST(ScenarioTest, DeepNestingIsOneLineNotAStackOverflow) {
+  const fs::path path = fs::path(::testing::TempDir()) / "scenario_test_deep.yaml";
+  {
+    std::ofstream f(path);
+    f << "detector:\n  hmm: ";
+    for (int i = 0; i < 100000; ++i) f << "{a: ";
+    f << "\n";
+  }
+  const std::string e = FileErrorOf(path.string());
+  fs::remove(path);
+  EXPECT_THAT(e, ::testing::StartsWith(path.string() + ":"));
+  EXPECT_THAT(e, HasSubstr("YAML nested more than 500 levels deep"));
+  EXPECT_EQ(e.find('\n'), std::string::npos);
+}
+
+// A huge value goes into Error::value (which the message cuts), never into its text.
+TEST(ScenarioTest, AHugeValueStaysInTheErrorsValue) {
+  const std::string huge(1000000, 'x');
+  try {
+    LoadScenarioString("jitter:\n  level: " + huge + "\n", "s.yaml");
+    FAIL() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.value(), huge);
+    EXPECT_LT(e.problem().size() + e.where().size(), 200u);
+  }
+}
+
 TEST(ScenarioTest, KeyReferenceCoversEveryKey) {
   const std::string md = ScenarioDocMarkdown();
   for (const char* key : {"`engagement.encounter.encounter_angle_deg`", "`jitter.level`",

@@ -167,5 +167,26 @@ TEST(SchemaTest, ReadingAFolderOrDeviceIsAnError) {
   EXPECT_THAT(ReadTextFile(dir + "/studies/jitter.yaml", "a test file"), HasSubstr("grid:"));
 }
 
+// yaml-cpp's parser recurses once per level; its depth guard must surface as one line.
+TEST(SchemaTest, DeepNestingIsAnErrorNotAStackOverflow) {
+  for (const std::string& deep : {std::string(100000, '['), [] {
+                                    std::string s;
+                                    for (int i = 0; i < 100000; ++i) s += "a: {";
+                                    return s;
+                                  }()}) {
+    try {
+      LoadYamlString(deep, "deep.yaml");
+      ADD_FAILURE() << "loaded";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), ::testing::StartsWith("deep.yaml:1:"));
+      EXPECT_THAT(e.what(), HasSubstr("YAML nested more than 500 levels deep, expected a "
+                                      "scenario or sweep file of a few levels"));
+    }
+  }
+  std::string ok(400, '[');
+  ok += std::string(400, ']');
+  EXPECT_TRUE(LoadYamlString(ok, "ok.yaml").IsSequence());
+}
+
 }  // namespace
 }  // namespace daasim::scenarios

@@ -198,6 +198,13 @@ TEST(SweepTest, AFolderIsNotASweepOrBaseFile) {
             "t.yaml:1:7: base: is a directory, expected a scenario YAML file (got " + dir + ")");
 }
 
+TEST(SweepTest, DeepNestingIsOneLineNotAStackOverflow) {
+  std::string text = "set:\n  camera.mount.offset_B_m: ";
+  text += std::string(100000, '[');
+  EXPECT_THAT(LoadError(text), AllOf(::testing::StartsWith("t.yaml:"),
+                                     HasSubstr("YAML nested more than 500 levels deep")));
+}
+
 // Values are checked by the schema's typed ranges and names (not by re-reading its text).
 TEST(SweepTest, ValuesAreCheckedAgainstTheSchemasRanges) {
   EXPECT_THAT(LoadError("grid:\n  jitter.extreme_max_px: [5, 4]\n"),

@@ -373,7 +373,9 @@ std::string ReadTextFile(const std::string& path, const std::string& expected);
 
 // Parses a YAML file (ReadTextFile, then LoadYamlString).
 YAML::Node LoadYamlFile(const std::string& path, const std::string& expected);
-// Parses YAML text; syntax errors become daasim::Error with name:line:column.
+// Parses YAML text; syntax errors become daasim::Error with name:line:column, and so does
+// nesting deeper than yaml-cpp's parser allows (500 levels), which would otherwise
+// recurse without bound.
 YAML::Node LoadYamlString(const std::string& text, const std::string& name);
 
 }  // namespace daasim::scenarios
