@@ -1,9 +1,9 @@
 #include "daasim/scenarios/sweep.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <set>
@@ -367,7 +367,8 @@ void AddSection(const YAML::Node& src, const std::string& file, SweepPart* part)
         throw Error("expected a key path", NodeText(kv.second),
                     Where(file, kv.second) + ": link." + key);
       part->link.emplace_back(key, kv.second.Scalar());
-      // The source must be a parameter (checked once the part is complete).
+      // The source must be a set, grid or random key of the part (CheckPart, once the part
+      // is complete).
     }
   }
 }

@@ -69,6 +69,8 @@ struct ScenarioConfig {
 // The embedded default: the paper's head-on engagement 1 with moderate jitter.
 ScenarioConfig DefaultScenario();
 
+// Loads and validates a scenario file (a readable regular file; see ReadTextFile). Bad
+// input throws daasim::Error naming file:line:column and the key path.
 ScenarioConfig LoadScenarioFile(const std::string& path);
 ScenarioConfig LoadScenarioString(const std::string& text, const std::string& name,
                                   const std::string& source_dir = ".");
