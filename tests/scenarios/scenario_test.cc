@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 namespace daasim::scenarios {
@@ -13,13 +14,22 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-std::string ErrorOf(const std::string& yaml) {
+// The message of the daasim::Error that `load` throws ("" when it throws none).
+std::string MessageOf(const std::function<void()>& load) {
   try {
-    LoadScenarioString(yaml, "s.yaml");
+    load();
   } catch (const Error& e) {
     return e.what();
   }
   return "";
+}
+
+std::string ErrorOf(const std::string& yaml) {
+  return MessageOf([&] { LoadScenarioString(yaml, "s.yaml"); });
+}
+
+std::string FileErrorOf(const std::string& path) {
+  return MessageOf([&] { LoadScenarioFile(path); });
 }
 
 TEST(ScenarioTest, EveryShippedScenarioLoadsAndValidates) {
@@ -98,15 +108,6 @@ TEST(ScenarioTest, HmmValuesTheDetectorRefusesAreRefusedUnderTheirKey) {
   EXPECT_EQ(hmm.patch_bias_px, detector::kHmmMaxPatchRadius);
   EXPECT_NO_THROW(hmm.Validate());
   EXPECT_EQ(ErrorOf("detector:\n  hmm:\n    patch_radius: 3\n    patch_bias_px: 3\n"), "");
-}
-
-std::string FileErrorOf(const std::string& path) {
-  try {
-    LoadScenarioFile(path);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // An ifstream reads a folder as empty, and an empty file is the default scenario: `daasim

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 
 namespace daasim::scenarios {
@@ -52,13 +53,18 @@ Outer Load(const std::string& text) {
   return o;
 }
 
-std::string ErrorOf(const std::string& text) {
+// The message of the daasim::Error that `load` throws ("" when it throws none).
+std::string MessageOf(const std::function<void()>& load) {
   try {
-    Load(text);
+    load();
   } catch (const Error& e) {
     return e.what();
   }
   return "";
+}
+
+std::string ErrorOf(const std::string& text) {
+  return MessageOf([&] { Load(text); });
 }
 
 TEST(SchemaTest, LoadsPresentKeysAndKeepsDefaults) {
@@ -149,12 +155,7 @@ TEST(SchemaTest, DocumentRowsCarryTypedRangesAndChoices) {
 }
 
 std::string YamlFileError(const std::string& path) {
-  try {
-    LoadYamlFile(path, "a test file");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return MessageOf([&] { LoadYamlFile(path, "a test file"); });
 }
 
 // An ifstream opens a folder or a device and reads nothing: that must not pass for an empty
