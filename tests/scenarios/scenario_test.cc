@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 namespace daasim::scenarios {
@@ -13,13 +14,22 @@ namespace {
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
-std::string ErrorOf(const std::string& yaml) {
+// The message of the daasim::Error that `load` throws ("" when it throws none).
+std::string MessageOf(const std::function<void()>& load) {
   try {
-    LoadScenarioString(yaml, "s.yaml");
+    load();
   } catch (const Error& e) {
     return e.what();
   }
   return "";
+}
+
+std::string ErrorOf(const std::string& yaml) {
+  return MessageOf([&] { LoadScenarioString(yaml, "s.yaml"); });
+}
+
+std::string FileErrorOf(const std::string& path) {
+  return MessageOf([&] { LoadScenarioFile(path); });
 }
 
 TEST(ScenarioTest, EveryShippedScenarioLoadsAndValidates) {
@@ -73,6 +83,67 @@ TEST(ScenarioTest, BadInputNamesFileLineAndKeyPath) {
   EXPECT_THAT(ErrorOf("engagement:\n  trajectory: waypoints\n"), HasSubstr("s.yaml"));
   EXPECT_THAT(ErrorOf("scene:\n  atmosphere: {visibility_km: 0}\n"),
               HasSubstr("scene.atmosphere.visibility_km"));
+}
+
+// The schema admitted any bias >= 0 and HmmConfig::Validate then refused it under its own
+// name (HmmConfig.patch_bias_px), not the scenario's key.
+TEST(ScenarioTest, HmmValuesTheDetectorRefusesAreRefusedUnderTheirKey) {
+  EXPECT_EQ(ErrorOf("detector:\n  hmm:\n    patch_bias_px: 5\n"),
+            "s.yaml:3:20: detector.hmm.patch_bias_px: expected a value in [0, 3] (got 5)");
+  EXPECT_EQ(
+      ErrorOf("detector:\n  hmm:\n    patch_radius: 1\n    patch_bias_px: 2\n"),
+      "s.yaml: detector.hmm.patch_bias_px: must be finite with |bias| <= patch_radius (got 2)");
+  EXPECT_EQ(ErrorOf("detector:\n  hmm:\n    patch_sigma_px: 0.01\n"),
+            "s.yaml: detector.hmm.patch_sigma_px: must be 0 (means patch_radius / 2) or in "
+            "[0.05, 10] (got 0.01)");
+  // The largest bias the schema admits is one the detector takes at the largest radius.
+  detector::HmmConfig hmm;
+  hmm.patch_radius = detector::kHmmMaxPatchRadius;
+  for (const DocRow& r : DocumentScenario()) {
+    if (r.key == "detector.hmm.patch_bias_px") hmm.patch_bias_px = r.range.max;
+    if (r.key == "detector.hmm.patch_radius") {
+      EXPECT_EQ(r.range.max, hmm.patch_radius);
+    }
+  }
+  EXPECT_EQ(hmm.patch_bias_px, detector::kHmmMaxPatchRadius);
+  EXPECT_NO_THROW(hmm.Validate());
+  EXPECT_EQ(ErrorOf("detector:\n  hmm:\n    patch_radius: 3\n    patch_bias_px: 3\n"), "");
+}
+
+// An ifstream reads a folder as empty, and an empty file is the default scenario: `daasim
+// run DIR` ran the default and exited 0.
+TEST(ScenarioTest, AFolderOrDeviceIsNotAScenarioFile) {
+  const std::string dir = std::string(DAASIM_SOURCE_DIR) + "/scenarios/library";
+  EXPECT_EQ(FileErrorOf(dir), dir + ": is a directory, expected a scenario YAML file");
+  EXPECT_EQ(FileErrorOf("/dev/null"),
+            "/dev/null: is not a regular file, expected a scenario YAML file");
+}
+
+TEST(ScenarioTest, DeepNestingIsOneLineNotAStackOverflow) {
+  const fs::path path = fs::path(::testing::TempDir()) / "scenario_test_deep.yaml";
+  {
+    std::ofstream f(path);
+    f << "detector:\n  hmm: ";
+    for (int i = 0; i < 100000; ++i) f << "{a: ";
+    f << "\n";
+  }
+  const std::string e = FileErrorOf(path.string());
+  fs::remove(path);
+  EXPECT_THAT(e, ::testing::StartsWith(path.string() + ":"));
+  EXPECT_THAT(e, HasSubstr("YAML nested more than 500 levels deep"));
+  EXPECT_EQ(e.find('\n'), std::string::npos);
+}
+
+// A huge value goes into Error::value (which the message cuts), never into its text.
+TEST(ScenarioTest, AHugeValueStaysInTheErrorsValue) {
+  const std::string huge(1000000, 'x');
+  try {
+    LoadScenarioString("jitter:\n  level: " + huge + "\n", "s.yaml");
+    FAIL() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.value(), huge);
+    EXPECT_LT(e.problem().size() + e.where().size(), 200u);
+  }
 }
 
 TEST(ScenarioTest, KeyReferenceCoversEveryKey) {

@@ -3,6 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <functional>
+#include <map>
+
 namespace daasim::scenarios {
 namespace {
 
@@ -49,13 +53,18 @@ Outer Load(const std::string& text) {
   return o;
 }
 
-std::string ErrorOf(const std::string& text) {
+// The message of the daasim::Error that `load` throws ("" when it throws none).
+std::string MessageOf(const std::function<void()>& load) {
   try {
-    Load(text);
+    load();
   } catch (const Error& e) {
     return e.what();
   }
   return "";
+}
+
+std::string ErrorOf(const std::string& text) {
+  return MessageOf([&] { Load(text); });
 }
 
 TEST(SchemaTest, LoadsPresentKeysAndKeepsDefaults) {
@@ -110,10 +119,74 @@ TEST(SchemaTest, DocumentListsEveryKeyWithDefault) {
   for (const auto& r : rows) {
     if (r.key == "inner.speed_mps") {
       EXPECT_EQ(r.default_value, "20");
-      EXPECT_EQ(r.range, "(0, inf)");
+      EXPECT_EQ(r.range.ToString(), "(0, inf)");
       EXPECT_EQ(r.unit, "m/s");
     }
   }
+}
+
+// The sweep loader checks values by these fields, so they must say what the loader does.
+TEST(SchemaTest, DocumentRowsCarryTypedRangesAndChoices) {
+  std::vector<DocRow> rows;
+  const Outer defaults;
+  MakeSchema().Document(rows, defaults, "");
+  std::map<std::string, DocRow> by_key;
+  for (const auto& r : rows) by_key[r.key] = r;
+  const DocRow& speed = by_key.at("inner.speed_mps");
+  EXPECT_EQ(speed.kind, ValueKind::kNumber);
+  EXPECT_EQ(speed.range.min, 0);
+  EXPECT_TRUE(speed.range.min_exclusive);
+  EXPECT_TRUE(std::isinf(speed.range.max));
+  const DocRow& frames = by_key.at("frames");
+  EXPECT_EQ(frames.kind, ValueKind::kInteger);
+  EXPECT_EQ(frames.range.min, 1);
+  EXPECT_FALSE(frames.range.min_exclusive);
+  EXPECT_EQ(by_key.at("seed").kind, ValueKind::kInteger);
+  EXPECT_TRUE(by_key.at("seed").range.IsAny());
+  const DocRow& level = by_key.at("level");
+  EXPECT_EQ(level.kind, ValueKind::kEnum);
+  EXPECT_EQ(level.choices, (std::vector<std::string>{"low", "high"}));
+  EXPECT_EQ(level.type, "low|high");
+  EXPECT_EQ(by_key.at("video").kind, ValueKind::kBool);
+  EXPECT_EQ(by_key.at("name").kind, ValueKind::kString);
+  EXPECT_EQ(by_key.at("inner.p").kind, ValueKind::kNumbers);
+  EXPECT_EQ(by_key.at("inner").kind, ValueKind::kMap);
+  EXPECT_EQ(by_key.at("points").kind, ValueKind::kListOfMaps);
+}
+
+std::string YamlFileError(const std::string& path) {
+  return MessageOf([&] { LoadYamlFile(path, "a test file"); });
+}
+
+// An ifstream opens a folder or a device and reads nothing: that must not pass for an empty
+// (all-defaults) file.
+TEST(SchemaTest, ReadingAFolderOrDeviceIsAnError) {
+  const std::string dir = std::string(DAASIM_SOURCE_DIR) + "/scenarios";
+  EXPECT_EQ(YamlFileError(dir), dir + ": is a directory, expected a test file");
+  EXPECT_EQ(YamlFileError("/dev/null"), "/dev/null: is not a regular file, expected a test file");
+  EXPECT_EQ(YamlFileError(dir + "/no_such.yaml"), dir + "/no_such.yaml: cannot open file");
+  EXPECT_THAT(ReadTextFile(dir + "/studies/jitter.yaml", "a test file"), HasSubstr("grid:"));
+}
+
+// yaml-cpp's parser recurses once per level; its depth guard must surface as one line.
+TEST(SchemaTest, DeepNestingIsAnErrorNotAStackOverflow) {
+  for (const std::string& deep : {std::string(100000, '['), [] {
+                                    std::string s;
+                                    for (int i = 0; i < 100000; ++i) s += "a: {";
+                                    return s;
+                                  }()}) {
+    try {
+      LoadYamlString(deep, "deep.yaml");
+      ADD_FAILURE() << "loaded";
+    } catch (const Error& e) {
+      EXPECT_THAT(e.what(), ::testing::StartsWith("deep.yaml:1:"));
+      EXPECT_THAT(e.what(), HasSubstr("YAML nested more than 500 levels deep, expected a "
+                                      "scenario or sweep file of a few levels"));
+    }
+  }
+  std::string ok(400, '[');
+  ok += std::string(400, ']');
+  EXPECT_TRUE(LoadYamlString(ok, "ok.yaml").IsSequence());
 }
 
 }  // namespace

@@ -184,6 +184,44 @@ TEST(SweepTest, BadFilesGiveFileLineErrors) {
   EXPECT_THAT(LoadError("link: {jitter.min_px: jitter.max_px}\n"), HasSubstr("link source"));
 }
 
+// An ifstream reads a folder as empty: `daasim sweep DIR` said "a sweep file is a map of
+// keys", and a folder as the base scenario ran the default scenario.
+TEST(SweepTest, AFolderIsNotASweepOrBaseFile) {
+  const std::string dir = std::string(DAASIM_SOURCE_DIR) + "/scenarios/studies";
+  try {
+    LoadSweepFile(dir);
+    FAIL() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), dir + ": is a directory, expected a sweep YAML file");
+  }
+  EXPECT_EQ(LoadError("base: " + dir + "\n"),
+            "t.yaml:1:7: base: is a directory, expected a scenario YAML file (got " + dir + ")");
+}
+
+TEST(SweepTest, DeepNestingIsOneLineNotAStackOverflow) {
+  std::string text = "set:\n  camera.mount.offset_B_m: ";
+  text += std::string(100000, '[');
+  EXPECT_THAT(LoadError(text), AllOf(::testing::StartsWith("t.yaml:"),
+                                     HasSubstr("YAML nested more than 500 levels deep")));
+}
+
+// Values are checked by the schema's typed ranges and names (not by re-reading its text).
+TEST(SweepTest, ValuesAreCheckedAgainstTheSchemasRanges) {
+  EXPECT_THAT(LoadError("grid:\n  jitter.extreme_max_px: [5, 4]\n"),
+              HasSubstr("t.yaml:2:30: grid.jitter.extreme_max_px: jitter.extreme_max_px: "
+                        "expected a value in (4, inf) (got 4)"));
+  EXPECT_THAT(LoadError("set:\n  detector.hmm.patch_bias_px: 3.5\n"),
+              HasSubstr("detector.hmm.patch_bias_px: expected a value in [0, 3] (got 3.5)"));
+  EXPECT_THAT(LoadError("set:\n  max_frames: -1\n"), HasSubstr("expected a value in [0, inf)"));
+  EXPECT_THAT(LoadError("random:\n  eval.target_value: {choice: [mean, average]}\n"),
+              HasSubstr("eval.target_value: expected one of mean|peak (got average)"));
+  EXPECT_THAT(
+      LoadError("random:\n  jitter.level: {uniform: [0, 1]}\n"),
+      HasSubstr("uniform draws numbers; jitter.level is a none|low|moderate|extreme|custom"));
+  EXPECT_EQ(LoadError("grid:\n  jitter.extreme_max_px: [4.5]\n  detector.cmo.length: [3, 63]\n"),
+            "");
+}
+
 TEST(SweepTest, HashChangesWithTheFile) {
   EXPECT_EQ(Load(kGrid).Hash(), Load(kGrid).Hash());
   EXPECT_NE(Load(kGrid).Hash(), Load(std::string(kGrid) + "# changed\n").Hash());
