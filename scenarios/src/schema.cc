@@ -5,8 +5,8 @@
 
 #include <charconv>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+
+#include "daasim/core/files.h"
 
 namespace daasim::scenarios {
 namespace fs = std::filesystem;
@@ -66,11 +66,7 @@ std::string ReadTextFile(const std::string& path, const std::string& expected) {
   if (fs::exists(st) && !fs::is_regular_file(st)) {
     throw Error("is not a regular file, expected " + expected, "", path);
   }
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error("cannot open file", "", path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
+  return ReadFile(path);
 }
 
 YAML::Node LoadYamlString(const std::string& text, const std::string& name) {

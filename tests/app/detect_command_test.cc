@@ -64,7 +64,35 @@ TEST(DetectCommandTest, MapsAreFloatTiffsPerFrame) {
   EXPECT_EQ(m.type(), CV_32FC1);
   EXPECT_EQ(m.cols, 640);
   EXPECT_TRUE(fs::exists(dir / "out/maps/cmo_000000.tiff"));
-  EXPECT_FALSE(fs::exists(dir / "out/maps/hmm0_000000.tiff"));
+  EXPECT_FALSE(fs::exists(dir / "out/maps/hmm_000000.tiff"));
+}
+
+// Decoding ahead and the two filters side by side change the time, never the result;
+// and the HMM's map is the one its statistic is read from (maps/hmm, as `daasim run`).
+TEST(DetectCommandTest, OverlappedAndSerialRunsWriteTheSameBytes) {
+  testing::ScratchDir dir("overlap");
+  fs::create_directories(dir / "frames");
+  for (int i = 0; i < 12; ++i) {
+    cv::Mat m(96, 128, CV_8UC1, cv::Scalar(90));
+    m.at<uint8_t>(40 + i / 3, 20 + i) = 170;
+    m.at<uint8_t>(70, 100) = static_cast<uint8_t>(60 + 7 * i);
+    char name[32];
+    std::snprintf(name, sizeof(name), "frames/%03d.png", i);
+    cv::imwrite(dir / name, m);
+  }
+  for (const char* mode : {"", " --serial"}) {
+    auto r = RunCommand(kExe + " detect " + dir / "frames" + " --quiet --maps --out " +
+                        dir / (std::string("out") + (*mode ? "_serial" : "")) + mode);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+  }
+  EXPECT_EQ(testing::ReadFile(dir / "out/detections.csv"),
+            testing::ReadFile(dir / "out_serial/detections.csv"));
+  for (const char* map : {"hmm_000011.tiff", "viterbi_000011.tiff", "cmo_000005.tiff"}) {
+    EXPECT_EQ(testing::ReadFile(dir / (std::string("out/maps/") + map)),
+              testing::ReadFile(dir / (std::string("out_serial/maps/") + map)))
+        << map;
+  }
+  EXPECT_EQ(ReadCsv(dir / "out/detections.csv").size(), 1u + 2 * 12);
 }
 
 TEST(DetectCommandTest, FolderInputRuns) {

@@ -160,7 +160,7 @@ TEST(RunCommandTest, BadScenarioExitsTwoWithOneLineAndNoOutput) {
   EXPECT_FALSE(fs::exists(dir / "out"));
   r = RunCommand(kExe + " run " + dir / "missing.yaml");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("missing.yaml: cannot open file"));
+  EXPECT_THAT(r.output, HasSubstr("missing.yaml: no such file"));
 }
 
 TEST(RunCommandTest, SchemaPrintsAFileThatRunsTheDefault) {

@@ -164,7 +164,7 @@ TEST(SchemaTest, ReadingAFolderOrDeviceIsAnError) {
   const std::string dir = std::string(DAASIM_SOURCE_DIR) + "/scenarios";
   EXPECT_EQ(YamlFileError(dir), dir + ": is a directory, expected a test file");
   EXPECT_EQ(YamlFileError("/dev/null"), "/dev/null: is not a regular file, expected a test file");
-  EXPECT_EQ(YamlFileError(dir + "/no_such.yaml"), dir + "/no_such.yaml: cannot open file");
+  EXPECT_EQ(YamlFileError(dir + "/no_such.yaml"), dir + "/no_such.yaml: no such file");
   EXPECT_THAT(ReadTextFile(dir + "/studies/jitter.yaml", "a test file"), HasSubstr("grid:"));
 }
 
