@@ -7,8 +7,8 @@
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
-#include "daasim/core/interrupt.h"
 #include "daasim/core/error.h"
+#include "daasim/core/interrupt.h"
 #include "daasim/detector/likelihood.h"
 #include "daasim/pipeline/detect.h"
 #include "daasim/pipeline/frame_source.h"
@@ -28,10 +28,11 @@ const std::vector<FlagSpec>& DetectFlags() {
       {"--out", "DIR", "output folder (default out/detect)"},
       {"--force", "", "replace --out even if it holds files daasim did not write"},
       {"--maps", "", "also write 32-bit float TIFF maps per frame (CMO and filter outputs)"},
-      {"--threshold-hmm", "X", "declare when the HMM statistic eta > X (default " +
-                                   ToText(kDefaultThresholdHmm) + ")"},
-      {"--threshold-viterbi", "X", "declare when the Viterbi statistic lambda > X (default " +
-                                       ToText(kDefaultThresholdViterbi) + ")"},
+      {"--threshold-hmm", "X",
+       "declare when the HMM statistic eta > X (default " + ToText(kDefaultThresholdHmm) + ")"},
+      {"--threshold-viterbi", "X",
+       "declare when the Viterbi statistic lambda > X (default " +
+           ToText(kDefaultThresholdViterbi) + ")"},
       {"--likelihood", "FILE", "HMM likelihood-ratio table (CSV cmo_value,ratio)"},
       {"--synthetic", "", "use the built-in sequence: a dim moving point in noise"},
       {"--frames", "N", "frames of the synthetic sequence (default 150)"},
@@ -105,8 +106,8 @@ int DetectCommand(const std::vector<std::string>& args) {
   const int n = std::max(r.frames, 1);
   std::printf("daasim detect: %d frames of %dx%d from %s\n", r.frames, r.width, r.height,
               synthetic ? "the synthetic sequence" : a.positional()[0].c_str());
-  std::printf("  %-8s %10s %9s %12s %12s %10s%s\n", "algo", "threshold", "declared",
-              "first frame", "max stat", "ms/frame", synth ? "  tracked<=2px" : "");
+  std::printf("  %-8s %10s %9s %12s %12s %10s%s\n", "algo", "threshold", "declared", "first frame",
+              "max stat", "ms/frame", synth ? "  tracked<=2px" : "");
   for (const auto& s : r.algorithms) {
     // A filter's cost per frame includes the CMO it reads.
     std::printf("  %-8s %10.4g %9d %12d %12.5g %10.2f", s.name.c_str(), s.threshold,
@@ -125,7 +126,8 @@ int DetectCommand(const std::vector<std::string>& args) {
         "ms/frame = %.1f frames/s\n",
         r.frames, 1e3 * p.decode_s / n, 1e3 * p.cmo_s / n, 1e3 * p.filters_s / n,
         1e3 * p.write_s / n, 1e3 * (p.decode_s + p.cmo_s) / n, 1e3 * (p.filters_s + p.write_s) / n,
-        options.overlap_decode ? " (overlapped)" : "", 1e3 * p.wall_s / n, n / std::max(p.wall_s, 1e-9));
+        options.overlap_decode ? " (overlapped)" : "", 1e3 * p.wall_s / n,
+        n / std::max(p.wall_s, 1e-9));
   }
   return 0;
 }

@@ -45,11 +45,11 @@ scenarios::ScenarioConfig LoadOrDefault(const ParsedArgs& a) {
   return scenarios::LoadScenarioFile(a.positional()[0]);
 }
 
-
 // The P_T definition a summary's ΔDSNR used: recorded since 0.2.0; before, the inputs
 // echo names it if it was set, and otherwise it was the mean.
 std::string SummaryTargetValue(const nlohmann::json& j) {
-  if (j.contains("eval") && j["eval"].contains("target_value") && j["eval"]["target_value"].is_string())
+  if (j.contains("eval") && j["eval"].contains("target_value") &&
+      j["eval"]["target_value"].is_string())
     return j["eval"]["target_value"].get<std::string>();
   const std::string inputs = j.value("inputs_yaml", std::string());
   return inputs.find("target_value: peak") != std::string::npos ? "peak" : "mean";
@@ -60,8 +60,8 @@ std::optional<double> BaselineDelta(const nlohmann::json& j, const char* algo,
   if (!j.contains("algorithms") || !j["algorithms"].contains(algo)) return std::nullopt;
   const auto& a = j["algorithms"][algo];
   if (!a.contains("mean_delta_dsnr_db") || !a["mean_delta_dsnr_db"].is_number()) {
-    throw Error("summary has no numeric algorithms." + std::string(algo) + ".mean_delta_dsnr_db", "",
-                path);
+    throw Error("summary has no numeric algorithms." + std::string(algo) + ".mean_delta_dsnr_db",
+                "", path);
   }
   return a["mean_delta_dsnr_db"].get<double>();
 }
@@ -158,11 +158,11 @@ int RunCommand(const std::vector<std::string>& args) {
     const std::string baseline_pt = SummaryTargetValue(j);
     const std::string run_pt = eval::TargetValueName(config.eval.target_value);
     if (baseline_pt != run_pt) {
-      throw Error("the baseline's ΔDSNR takes P_T as the target pixels' " + baseline_pt +
-                      ", this run's as their " + run_pt +
-                      "; rerun the baseline with this daasim or set eval.target_value: " +
-                      baseline_pt,
-                  "eval.target_value " + baseline_pt, *path);
+      throw Error(
+          "the baseline's ΔDSNR takes P_T as the target pixels' " + baseline_pt +
+              ", this run's as their " + run_pt +
+              "; rerun the baseline with this daasim or set eval.target_value: " + baseline_pt,
+          "eval.target_value " + baseline_pt, *path);
     }
     options.baseline_delta_dsnr_hmm_db = BaselineDelta(j, "hmm", *path);
     options.baseline_delta_dsnr_viterbi_db = BaselineDelta(j, "viterbi", *path);
@@ -211,8 +211,9 @@ int RenderCommand(const std::vector<std::string>& args) {
   std::vector<uint8_t> png;
   if (!cv::imencode(".png", detector::AsMat(image), png)) throw Error("cannot encode PNG", "", out);
   WriteFileAtomically(out, std::string(png.begin(), png.end()));
-  std::printf("daasim render: frame %d (t = %.2f s, range %.0f m, intruder at u %.1f v %.1f px) -> %s\n",
-              frame, truth.t_s, truth.range_m, truth.centre_px.u, truth.centre_px.v, out.c_str());
+  std::printf(
+      "daasim render: frame %d (t = %.2f s, range %.0f m, intruder at u %.1f v %.1f px) -> %s\n",
+      frame, truth.t_s, truth.range_m, truth.centre_px.u, truth.centre_px.v, out.c_str());
   return 0;
 }
 

@@ -91,8 +91,8 @@ int ScoreCommand(const std::vector<std::string>& args) {
   const pipeline::GroundTruth truth = pipeline::ReadGroundTruthFile(truth_path);
   const std::vector<eval::TruthSample> samples = pipeline::TruthSamples(truth);
   const std::string det_path = a.GetString("--detections", "");
-  const eval::DetectionsTable dets = eval::ParseDetectionsCsv(
-      ReadFile(det_path), det_path, samples, truth.metadata.every);
+  const eval::DetectionsTable dets =
+      eval::ParseDetectionsCsv(ReadFile(det_path), det_path, samples, truth.metadata.every);
   const double fps = truth.metadata.frame_rate_hz;
   const eval::ExternalScore r = eval::ScoreDetections(samples, dets.per_frame, fps, s);
   const int rows = dets.rows;

@@ -6,9 +6,9 @@
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
+#include "daasim/core/error.h"
 #include "daasim/core/interrupt.h"
 #include "daasim/core/progress.h"
-#include "daasim/core/error.h"
 #include "daasim/scenarios/sweep.h"
 #include "daasim/study/results_row.h"
 #include "daasim/study/sweep_runner.h"

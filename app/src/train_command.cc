@@ -41,7 +41,8 @@ void TargetMask(const sim::FrameTruth& t, double radius, Image8* mask) {
   }
 }
 
-std::vector<scenarios::ScenarioConfig> LoadAll(const std::vector<std::string>& paths, int max_frames) {
+std::vector<scenarios::ScenarioConfig> LoadAll(const std::vector<std::string>& paths,
+                                               int max_frames) {
   std::vector<scenarios::ScenarioConfig> out;
   if (paths.empty()) out.push_back(scenarios::DefaultScenario());
   for (const auto& p : paths) out.push_back(scenarios::LoadScenarioFile(p));
@@ -100,10 +101,12 @@ int TrainCommand(const std::vector<std::string>& args) {
     }
   }
   progress.Finish();
-  DAASIM_REQUIRE(target_frames > 0, cmd, "", "no frame had the intruder in view: nothing to train on");
+  DAASIM_REQUIRE(target_frames > 0, cmd, "",
+                 "no frame had the intruder in view: nothing to train on");
   const detector::LikelihoodTable table = trainer.Build();
   std::ostringstream text;
-  text << "# daasim likelihood table: P(cmo | target) / P(cmo | no target), trained by daasim train\n";
+  text << "# daasim likelihood table: P(cmo | target) / P(cmo | no target), trained by daasim "
+          "train\n";
   text << "# on " << configs.size() << " scenario(s), " << done << " frame pairs, target radius "
        << radius << " px, laplace_alpha " << tc.laplace_alpha << ", smoothing_radius "
        << tc.smoothing_radius << "\n";
@@ -129,7 +132,8 @@ int CalibrateCommand(const std::vector<std::string>& args) {
     std::printf("%s", Usage(cmd, "[SCENARIO.yaml]", flags).c_str());
     return 0;
   }
-  scenarios::ScenarioConfig config = LoadAll(a.positional(), a.GetInt("--max-frames", 0, 1, 100000000))[0];
+  scenarios::ScenarioConfig config =
+      LoadAll(a.positional(), a.GetInt("--max-frames", 0, 1, 100000000))[0];
   DAASIM_REQUIRE(!(a.Has("--far-per-frame") && a.Has("--far-per-hour")), "--far-per-hour", "",
                  "give --far-per-frame or --far-per-hour, not both");
   double p = a.GetDouble("--far-per-frame", 0.01, 1e-12, 1);
@@ -186,11 +190,14 @@ int CalibrateCommand(const std::vector<std::string>& args) {
   std::printf("daasim calibrate %s: %d target-free frames, P_FA %.3g per frame (%.3g per hour)\n",
               config.name.c_str(), n, p, p * 3600.0 * config.sim.frame_rate_hz);
   if (!resolved) {
-    std::printf("  note: %d frames cannot resolve this rate (needs >= %.0f); thresholds are the "
-                "largest values seen\n", n, std::ceil(1.0 / p));
+    std::printf(
+        "  note: %d frames cannot resolve this rate (needs >= %.0f); thresholds are the "
+        "largest values seen\n",
+        n, std::ceil(1.0 / p));
   }
-  std::printf("  hmm_threshold: %.6g\n  viterbi_threshold: %.6g\n  -> %s (daasim run --calibration %s)\n",
-              t_hmm, t_viterbi, out_path.c_str(), out_path.c_str());
+  std::printf(
+      "  hmm_threshold: %.6g\n  viterbi_threshold: %.6g\n  -> %s (daasim run --calibration %s)\n",
+      t_hmm, t_viterbi, out_path.c_str(), out_path.c_str());
   return 0;
 }
 

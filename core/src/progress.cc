@@ -7,8 +7,11 @@
 namespace daasim {
 
 ProgressBar::ProgressBar(std::string label, int total, bool enabled)
-    : label_(std::move(label)), total_(total), enabled_(enabled),
-      start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
+    : label_(std::move(label)),
+      total_(total),
+      enabled_(enabled),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {}
 
 ProgressBar::~ProgressBar() { Finish(); }
 
@@ -27,8 +30,8 @@ void ProgressBar::Update(int done) {
     std::string bar(filled, '#');
     bar.resize(width, '.');
     const double left_s = rate > 0 ? (total_ - done) / rate : 0;
-    std::fprintf(stderr, "\r%s [%s] %d/%d %.1f/s, %.0f s left ", label_.c_str(), bar.c_str(),
-                 done, total_, rate, left_s);
+    std::fprintf(stderr, "\r%s [%s] %d/%d %.1f/s, %.0f s left ", label_.c_str(), bar.c_str(), done,
+                 total_, rate, left_s);
   } else {
     std::fprintf(stderr, "\r%s %d done, %.1f/s ", label_.c_str(), done, rate);
   }

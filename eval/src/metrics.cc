@@ -11,12 +11,14 @@
 namespace daasim::eval {
 namespace {
 constexpr double kFloor = 1e-30;
-double Db(double num, double den) { return 20.0 * std::log10(std::max(num, kFloor) / std::max(den, kFloor)); }
+double Db(double num, double den) {
+  return 20.0 * std::log10(std::max(num, kFloor) / std::max(den, kFloor));
+}
 }  // namespace
 
 void EvalConfig::Validate() const {
-  DAASIM_REQUIRE(track_radius_px > 0 && std::isfinite(track_radius_px), "EvalConfig.track_radius_px",
-                 track_radius_px, "must be > 0");
+  DAASIM_REQUIRE(track_radius_px > 0 && std::isfinite(track_radius_px),
+                 "EvalConfig.track_radius_px", track_radius_px, "must be > 0");
   DAASIM_REQUIRE(target_radius_min_px > 0 && std::isfinite(target_radius_min_px),
                  "EvalConfig.target_radius_min_px", target_radius_min_px, "must be > 0");
   DAASIM_REQUIRE(consistent_frames >= 1, "EvalConfig.consistent_frames", consistent_frames,
@@ -54,8 +56,8 @@ FrameScore ScoreMap(const ScoredMap<T>& map, const TruthSample& truth, const Est
   s.tracked = truth.in_view && s.error_px <= config.track_radius_px;
   // A declaration on the aircraft is not a false alarm even where it is more than the
   // tracking radius from the reference point (a 15 px wide target at close range).
-  s.on_target = truth.in_view &&
-                s.error_px <= std::max(config.track_radius_px, truth.half_extent_px);
+  s.on_target =
+      truth.in_view && s.error_px <= std::max(config.track_radius_px, truth.half_extent_px);
   s.false_alarm = s.declared && !s.on_target;
 
   // One vectorised pass for the sum and the maximum of every row; only the few rows that

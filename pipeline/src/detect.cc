@@ -9,12 +9,12 @@
 #include <optional>
 #include <thread>
 
+#include "daasim/core/error.h"
 #include "daasim/core/interrupt.h"
 #include "daasim/core/output_dir.h"
-#include "daasim/pipeline/float_map.h"
 #include "daasim/core/progress.h"
-#include "daasim/core/error.h"
 #include "daasim/detector/cv_interop.h"
+#include "daasim/pipeline/float_map.h"
 
 namespace daasim::pipeline {
 namespace {
@@ -137,8 +137,7 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
     truth_csv << "frame,u_px,v_px\n";
   }
 
-  ProgressBar progress("detect", source->FrameCount(),
-                            ProgressBar::ShouldShow(options.quiet));
+  ProgressBar progress("detect", source->FrameCount(), ProgressBar::ShouldShow(options.quiet));
   FrameReader reader(source, options.cmo, options.overlap_decode);
   DetectProfile& prof = result.profile;
   const auto wall0 = Clock::now();
@@ -160,8 +159,8 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
       DetectAlgorithmStats& s = result.algorithms[static_cast<size_t>(i)];
       const eval::Estimate e = det.estimate();
       const bool declared = e.statistic > det.threshold();
-      std::snprintf(line, sizeof(line), "%d,%s,%.9g,%d,%d,%d\n", k, det.name().c_str(),
-                    e.statistic, e.row, e.col, declared ? 1 : 0);
+      std::snprintf(line, sizeof(line), "%d,%s,%.9g,%d,%d,%d\n", k, det.name().c_str(), e.statistic,
+                    e.row, e.col, declared ? 1 : 0);
       csv << line;
       if (declared) {
         ++s.declared_frames;

@@ -2,9 +2,9 @@
 
 #include <chrono>
 
-#include "daasim/pipeline/engagement_view.h"
 #include "daasim/core/rng.h"
 #include "daasim/detector/cmo.h"
+#include "daasim/pipeline/engagement_view.h"
 
 namespace daasim::pipeline {
 namespace {

@@ -18,7 +18,8 @@ const char* kImageExtensions[] = {".png", ".jpg", ".jpeg", ".tif", ".tiff"};
 
 bool HasImageExtension(const fs::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return std::any_of(std::begin(kImageExtensions), std::end(kImageExtensions),
                      [&](const char* e) { return ext == e; });
 }
@@ -27,10 +28,17 @@ bool HasImageExtension(const fs::path& p) {
 void ToGray8(const cv::Mat& in, const std::string& where, Image8* out) {
   cv::Mat gray;
   switch (in.channels()) {
-    case 1: gray = in; break;
-    case 3: cv::cvtColor(in, gray, cv::COLOR_BGR2GRAY); break;
-    case 4: cv::cvtColor(in, gray, cv::COLOR_BGRA2GRAY); break;
-    default: throw Error("unsupported channel count", ToText(in.channels()), where);
+    case 1:
+      gray = in;
+      break;
+    case 3:
+      cv::cvtColor(in, gray, cv::COLOR_BGR2GRAY);
+      break;
+    case 4:
+      cv::cvtColor(in, gray, cv::COLOR_BGRA2GRAY);
+      break;
+    default:
+      throw Error("unsupported channel count", ToText(in.channels()), where);
   }
   cv::Mat gray8;
   if (gray.depth() == CV_8U) {
@@ -59,9 +67,9 @@ class SizeGuard {
       height_ = f.height();
       return;
     }
-    DAASIM_REQUIRE(f.SameSize(width_, height_), where, ToText(f.width()) + "x" + ToText(f.height()),
-                   "frame size differs from the first frame's " + ToText(width_) + "x" +
-                       ToText(height_));
+    DAASIM_REQUIRE(
+        f.SameSize(width_, height_), where, ToText(f.width()) + "x" + ToText(f.height()),
+        "frame size differs from the first frame's " + ToText(width_) + "x" + ToText(height_));
   }
 
  private:
@@ -97,8 +105,10 @@ class VideoSource : public FrameSource {
     // print pages of noise for a file they cannot open.
     cap_.open(path, cv::CAP_FFMPEG);
     if (!cap_.isOpened()) {
-      throw Error("cannot open as a video (expected a video file OpenCV can read, or a folder "
-                  "of frames)", "", path);
+      throw Error(
+          "cannot open as a video (expected a video file OpenCV can read, or a folder "
+          "of frames)",
+          "", path);
     }
   }
   bool Next(Image8* frame) override {

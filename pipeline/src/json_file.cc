@@ -1,6 +1,5 @@
 #include "daasim/pipeline/json_file.h"
 
-
 #include "daasim/core/error.h"
 #include "daasim/core/files.h"
 
@@ -26,8 +25,6 @@ nlohmann::json ParseJson(std::string_view text, const std::string& where) {
   }
 }
 
-nlohmann::json ReadJsonFile(const std::string& path) {
-  return ParseJson(ReadFile(path), path);
-}
+nlohmann::json ReadJsonFile(const std::string& path) { return ParseJson(ReadFile(path), path); }
 
 }  // namespace daasim::pipeline

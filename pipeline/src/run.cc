@@ -158,8 +158,8 @@ struct EngagementRun::Impl {
     InstallInterruptHandler();
     // Inputs are open; now the outputs.
     if (!options.out_dir.empty()) {
-      outputs = std::make_unique<RunOutputs>(config, options.out_dir, options.force,
-                                             maker.intrinsics());
+      outputs =
+          std::make_unique<RunOutputs>(config, options.out_dir, options.force, maker.intrinsics());
     }
     wall0 = Clock::now();
     if (options.pipelined) worker = std::thread([this] { RunStage1(); });

@@ -4,11 +4,11 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "daasim/core/error.h"
 #include "daasim/core/files.h"
+#include "daasim/detector/cv_interop.h"
 #include "daasim/pipeline/float_map.h"
 #include "daasim/pipeline/plots.h"
-#include "daasim/core/error.h"
-#include "daasim/detector/cv_interop.h"
 
 namespace daasim::pipeline {
 namespace {

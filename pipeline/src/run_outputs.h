@@ -10,8 +10,8 @@
 #include <optional>
 #include <string>
 
-#include "daasim/core/output_dir.h"
 #include "daasim/core/image.h"
+#include "daasim/core/output_dir.h"
 #include "daasim/pipeline/detector_set.h"
 #include "daasim/pipeline/run.h"
 #include "daasim/scenarios/scenario.h"

@@ -27,7 +27,9 @@ PixelPos SyntheticSequence::TargetAt(int k) const {
   return {config_.start.u + config_.velocity_u_px * k, config_.start.v + config_.velocity_v_px * k};
 }
 
-std::string SyntheticSequence::CurrentName() const { return "synthetic frame " + ToText(next_ - 1); }
+std::string SyntheticSequence::CurrentName() const {
+  return "synthetic frame " + ToText(next_ - 1);
+}
 
 bool SyntheticSequence::Next(Image8* frame) {
   if (next_ >= config_.frames) return false;

@@ -120,7 +120,8 @@ void BackgroundSample::Prepare(const View& view, const glm::dmat3& R_WC,
     Layer& l = layers_[j];
     l.hc = float(c.altitude_m - view.p_WC.z);
     l.inv_tile = float(1.0 / (c.feature_size_m * kCloudCells));
-    l.off_y = float(r.Uniform());  // y first: the draw order of the first renderer, so scenes keep their look
+    l.off_y = float(
+        r.Uniform());  // y first: the draw order of the first renderer, so scenes keep their look
     l.off_x = float(r.Uniform());
     l.threshold = float(1.0 - c.coverage);
     l.inv_2soft = float(1.0 / (2.0 * c.softness));
@@ -160,8 +161,10 @@ void BackgroundSample::Prepare(const View& view, const glm::dmat3& R_WC,
           zmin = std::min(zmin, z);
           zmax = std::max(zmax, z);
         }
-      region_[static_cast<size_t>(j) * gx_ + i] =
-          !ground ? kSky : zmin > up ? kSky : zmax < down ? kGround : kMixed;
+      region_[static_cast<size_t>(j) * gx_ + i] = !ground       ? kSky
+                                                  : zmin > up   ? kSky
+                                                  : zmax < down ? kGround
+                                                                : kMixed;
     }
 }
 
@@ -173,8 +176,7 @@ void BackgroundSample::Terms(const glm::dvec3& d, float* out) const {
                      glow_ * std::exp(-(1.0 - cg) * inv_glow_) + side_ * 0.5 * (1.0 + cg);
   const double l2 = d.x * d.x + d.y * d.y;
   const double ca = l2 > 1e-12 ? (d.x * sun.x + d.y * sun.y) / std::sqrt(l2) : 0.0;
-  const double air =
-      sky_h_ + glow_ * std::exp(-(1.0 - ca) * inv_glow_) + side_ * 0.5 * (1.0 + ca);
+  const double air = sky_h_ + glow_ * std::exp(-(1.0 - ca) * inv_glow_) + side_ * 0.5 * (1.0 + ca);
   auto transmit = [&](double dist) { return beta_ > 0 ? std::exp(-beta_ * dist) : 1.0; };
   out[0] = float(sky);
   out[1] = float(air);
@@ -303,8 +305,7 @@ void BackgroundSample::Span(const float* r0, const float* dr, const float* t0, c
         const int i = int(fi);
         float tone = 0.08f + 0.92f * Hash(i, j, 23u, seed);
         const float fxr = gx - fi, fyr = gy - fj;
-        const float e =
-            std::min(std::min(fxr, 1.0f - fxr) * wj * S, std::min(fyr, 1.0f - fyr) * S);
+        const float e = std::min(std::min(fxr, 1.0f - fxr) * wj * S, std::min(fyr, 1.0f - fyr) * S);
         // 1 − smoothstep(1.5 − fp, 1.5 + fp, e), with 1/(2·fp) interpolated.
         const float st = Clamp01((e - 1.5f + fp) * half_inv_fp);
         float hedge = 1.0f - st * st * (3.0f - 2.0f * st);
@@ -358,9 +359,9 @@ void BackgroundSample::Span(const float* r0, const float* dr, const float* t0, c
       float dens = Clamp01(0.5f + (nr - thr) * inv_2soft);
       dens = Mixf(dens, 1.0f - thr, fade);
       const float g = Mixf(ng, 0.5f, fade);
-      const float lc = sky[k] * (1.0f + contrast_c * (1.0f + (2.0f * g - 1.0f) * 0.5f)) *
-                           (t_0 + fk * dtr) +
-                       (a_0 + fk * da);
+      const float lc =
+          sky[k] * (1.0f + contrast_c * (1.0f + (2.0f * g - 1.0f) * 0.5f)) * (t_0 + fk * dtr) +
+          (a_0 + fk * da);
       dst[k] = Mixf(dst[k], lc, hit ? dens : 0.0f);
     }
   }
@@ -369,8 +370,8 @@ void BackgroundSample::Span(const float* r0, const float* dr, const float* t0, c
 }
 
 template <int kRegion, bool kCurved>
-void BackgroundSample::SpanAny(const float* r0, const float* dr, const float* t0,
-                               const float* dt, int n, float* L) const {
+void BackgroundSample::SpanAny(const float* r0, const float* dr, const float* t0, const float* dt,
+                               int n, float* L) const {
   if (n == kCellPx)
     Span<kRegion, kCurved, kCellPx>(r0, dr, t0, dt, n, L);
   else
@@ -380,7 +381,8 @@ void BackgroundSample::SpanAny(const float* r0, const float* dr, const float* t0
 void BackgroundSample::Row(int y, float* L) const {
   const int nt = NumTerms();
   const int j = y / kCellPx;
-  const float v0 = float(j * kCellPx) - 0.5f, v1 = float(std::min((j + 1) * kCellPx, height_)) - 0.5f;
+  const float v0 = float(j * kCellPx) - 0.5f,
+              v1 = float(std::min((j + 1) * kCellPx, height_)) - 0.5f;
   const float wv = (float(y) - v0) / (v1 - v0);
   // The terms at this row's crossings of the vertex columns.
   const size_t nv = static_cast<size_t>(gx_ + 1) * nt;
@@ -407,7 +409,9 @@ void BackgroundSample::Row(int y, float* L) const {
     const float r0v[3] = {r0.x, r0.y, r0.z};
     float* out = L + x0;
     switch (region_[static_cast<size_t>(j) * gx_ + i]) {
-      case kSky: SpanAny<kSky, false>(r0v, drv, t0, dt, n, out); break;
+      case kSky:
+        SpanAny<kSky, false>(r0v, drv, t0, dt, n, out);
+        break;
       case kGround:
         if (terrain_ == 2)
           SpanAny<kGround, true>(r0v, drv, t0, dt, n, out);
@@ -538,18 +542,18 @@ void SensorRowT(const SensorParams& p, int y, const float* L, int width, float* 
 void SensorRow(const SensorParams& p, int y, const float* L, int width, uint8_t* out) {
   alignas(64) float buf[kMaxImageSide];
   using Fn = void (*)(const SensorParams&, int, const float*, int, float*);
-  static constexpr Fn kFns[8] = {
-      SensorRowT<false, false, false>, SensorRowT<false, true, false>,
-      SensorRowT<false, false, false>, SensorRowT<false, true, true>,
-      SensorRowT<true, false, false>,  SensorRowT<true, true, false>,
-      SensorRowT<true, false, false>,  SensorRowT<true, true, true>};
+  static constexpr Fn kFns[8] = {SensorRowT<false, false, false>, SensorRowT<false, true, false>,
+                                 SensorRowT<false, false, false>, SensorRowT<false, true, true>,
+                                 SensorRowT<true, false, false>,  SensorRowT<true, true, false>,
+                                 SensorRowT<true, false, false>,  SensorRowT<true, true, true>};
   const int sel = (p.vignetting > 0 ? 4 : 0) | (p.fpn ? 2 : 0) | (p.noise ? 1 : 0);
   kFns[sel](p, y, L, width, buf);
   if (p.gamma) {
     const GammaTable& table = p.gamma_table;
     if (table.corrections == 1) {
 #pragma omp simd
-      for (int x = 0; x < width; ++x) out[x] = table.Lookup(buf[x], std::integral_constant<int, 1>{});
+      for (int x = 0; x < width; ++x)
+        out[x] = table.Lookup(buf[x], std::integral_constant<int, 1>{});
     } else {
       for (int x = 0; x < width; ++x) out[x] = table(buf[x]);
     }

@@ -8,10 +8,9 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
+#include <glm/glm.hpp>
 #include <type_traits>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "daasim/render/view.h"
 
@@ -36,7 +35,7 @@ class BackgroundSample {
  private:
   enum Region : uint8_t { kMixed = 0, kSky = 1, kGround = 2 };
   struct Layer {  // a cloud layer, in far-to-near order
-    float hc;      // altitude − camera z
+    float hc;     // altitude − camera z
     float inv_tile, off_x, off_y, threshold, inv_2soft, contrast, fade_scale;
   };
   // Term indices per vertex: sky, airlight, terrain (t, air·(1 − t), footprint fp, far
@@ -97,8 +96,8 @@ struct GammaTable {
   static constexpr uint32_t kOneBits = 0x3f800000u;  // 1.0f
   float inv_gamma = 0;                               // what the table was built for (0: none)
   int corrections = 0;
-  std::vector<int32_t> first;              // (kOneBits >> kBucketShift) + 1 buckets
-  std::array<float, 257> threshold{};      // [0] = 0, [256] = +inf
+  std::vector<int32_t> first;          // (kOneBits >> kBucketShift) + 1 buckets
+  std::array<float, 257> threshold{};  // [0] = 0, [256] = +inf
   void Build(float inv_gamma);
   uint8_t operator()(float v) const { return Lookup(v, corrections); }
   // `steps` fixed at compile time lets gcc vectorise a row of lookups (gathers).

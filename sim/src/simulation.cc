@@ -181,8 +181,7 @@ FrameTruth Simulation::Impl::Frame(int kf) {
   if (frac_s > 1e-12) {  // partial step on copies: the grid stays frame-rate independent
     FlightCommand oc, ic;
     Commands(&oc, &ic);
-    StepKinematics(oc, own_override ? own_override_accel_mps2 : MaxAccel(true), frac_s,
-                   &f.ownship);
+    StepKinematics(oc, own_override ? own_override_accel_mps2 : MaxAccel(true), frac_s, &f.ownship);
     StepKinematics(ic, MaxAccel(false), frac_s, &f.intruder);
   }
   SetAttitude(own_turb, &f.ownship);
@@ -301,8 +300,8 @@ void Simulation::CommandOwnship(const FlightCommand& command, double max_accel_m
   DAASIM_REQUIRE(std::isfinite(command.turn_rate_radps) && std::isfinite(command.climb_rate_mps),
                  "Simulation::CommandOwnship", command.turn_rate_radps,
                  "turn and climb rates must be finite");
-  DAASIM_REQUIRE(std::isfinite(max_accel_mps2) && max_accel_mps2 >= 0,
-                 "Simulation::CommandOwnship", max_accel_mps2, "max_accel_mps2 must be >= 0");
+  DAASIM_REQUIRE(std::isfinite(max_accel_mps2) && max_accel_mps2 >= 0, "Simulation::CommandOwnship",
+                 max_accel_mps2, "max_accel_mps2 must be >= 0");
   impl_->own_override = command;
   impl_->own_override_accel_mps2 = max_accel_mps2;
 }

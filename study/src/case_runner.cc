@@ -7,9 +7,9 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "daasim/core/error.h"
 #include "daasim/core/interrupt.h"
 #include "daasim/pipeline/run.h"
-#include "daasim/core/error.h"
 
 namespace daasim::study {
 namespace fs = std::filesystem;

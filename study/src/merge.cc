@@ -5,8 +5,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "daasim/core/files.h"
 #include "daasim/core/error.h"
+#include "daasim/core/files.h"
 #include "daasim/study/results_log.h"
 #include "daasim/study/sweep_runner.h"
 

@@ -19,10 +19,10 @@
 #include <thread>
 
 #include "case_runner.h"
-#include "daasim/core/interrupt.h"
-#include "daasim/core/files.h"
-#include "daasim/core/progress.h"
 #include "daasim/core/error.h"
+#include "daasim/core/files.h"
+#include "daasim/core/interrupt.h"
+#include "daasim/core/progress.h"
 #include "daasim/core/version.h"
 #include "daasim/study/results_log.h"
 
@@ -237,8 +237,7 @@ std::string TimingLine(int index, int rank, int worker, int frames, double wall_
 
 // Commits one finished case: its row to results.csv (fsync'd), then its timing line.
 void Record(const ResultsSchema& schema, const ResultRow& row, const std::string& timing,
-            int frames, double wall_s, OpenedSweep* sweep, Tally* tally,
-            ProgressBar* progress) {
+            int frames, double wall_s, OpenedSweep* sweep, Tally* tally, ProgressBar* progress) {
   sweep->log->Append(schema.FormatRow(row));
   sweep->timing->Append(timing);
   std::lock_guard<std::mutex> lock(tally->mutex);

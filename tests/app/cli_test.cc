@@ -23,7 +23,8 @@ std::string ErrorOf(const std::vector<std::string>& args) {
 }
 
 TEST(CliTest, ParsesFlagsValuesAndPositionals) {
-  auto a = ParseArgs("daasim t", {"in.mp4", "--out", "o", "--maps", "--threshold=2.5"}, kFlags, 0, 1);
+  auto a =
+      ParseArgs("daasim t", {"in.mp4", "--out", "o", "--maps", "--threshold=2.5"}, kFlags, 0, 1);
   ASSERT_EQ(a.positional().size(), 1u);
   EXPECT_EQ(a.positional()[0], "in.mp4");
   EXPECT_EQ(a.GetString("--out", ""), "o");

@@ -133,7 +133,8 @@ TEST_P(DetectBadInputTest, ExitsTwoWithOneLineAndNoOutput) {
 
   std::string args = GetParam().args;
   for (std::string key : {"DIR"}) {
-    for (size_t p; (p = args.find(key)) != std::string::npos;) args.replace(p, key.size(), dir.str());
+    for (size_t p; (p = args.find(key)) != std::string::npos;)
+      args.replace(p, key.size(), dir.str());
   }
   auto r = RunCommand(kExe + " detect " + args + " --quiet --out " + dir / "out");
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -156,7 +157,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"TinyFrames", "DIR/tiny", "frame too small"},
         BadCase{"DifferingSizes", "DIR/sizes", "frame size differs"},
         BadCase{"UnknownFlag", "--synthetic --mapz", "unknown flag (did you mean '--maps'?)"},
-        BadCase{"UnknownAlgo", "--synthetic --algo kalman", "--algo: expected hmm, viterbi or both"},
+        BadCase{"UnknownAlgo", "--synthetic --algo kalman",
+                "--algo: expected hmm, viterbi or both"},
         BadCase{"NegativeThreshold", "--synthetic --threshold-hmm -1",
                 "--threshold-hmm: expected a value in"},
         BadCase{"NoInput", "", "missing INPUT"},

@@ -24,14 +24,17 @@ const std::string kLibrary = std::string(DAASIM_SOURCE_DIR) + "/scenarios/librar
 using testing::ReadCsv;
 using testing::Row;
 
-nlohmann::json ReadJson(const std::string& path) { return nlohmann::json::parse(testing::ReadFile(path)); }
+nlohmann::json ReadJson(const std::string& path) {
+  return nlohmann::json::parse(testing::ReadFile(path));
+}
 
 struct RunOutput {
   nlohmann::json summary;
   std::vector<Row> truth, detections;
 };
 
-RunOutput RunScenarioFile(const std::string& scenario, const std::string& out, const std::string& extra = "") {
+RunOutput RunScenarioFile(const std::string& scenario, const std::string& out,
+                          const std::string& extra = "") {
   auto r = RunCommand(kExe + " run " + scenario + " --quiet --no-plots --out " + out + " " + extra);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   RunOutput o;
@@ -74,10 +77,12 @@ TEST(RunCommandTest, HeadOnLowJitterDetectsInTheDerivedBandAndOutputsAgree) {
     EXPECT_EQ(rows, o.summary["frames"].get<int>());
     EXPECT_EQ(false_alarms, s["false_alarms"].get<int>());
     EXPECT_EQ(in_view, s["frames_in_view"].get<int>());
-    EXPECT_NEAR(static_cast<double>(tracked) / in_view, s["tracking_fraction"].get<double>(), 1e-12);
+    EXPECT_NEAR(static_cast<double>(tracked) / in_view, s["tracking_fraction"].get<double>(),
+                1e-12);
     const Row& at_detection = *truth_by_frame.at(s["detection_frame"].get<int>());
     EXPECT_NEAR(std::stod(at_detection.at("range_m")), range, 1e-3);
-    EXPECT_NEAR(std::stod(at_detection.at("tti_s")), s["detection_time_to_impact_s"].get<double>(), 1e-3);
+    EXPECT_NEAR(std::stod(at_detection.at("tti_s")), s["detection_time_to_impact_s"].get<double>(),
+                1e-3);
   }
   // Table I/II of the paper: the HMM's ΔDSNR is far above the Viterbi filter's.
   EXPECT_GT(algos["hmm"]["detection_delta_dsnr_db"].get<double>(),
@@ -94,7 +99,8 @@ TEST(RunCommandTest, HeadOnLowJitterDetectsInTheDerivedBandAndOutputsAgree) {
 TEST(RunCommandTest, ExtremeJitterCollapsesBothAlgorithmsTracking) {
   testing::ScratchDir dir("jitter");
   const RunOutput low = RunScenarioFile(kLibrary + "jitter_study_low.yaml", dir / "low");
-  const RunOutput extreme = RunScenarioFile(kLibrary + "jitter_study_extreme.yaml", dir / "extreme");
+  const RunOutput extreme =
+      RunScenarioFile(kLibrary + "jitter_study_extreme.yaml", dir / "extreme");
   auto fraction = [](const RunOutput& o, const char* a) {
     return o.summary["algorithms"][a]["tracking_fraction"].get<double>();
   };
@@ -105,8 +111,8 @@ TEST(RunCommandTest, ExtremeJitterCollapsesBothAlgorithmsTracking) {
 
   // --baseline: the rule of thumb against the low-jitter run's ΔDSNR.
   const std::string baseline = dir / "low/summary.json";
-  const RunOutput checked = RunScenarioFile(kLibrary + "jitter_study_extreme.yaml",
-                                            dir / "checked", "--max-frames 40 --baseline " + baseline);
+  const RunOutput checked = RunScenarioFile(kLibrary + "jitter_study_extreme.yaml", dir / "checked",
+                                            "--max-frames 40 --baseline " + baseline);
   for (const char* a : {"hmm", "viterbi"}) {
     SCOPED_TRACE(a);
     const auto& s = checked.summary["algorithms"][a];
@@ -145,7 +151,8 @@ TEST(RunCommandTest, PlotsAndVideoAreWritten) {
   auto r = RunCommand(kExe + " run --quiet --max-frames 20 --video --out " + dir / "out");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("daasim run default: 20 frames"));
-  for (const char* f : {"statistic_vs_range.png", "delta_dsnr_vs_time.png", "image_track.png", "video.mp4"}) {
+  for (const char* f :
+       {"statistic_vs_range.png", "delta_dsnr_vs_time.png", "image_track.png", "video.mp4"}) {
     EXPECT_GT(fs::file_size(dir / ("out/" + std::string(f))), 1000u) << f;
   }
 }
@@ -167,26 +174,30 @@ TEST(RunCommandTest, SchemaPrintsAFileThatRunsTheDefault) {
   testing::ScratchDir dir("schema");
   auto r = RunCommand(kExe + " schema > " + dir / "default.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  auto a = RunCommand(kExe + " run " + dir / "default.yaml" + " --quiet --no-plots --max-frames 5 --out " + dir / "a");
+  auto a = RunCommand(kExe + " run " + dir / "default.yaml" +
+                      " --quiet --no-plots --max-frames 5 --out " + dir / "a");
   auto b = RunCommand(kExe + " run --quiet --no-plots --max-frames 5 --out " + dir / "b");
   ASSERT_EQ(a.exit_code, 0) << a.output;
   ASSERT_EQ(b.exit_code, 0) << b.output;
-  EXPECT_EQ(testing::ReadFile(dir / "a/detections.csv"), testing::ReadFile(dir / "b/detections.csv"));
+  EXPECT_EQ(testing::ReadFile(dir / "a/detections.csv"),
+            testing::ReadFile(dir / "b/detections.csv"));
 }
 
 TEST(CalibrateTrainTest, WriteTheirFiles) {
   testing::ScratchDir dir("cal");
-  auto c = RunCommand(kExe + " calibrate --quiet --max-frames 60 --settle 20 --far-per-frame 0.05 --out " +
+  auto c = RunCommand(kExe +
+                      " calibrate --quiet --max-frames 60 --settle 20 --far-per-frame 0.05 --out " +
                       dir / "cal.json");
   ASSERT_EQ(c.exit_code, 0) << c.output;
   const auto j = ReadJson(dir / "cal.json");
   EXPECT_EQ(j["target_free_frames"].get<int>(), 40);
   EXPECT_TRUE(j["rate_resolved"].get<bool>());
-  auto run = RunCommand(kExe + " run --quiet --no-plots --max-frames 5 --calibration " + dir / "cal.json" +
-                        " --out " + dir / "run");
+  auto run = RunCommand(kExe + " run --quiet --no-plots --max-frames 5 --calibration " +
+                        dir / "cal.json" + " --out " + dir / "run");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  EXPECT_DOUBLE_EQ(ReadJson(dir / "run/summary.json")["algorithms"]["hmm"]["threshold"].get<double>(),
-                   j["thresholds"]["hmm"].get<double>());
+  EXPECT_DOUBLE_EQ(
+      ReadJson(dir / "run/summary.json")["algorithms"]["hmm"]["threshold"].get<double>(),
+      j["thresholds"]["hmm"].get<double>());
   auto t = RunCommand(kExe + " train --quiet --max-frames 10 --out " + dir / "table.csv");
   ASSERT_EQ(t.exit_code, 0) << t.output;
   EXPECT_THAT(testing::ReadFile(dir / "table.csv"), HasSubstr("cmo_value,ratio\n0,"));

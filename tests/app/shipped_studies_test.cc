@@ -59,8 +59,8 @@ bool SameCell(const std::string& a, const std::string& b) {
   char* eb = nullptr;
   const double x = std::strtod(a.c_str(), &ea), y = std::strtod(b.c_str(), &eb);
   if (a.empty() || b.empty() || *ea != '\0' || *eb != '\0') return false;
-  const bool integer = a.find_first_of(".eE") == std::string::npos &&
-                       b.find_first_of(".eE") == std::string::npos;
+  const bool integer =
+      a.find_first_of(".eE") == std::string::npos && b.find_first_of(".eE") == std::string::npos;
   if (integer) return false;
   return std::abs(x - y) <= 1e-9 * std::max(std::abs(x), std::abs(y));
 }
@@ -83,8 +83,8 @@ void ExpectPinned(const std::string& study, const std::string& flags, int shard_
     const std::vector<std::string> a = Split(got.rows.at(index)), b = Split(line);
     ASSERT_EQ(a.size(), b.size()) << study << " case " << index;
     for (size_t c = 0; c < a.size(); ++c) {
-      EXPECT_TRUE(SameCell(a[c], b[c])) << study << " case " << index << " column "
-                                        << columns[c] << ": got " << a[c] << ", pinned " << b[c];
+      EXPECT_TRUE(SameCell(a[c], b[c])) << study << " case " << index << " column " << columns[c]
+                                        << ": got " << a[c] << ", pinned " << b[c];
     }
     ++compared;
   }

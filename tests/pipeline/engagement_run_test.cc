@@ -1,14 +1,13 @@
 // EngagementRun, the step API of the per-frame loop: stepping by hand gives what
 // RunScenario gives, the pipelined and serial loops agree bit for bit, and an ownship
 // command between frames changes the flown (and seen) engagement from then on only.
-#include "daasim/pipeline/run.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
 #include "daasim/core/error.h"
 #include "daasim/core/units.h"
+#include "daasim/pipeline/run.h"
 #include "daasim/scenarios/scenario.h"
 
 namespace daasim::pipeline {

@@ -34,7 +34,8 @@ std::string FileErrorOf(const std::string& path) {
 
 TEST(ScenarioTest, EveryShippedScenarioLoadsAndValidates) {
   int n = 0;
-  for (const auto& e : fs::directory_iterator(std::string(DAASIM_SOURCE_DIR) + "/scenarios/library")) {
+  for (const auto& e :
+       fs::directory_iterator(std::string(DAASIM_SOURCE_DIR) + "/scenarios/library")) {
     if (e.path().extension() != ".yaml") continue;
     SCOPED_TRACE(e.path().string());
     const ScenarioConfig c = LoadScenarioFile(e.path().string());
@@ -70,8 +71,9 @@ TEST(ScenarioTest, PresetAppliesBeforeTheFilesOtherKeys) {
 TEST(ScenarioTest, BadInputNamesFileLineAndKeyPath) {
   EXPECT_EQ(ErrorOf("jitter:\n  levle: low\n"),
             "s.yaml:2:3: jitter: unknown key (did you mean 'level'?) (got levle)");
-  EXPECT_THAT(ErrorOf("jitter:\n  level: huge\n"),
-              HasSubstr("s.yaml:2:10: jitter.level: expected one of none|low|moderate|extreme|custom"));
+  EXPECT_THAT(
+      ErrorOf("jitter:\n  level: huge\n"),
+      HasSubstr("s.yaml:2:10: jitter.level: expected one of none|low|moderate|extreme|custom"));
   EXPECT_THAT(ErrorOf("camera:\n  fov_h_deg: 180\n"),
               HasSubstr("s.yaml:2:14: camera.fov_h_deg: expected a value in (0, 180) (got 180)"));
   EXPECT_THAT(ErrorOf("engagement:\n  frame_rate_hz: 0\n"), HasSubstr("engagement.frame_rate_hz"));
@@ -148,9 +150,9 @@ TEST(ScenarioTest, AHugeValueStaysInTheErrorsValue) {
 
 TEST(ScenarioTest, KeyReferenceCoversEveryKey) {
   const std::string md = ScenarioDocMarkdown();
-  for (const char* key : {"`engagement.encounter.encounter_angle_deg`", "`jitter.level`",
-                          "`scene.clouds[].coverage`", "`detector.hmm.patch_radius`",
-                          "`eval.consistent_frames`", "`output.video`"}) {
+  for (const char* key :
+       {"`engagement.encounter.encounter_angle_deg`", "`jitter.level`", "`scene.clouds[].coverage`",
+        "`detector.hmm.patch_radius`", "`eval.consistent_frames`", "`output.video`"}) {
     EXPECT_THAT(md, HasSubstr(key));
   }
 }

@@ -85,7 +85,8 @@ TEST(SchemaTest, ErrorsNameFileLineColumnAndKeyPath) {
             "t.yaml:2:14: inner.speed_mps: expected a value in (0, inf) (got -1)");
   EXPECT_EQ(ErrorOf("frames: many\n"), "t.yaml:1:9: frames: expected an integer (got many)");
   EXPECT_THAT(ErrorOf("inner:\n  speed_mps: .nan\n"), HasSubstr("expected a finite number"));
-  EXPECT_THAT(ErrorOf("level: hihg\n"), HasSubstr("expected one of low|high (did you mean 'high'?)"));
+  EXPECT_THAT(ErrorOf("level: hihg\n"),
+              HasSubstr("expected one of low|high (did you mean 'high'?)"));
   EXPECT_THAT(ErrorOf("inner:\n  p: [1, 2]\n"), HasSubstr("inner.p: expected a list of 3 numbers"));
   EXPECT_THAT(ErrorOf("points: [{y: 1}]\n"), HasSubstr("points[0]: unknown key"));
   EXPECT_THAT(ErrorOf("frames: [1\n"), HasSubstr("t.yaml:2:1: YAML syntax error"));

@@ -94,7 +94,8 @@ TEST(Engagement3Test, BearingImageRateAndAspectAtThePapersDetectionRange) {
       EXPECT_NEAR(rate, 0.259, 0.002);
       EXPECT_NEAR(prev.centre_px.u - f.centre_px.u, rate, 0.003);  // right to left
       const double depth = r_h * std::cos(b);
-      EXPECT_NEAR(prev.centre_px.v - f.centre_px.v, fy * kAbove * kVo / (depth * depth) / 15, 0.002);
+      EXPECT_NEAR(prev.centre_px.v - f.centre_px.v, fy * kAbove * kVo / (depth * depth) / 15,
+                  0.002);
       EXPECT_NEAR(prev.centre_px.v - f.centre_px.v, 0.053, 0.002);
       // Seen mostly from the side (paper §4.2.2: 0.25 m2 vs 0.1 m2 head-on): the line of
       // sight l = (sin b, cos b, 20/r) against the intruder's body axes (west, north,
@@ -103,7 +104,8 @@ TEST(Engagement3Test, BearingImageRateAndAspectAtThePapersDetectionRange) {
       const double xn = (f.centre_px.u - sim.intrinsics().cx) / fx;
       const double yn = (f.centre_px.v - sim.intrinsics().cy) / fy;
       const double cos_theta = 1 / std::sqrt(1 + xn * xn + yn * yn);
-      const double area_m2 = f.area_px2 * f.range_m * f.range_m * std::pow(cos_theta, 3) / (fx * fy);
+      const double area_m2 =
+          f.area_px2 * f.range_m * f.range_m * std::pow(cos_theta, 3) / (fx * fy);
       EXPECT_NEAR(area_m2, 0.1 * std::sin(b) + 0.25 * std::cos(b) + 0.75 * kAbove / f.range_m,
                   2e-3);
       EXPECT_NEAR(area_m2, 0.286, 0.003);
@@ -125,7 +127,8 @@ TEST(Engagement3Test, ImageRateBelowOnePixelPerFrameBeyond450m) {
   int frames = 0;
   while (sim.Step(&f) && f.range_m >= 450) {
     ASSERT_TRUE(prev.in_view && f.in_view) << f.frame;
-    const double rate = std::hypot(f.centre_px.u - prev.centre_px.u, f.centre_px.v - prev.centre_px.v);
+    const double rate =
+        std::hypot(f.centre_px.u - prev.centre_px.u, f.centre_px.v - prev.centre_px.v);
     max_rate = std::max(max_rate, rate);
     last_rate = rate;
     ++frames;

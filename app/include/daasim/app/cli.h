@@ -17,8 +17,8 @@
 namespace daasim::app {
 
 struct FlagSpec {
-  std::string name;          // "--out"
-  std::string value_name;    // "DIR"; empty for a switch
+  std::string name;        // "--out"
+  std::string value_name;  // "DIR"; empty for a switch
   std::string help;
 };
 

@@ -41,16 +41,16 @@ std::string ToText(const T& v) {
 }
 
 // Throws daasim::Error(what, value, where) unless `cond` holds.
-#define DAASIM_REQUIRE(cond, where, value, what)                      \
-  do {                                                                \
+#define DAASIM_REQUIRE(cond, where, value, what)                                  \
+  do {                                                                            \
     if (!(cond)) throw ::daasim::Error((what), ::daasim::ToText(value), (where)); \
   } while (0)
 
 [[noreturn]] void CheckFailed(const char* expr, const char* file, int line);
 
 // Internal invariant; aborts with file:line when broken (in every build type).
-#define DAASIM_CHECK(cond) \
-  do {                     \
+#define DAASIM_CHECK(cond)                                         \
+  do {                                                             \
     if (!(cond)) ::daasim::CheckFailed(#cond, __FILE__, __LINE__); \
   } while (0)
 

@@ -41,7 +41,9 @@ class ImageT {
 
   bool SameSize(int w, int h) const { return w == width_ && h == height_; }
   template <class U>
-  bool SameSize(const ImageT<U>& o) const { return SameSize(o.width(), o.height()); }
+  bool SameSize(const ImageT<U>& o) const {
+    return SameSize(o.width(), o.height());
+  }
 
   friend bool operator==(const ImageT& a, const ImageT& b) {
     return a.width_ == b.width_ && a.height_ == b.height_ && a.data_ == b.data_;

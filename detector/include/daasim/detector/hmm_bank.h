@@ -133,12 +133,12 @@ class HmmBank {
   std::array<ImageF, kHmmNumFilters> alpha_;
   std::array<double, kHmmNumFilters> mass_{};
   std::array<std::vector<double>, kHmmNumFilters> row_sum_, row_max_;  // of alpha_, per row
-  bool rows_valid_ = false;                                             // set by each Step
+  bool rows_valid_ = false;                                            // set by each Step
   std::array<double, kHmmNumFilters> eta_{};
   mutable std::array<ImageF, kHmmNumFilters> posterior_;
   mutable std::array<bool, kHmmNumFilters> posterior_fresh_{};
   std::vector<Strip> strips_;
-  std::vector<int> strip_begin_;    // strips_.size() + 1 row boundaries
+  std::vector<int> strip_begin_;  // strips_.size() + 1 row boundaries
   // Old rows around each inner strip boundary, saved before the sweep overwrites them:
   // halo_[boundary][filter] holds rows [begin − R, begin + R).
   std::vector<std::array<std::vector<float>, kHmmNumFilters>> halo_;

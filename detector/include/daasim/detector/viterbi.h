@@ -124,7 +124,7 @@ class ViterbiFilter {
   std::array<ViterbiState, kNumCells> cells_;
   ViterbiState dmax_;
   std::vector<double> row_sum_, row_max_;  // of dmax_, per row (state units)
-  Image8 keep_;  // 1 where NMS keeps the pixel of dmax_
+  Image8 keep_;                            // 1 where NMS keeps the pixel of dmax_
   ViterbiOutput output_;
   const Image8* frame_ = nullptr;  // the frame being integrated, during Step only
   // Per strip: copies of the D rows just outside it (taken before the strips run, since a

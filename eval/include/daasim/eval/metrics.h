@@ -34,8 +34,8 @@ const char* TargetValueName(EvalConfig::TargetValue value);
 struct TruthSample {
   int frame = 0;
   double t_s = 0;
-  PixelPos centre;              // exact sub-pixel image position of the intruder
-  double half_extent_px = 0;    // half the projected size (bbox diagonal / 2)
+  PixelPos centre;            // exact sub-pixel image position of the intruder
+  double half_extent_px = 0;  // half the projected size (bbox diagonal / 2)
   bool in_view = false;
   double range_m = 0;
   double time_to_impact_s = 0;  // the paper's straight-line estimate at this frame
@@ -47,12 +47,12 @@ struct Estimate {
 };
 
 struct FrameScore {
-  double p_t = 0;            // filter output at the target: peak (or mean) over target pixels
-  double p_n = 0;            // mean over non-target pixels
-  double p_f = 0;            // highest non-target value
-  double target_peak = 0;    // highest target-pixel value
+  double p_t = 0;          // filter output at the target: peak (or mean) over target pixels
+  double p_n = 0;          // mean over non-target pixels
+  double p_f = 0;          // highest non-target value
+  double target_peak = 0;  // highest target-pixel value
   double tdsnr_db = 0, fdsnr_db = 0, delta_dsnr_db = 0;
-  double error_px = 0;       // estimate to truth
+  double error_px = 0;  // estimate to truth
   bool in_view = false;
   bool tracked = false;      // in view and error <= track_radius_px (the paper's rule)
   bool on_target = false;    // in view and error <= max(track_radius_px, half_extent_px)
@@ -98,7 +98,7 @@ struct RunSummary {
   int operational_detection_frame = -1;
   double operational_range_m = 0, operational_tti_s = 0;
   int false_alarms = 0;
-  double tracking_fraction = 0;  // tracked / in-view frames
+  double tracking_fraction = 0;                                         // tracked / in-view frames
   double mean_tdsnr_db = 0, mean_fdsnr_db = 0, mean_delta_dsnr_db = 0;  // over in-view frames
 };
 

@@ -20,9 +20,9 @@ struct DetectOptions {
   DetectorSetConfig detectors;
   detector::CmoConfig cmo;
   std::string out_dir = "out/detect";  // detections.csv (+ truth.csv, maps/)
-  bool force = false;  // replace out_dir even if it holds files daasim did not write
-  bool write_maps = false;             // maps/{cmo,<detector>}_NNNNNN.tiff
-  bool quiet = false;                  // no progress bar
+  bool force = false;       // replace out_dir even if it holds files daasim did not write
+  bool write_maps = false;  // maps/{cmo,<detector>}_NNNNNN.tiff
+  bool quiet = false;       // no progress bar
   // Decode and CMO the next frame on a second thread while the filters run.
   bool overlap_decode = true;
 };

@@ -43,8 +43,7 @@ class Detector {
 // are read from).
 class HmmDetector : public Detector {
  public:
-  HmmDetector(const detector::HmmConfig& config, detector::LikelihoodTable table,
-              double threshold);
+  HmmDetector(const detector::HmmConfig& config, detector::LikelihoodTable table, double threshold);
   const std::string& name() const override { return name_; }
   double threshold() const override { return threshold_; }
   void Step(const Image8& cmo) override { bank_.Step(cmo); }

@@ -15,9 +15,9 @@ render::Intrinsics ToRenderIntrinsics(const sim::CameraIntrinsics& k);
 // Fills the per-frame parts of `view` (camera pose, intruder instance, motion-blur rate,
 // frame index) from the truth; the scene parts stay as the scenario set them.
 // `previous` is the truth of frame k-1 (for the camera's angular rate), or null.
-void UpdateView(const sim::FrameTruth& truth, const sim::FrameTruth* previous,
-                double frame_dt_s, const std::string& intruder_model_path,
-                const sim::AirframeDims& intruder_dims, render::View* view);
+void UpdateView(const sim::FrameTruth& truth, const sim::FrameTruth* previous, double frame_dt_s,
+                const std::string& intruder_model_path, const sim::AirframeDims& intruder_dims,
+                render::View* view);
 
 // The scene of a scenario with everything but the per-frame parts filled in.
 render::View SceneView(const scenarios::ScenarioConfig& config,

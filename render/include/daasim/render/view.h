@@ -106,7 +106,7 @@ struct Sensor {
   // Motion blur: camera angular velocity in the camera frame (rad/s) over the exposure.
   glm::dvec3 omega_C_radps{0.0};
   double exposure_time_s = 0.0;  // 0 = no motion blur
-  int motion_samples = 8;  // 1 ... kMaxMotionSamples
+  int motion_samples = 8;        // 1 ... kMaxMotionSamples
   void Validate(const std::string& where = "view.sensor") const;
   // The renderer holds one homography and one point-source position per sample in
   // fixed arrays (nothing allocated per frame).

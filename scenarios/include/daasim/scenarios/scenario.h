@@ -33,7 +33,7 @@ struct DetectorSettings {
   // Operational thresholds: `daasim calibrate` on target-free runs of the shipped head-on
   // scenes at 0.2 % false alarms per frame gave η 1.2-2.0 and λ 8.3-9.6 with the shipped
   // table (docs/validation.md); recalibrate for other scenes.
-  double hmm_threshold = 2.0;   // operational threshold on η
+  double hmm_threshold = 2.0;  // operational threshold on η
   detector::ViterbiConfig viterbi;
   double viterbi_threshold = 10.0;  // operational threshold on λ
 };
@@ -49,7 +49,7 @@ struct ScenarioConfig {
   std::string name = "default";
   std::string description;
   uint64_t seed = 1;
-  int max_frames = 0;  // 0: every frame of the engagement's duration
+  int max_frames = 0;             // 0: every frame of the engagement's duration
   std::string engagement_preset;  // sim::PresetEngagementNames(); applied before other keys
   sim::SimConfig sim;
   AircraftSetup ownship{"flamingo", ""};

@@ -96,7 +96,9 @@ class Schema {
                                    const std::string& path) {
       Access(member, obj) = ParseScalar<V>(n, ctx, path, range);
     };
-    f->emit = [member](YAML::Emitter& out, const T& obj) { out << ScalarText(Access(member, obj)); };
+    f->emit = [member](YAML::Emitter& out, const T& obj) {
+      out << ScalarText(Access(member, obj));
+    };
     f->document = [member, fp = f.get()](std::vector<DocRow>& rows, const T& defaults,
                                          const std::string& path) {
       rows.push_back(fp->Row(path, ScalarText(Access(member, defaults))));
@@ -121,9 +123,9 @@ class Schema {
     f->load = [member, size](const YAML::Node& n, T& obj, const LoadContext& ctx,
                              const std::string& path) {
       if (!n.IsSequence() || (size && n.size() != size)) {
-        throw Error("expected a list of " + (size ? std::to_string(size) + " " : std::string()) +
-                        "numbers",
-                    Dump(n), Where(ctx.file, n) + ": " + path);
+        throw Error(
+            "expected a list of " + (size ? std::to_string(size) + " " : std::string()) + "numbers",
+            Dump(n), Where(ctx.file, n) + ": " + path);
       }
       Vec v{};
       if constexpr (requires { v.resize(0); }) v.resize(n.size());
@@ -137,7 +139,8 @@ class Schema {
       for (double x : Access(member, obj)) out << FormatDouble(x);
       out << YAML::EndSeq;
     };
-    f->document = [member, fp = f.get()](std::vector<DocRow>& rows, const T& d, const std::string& path) {
+    f->document = [member, fp = f.get()](std::vector<DocRow>& rows, const T& d,
+                                         const std::string& path) {
       std::string s = "[";
       for (double x : Access(member, d)) s += (s.size() > 1 ? ", " : "") + FormatDouble(x);
       rows.push_back(fp->Row(path, s + "]"));
@@ -174,7 +177,9 @@ class Schema {
       }
       return std::string("?");
     };
-    f->emit = [member, name_of](YAML::Emitter& out, const T& obj) { out << name_of(Access(member, obj)); };
+    f->emit = [member, name_of](YAML::Emitter& out, const T& obj) {
+      out << name_of(Access(member, obj));
+    };
     f->document = [member, name_of, fp = f.get()](std::vector<DocRow>& rows, const T& d,
                                                   const std::string& path) {
       rows.push_back(fp->Row(path, name_of(Access(member, d))));
@@ -192,8 +197,12 @@ class Schema {
     f->type = "map";
     f->kind = ValueKind::kMap;
     f->load = [member, sub](const YAML::Node& n, T& obj, const LoadContext& ctx,
-                            const std::string& path) { sub.Load(n, Access(member, obj), ctx, path); };
-    f->emit = [member, sub](YAML::Emitter& out, const T& obj) { sub.Emit(out, Access(member, obj)); };
+                            const std::string& path) {
+      sub.Load(n, Access(member, obj), ctx, path);
+    };
+    f->emit = [member, sub](YAML::Emitter& out, const T& obj) {
+      sub.Emit(out, Access(member, obj));
+    };
     f->document = [member, sub, fp = f.get()](std::vector<DocRow>& rows, const T& d,
                                               const std::string& path) {
       rows.push_back(fp->Row(path, ""));
@@ -213,7 +222,8 @@ class Schema {
     f->kind = ValueKind::kListOfMaps;
     f->load = [member, sub](const YAML::Node& n, T& obj, const LoadContext& ctx,
                             const std::string& path) {
-      if (!n.IsSequence()) throw Error("expected a list", Dump(n), Where(ctx.file, n) + ": " + path);
+      if (!n.IsSequence())
+        throw Error("expected a list", Dump(n), Where(ctx.file, n) + ": " + path);
       std::vector<S> v(n.size());
       for (size_t i = 0; i < n.size(); ++i) {
         sub.Load(n[i], v[i], ctx, path + "[" + std::to_string(i) + "]");
@@ -277,7 +287,8 @@ class Schema {
   }
 
   void Document(std::vector<DocRow>& rows, const T& defaults, const std::string& prefix) const {
-    for (const auto& f : fields_) f->document(rows, defaults, prefix.empty() ? f->key : prefix + "." + f->key);
+    for (const auto& f : fields_)
+      f->document(rows, defaults, prefix.empty() ? f->key : prefix + "." + f->key);
   }
 
  private:
@@ -334,10 +345,14 @@ class Schema {
 
   template <class V>
   static std::string ScalarText(const V& v) {
-    if constexpr (std::is_same_v<V, bool>) return v ? "true" : "false";
-    else if constexpr (std::is_same_v<V, std::string>) return v;
-    else if constexpr (std::is_integral_v<V>) return std::to_string(v);
-    else return FormatDouble(v);
+    if constexpr (std::is_same_v<V, bool>)
+      return v ? "true" : "false";
+    else if constexpr (std::is_same_v<V, std::string>)
+      return v;
+    else if constexpr (std::is_integral_v<V>)
+      return std::to_string(v);
+    else
+      return FormatDouble(v);
   }
 
   template <class V>
