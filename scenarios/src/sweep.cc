@@ -217,7 +217,10 @@ SweepParameter ParseGridAxis(const std::string& key, const YAML::Node& v, const 
 // [..]}}.
 SweepParameter ParseRandom(const std::string& key, const YAML::Node& v, const std::string& file,
                            const YAML::Node& key_node) {
-  auto [p, row] = NewParameter(key, file, key_node);
+  // Not a structured binding: the lambdas below capture p and row (clang < 16 cannot).
+  NewParameterResult np = NewParameter(key, file, key_node);
+  SweepParameter& p = np.parameter;
+  const DocRow& row = np.row;
   const std::string ctx = ": random." + key;
   if (!v.IsMap() || v.size() != 1) {
     throw Error(
