@@ -13,6 +13,8 @@ option(DAASIM_SANITIZE "Build everything with AddressSanitizer + UndefinedBehavi
 option(DAASIM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(DAASIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(DAASIM_WERROR "Treat warnings as errors" OFF)
+# libFuzzer targets in fuzz/ (clang only): the libraries get fuzzer coverage + ASan + UBSan.
+option(DAASIM_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
 # The hot loops (CMO, HMM, Viterbi) are written for the compiler's vectoriser. "native"
 # is right for a build that runs where it was built; a cluster whose nodes differ from
 # the login node wants a named level such as x86-64-v3, or "" for the compiler default.
@@ -49,7 +51,10 @@ if(DAASIM_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
   add_subdirectory(tests)
 endif()
-if(DAASIM_BUILD_BENCH AND NOT DAASIM_SANITIZE)
+if(DAASIM_BUILD_BENCH AND NOT DAASIM_SANITIZE AND NOT DAASIM_FUZZ)
   find_package(benchmark CONFIG REQUIRED)
   add_subdirectory(bench)
+endif()
+if(DAASIM_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -20,6 +20,20 @@ if(DAASIM_SANITIZE)
   endif()
   target_link_options(daasim_options INTERFACE -fsanitize=address,undefined)
 endif()
+if(DAASIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DAASIM_FUZZ needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure with CC=clang-14 CXX=clang++-14 (scripts/fuzz does)")
+  endif()
+  # Every daasim library carries libFuzzer's coverage hooks and both sanitizers; only the
+  # fuzz targets link libFuzzer itself (daasim_add_fuzzer). Any UB report is fatal, so
+  # libFuzzer sees it as a crash. -O1 as in DAASIM_SANITIZE; at -O1 clang does not
+  # vectorise the `omp simd` loops and would warn at each.
+  target_compile_options(daasim_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                         $<$<NOT:$<CONFIG:Debug>>:-O1> -Wno-pass-failed)
+  target_link_options(daasim_options INTERFACE -fsanitize=address,undefined)
+endif()
 
 # daasim_add_module(NAME SOURCES ... DEPS ...): library daasim_<NAME>, headers under
 # <NAME>/include/daasim/<NAME>/, alias daasim::<NAME>.
@@ -60,4 +74,15 @@ function(daasim_add_bench name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} benchmark::benchmark_main daasim_options)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+endfunction()
+
+# daasim_add_fuzzer(NAME SOURCES ... DEPS ...): one libFuzzer program in fuzz/ (DAASIM_FUZZ
+# builds only), part of the `fuzzers` target. Its harness defines LLVMFuzzerTestOneInput.
+function(daasim_add_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} daasim_options)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_compile_definitions(${name} PRIVATE DAASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(fuzzers ${name})
 endfunction()

@@ -1,0 +1,4 @@
+name: bad
+base: [1]
+grid: {nokey: [1]}
+parts: []

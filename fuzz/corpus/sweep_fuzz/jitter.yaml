@@ -1,0 +1,34 @@
+# The paper's jitter study (Lai, Mejias & Ford 2011, §4.1, Tables I-II), with the detector
+# in the loop: a large, distinct target (~8 px, ~270 m ahead, 1 m/s closing) under camera
+# jitter, both algorithms (HMM filter bank and Viterbi), repeated with fresh seeds so that
+# `daasim report` can give confidence intervals.
+#
+#   part "levels":    the paper's bands low (0-1), moderate (1-3), extreme (4-8 px/frame)
+#   part "magnitude": a finer sweep, custom jitter of exactly m px/frame, m = 0, 1, ... 8
+#
+# Default size (well under a minute on two cores): 3 x 4 + 9 x 2 = 30 cases of 150 frames.
+# Full size (the numbers in docs/scaling.md): repetitions 20 and 10, max_frames 0 (the
+# whole 20 s, 300 frames): 150 cases, 45 000 frames, about 6-7 minutes of one core
+# (the rate measured on 2026-12-15).
+#
+#   daasim sweep scenarios/studies/jitter.yaml --out out/jitter && daasim report out/jitter
+name: jitter
+description: The paper's jitter study, levels low to extreme and magnitude 0-8 px/frame
+base: ../library/jitter_study_low.yaml
+seed: 2011
+set:
+  max_frames: 150
+  detector.algorithms: both
+parts:
+  - name: levels
+    repetitions: 4
+    grid:
+      jitter.level: [low, moderate, extreme]
+  - name: magnitude
+    repetitions: 2
+    set:
+      jitter.level: custom
+    grid:
+      jitter.max_px: {start: 0, stop: 8, step: 1}
+    link:
+      jitter.min_px: jitter.max_px

@@ -1,0 +1,3 @@
+set: {max_frames: 5}
+grid:
+  detector.algorithms: [hmm, viterbi]
