@@ -390,7 +390,8 @@ void ScenarioConfig::Validate() const {
   sim::PresetAirframe(ownship.airframe);
   sim::PresetAirframe(intruder.airframe);
   const std::string model = IntruderModelPath(*this);
-  DAASIM_REQUIRE(fs::exists(model), "intruder.model", model, "no such model file");
+  std::error_code ec;  // e.g. a name too long for the file system: no such file, no throw
+  DAASIM_REQUIRE(fs::exists(model, ec), "intruder.model", model, "no such model file");
 }
 
 int ScenarioConfig::NumFrames() const {

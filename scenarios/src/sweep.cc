@@ -333,7 +333,7 @@ void LoadBase(const YAML::Node& base, const std::string& file, const std::string
   } else if (base.IsScalar()) {
     const fs::path p = fs::path(base.Scalar()).is_absolute() ? fs::path(base.Scalar())
                                                              : fs::path(dir) / base.Scalar();
-    if (!fs::exists(p))
+    if (std::error_code ec; !fs::is_regular_file(p, ec))  // not /dev/zero; no throw
       throw Error("base scenario file not found", p.string(), Where(file, base) + ": base");
     const std::string t = ReadText(p.string());
     *text += std::string("\0base\0", 6) + t;
