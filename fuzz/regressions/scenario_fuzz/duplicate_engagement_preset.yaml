@@ -1,0 +1,2 @@
+engagement_preset: paper1_head_on
+engagement_preset: no_such_preset
