@@ -199,7 +199,10 @@ SweepParameter ParseGridAxis(const std::string& key, const YAML::Node& v, const 
 // [..]}}.
 SweepParameter ParseRandom(const std::string& key, const YAML::Node& v, const std::string& file,
                            const YAML::Node& key_node) {
-  auto [p, row] = NewParameter(key, file, key_node);
+  // Not a structured binding: the lambdas below capture p and row (clang < 16 cannot).
+  NewParameterResult np = NewParameter(key, file, key_node);
+  SweepParameter& p = np.parameter;
+  const DocRow& row = np.row;
   const std::string ctx = ": random." + key;
   if (!v.IsMap() || v.size() != 1) {
     throw Error(
@@ -308,7 +311,7 @@ void LoadBase(const YAML::Node& base, const std::string& file, const std::string
   } else if (base.IsScalar()) {
     const fs::path p = fs::path(base.Scalar()).is_absolute() ? fs::path(base.Scalar())
                                                              : fs::path(dir) / base.Scalar();
-    if (!fs::exists(p))
+    if (std::error_code ec; !fs::is_regular_file(p, ec))  // not /dev/zero; no throw
       throw Error("base scenario file not found", p.string(), Where(file, base) + ": base");
     std::string t;
     try {
