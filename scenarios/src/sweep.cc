@@ -294,11 +294,16 @@ const std::vector<std::string> kPartKeys = {"name", "base",   "repetitions", "se
 
 void CheckKeys(const YAML::Node& n, const std::vector<std::string>& allowed,
                const std::string& file, const std::string& ctx) {
+  std::vector<std::string> seen;
   for (const auto& kv : n) {
     const std::string k = kv.first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
       throw Error("unknown sweep key" + DidYouMean(k, allowed), k, Where(file, kv.first) + ctx);
     }
+    if (std::find(seen.begin(), seen.end(), k) != seen.end()) {
+      throw Error("key given twice", k, Where(file, kv.first) + ctx);
+    }
+    seen.push_back(k);
   }
 }
 
@@ -311,7 +316,9 @@ void LoadBase(const YAML::Node& base, const std::string& file, const std::string
   } else if (base.IsScalar()) {
     const fs::path p = fs::path(base.Scalar()).is_absolute() ? fs::path(base.Scalar())
                                                              : fs::path(dir) / base.Scalar();
-    if (std::error_code ec; !fs::is_regular_file(p, ec))  // not /dev/zero; no throw
+    // (ec: a name too long to stat is "not found", not a filesystem_error; ReadTextFile
+    // refuses a folder or a device such as /dev/zero.)
+    if (std::error_code ec; !fs::exists(p, ec))
       throw Error("base scenario file not found", p.string(), Where(file, base) + ": base");
     std::string t;
     try {
@@ -508,6 +515,12 @@ void SetKeyPath(YAML::Node root, const std::string& key, const YAML::Node& value
   }
 }
 
+// A text value (name, description): a scalar, else one Error naming the key's place.
+std::string TextValue(const YAML::Node& n, const std::string& file, const std::string& key) {
+  if (!n.IsScalar()) throw Error("expected a text value", NodeText(n), Where(file, n) + ": " + key);
+  return n.as<std::string>();
+}
+
 SweepSpec LoadSweepString(const std::string& text, const std::string& name,
                           const std::string& source_dir) {
   SweepSpec spec;
@@ -518,12 +531,12 @@ SweepSpec LoadSweepString(const std::string& text, const std::string& name,
     throw Error("a sweep file is a map of keys (name, base, grid, random ...)", "", name);
   CheckKeys(root, kTopKeys, name, "");
   spec.name = fs::path(name).stem().string();
-  if (root["name"]) spec.name = root["name"].as<std::string>();
+  if (root["name"]) spec.name = TextValue(root["name"], name, "name");
   if (spec.name.empty() || spec.name.find('/') != std::string::npos) {
     throw Error("name must be non-empty and without '/'", spec.name,
                 Where(name, root["name"]) + ": name");
   }
-  if (root["description"]) spec.description = root["description"].as<std::string>();
+  if (root["description"]) spec.description = TextValue(root["description"], name, "description");
   if (const YAML::Node s = root["seed"]) {
     try {
       spec.seed = s.as<uint64_t>();
@@ -557,7 +570,8 @@ SweepSpec LoadSweepString(const std::string& text, const std::string& name,
       RequireMap(pn, name, "part keys");
       CheckKeys(pn, kPartKeys, name, ": parts[" + std::to_string(i) + "]");
       SweepPart part = top;
-      part.name = pn["name"] ? pn["name"].as<std::string>() : "part" + std::to_string(i);
+      part.name = pn["name"] ? TextValue(pn["name"], name, "parts[" + std::to_string(i) + "].name")
+                             : "part" + std::to_string(i);
       if (pn["base"]) LoadBase(pn["base"], name, source_dir, &part, &spec.text);
       part.repetitions = repetitions(pn["repetitions"], top.repetitions);
       AddSection(pn, name, &part);

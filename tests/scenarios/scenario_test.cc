@@ -137,6 +137,18 @@ TEST(ScenarioTest, DeepNestingIsOneLineNotAStackOverflow) {
 }
 
 // A huge value goes into Error::value (which the message cuts), never into its text.
+// Found by fuzz/scenario_fuzz: the first engagement_preset picked the preset, the last was
+// kept and emitted, so the run's own echo of its inputs did not load back.
+TEST(ScenarioTest, ARepeatedKeyIsAnErrorNamingTheSecond) {
+  try {
+    LoadScenarioString("engagement_preset: paper1_head_on\nengagement_preset: no_such\n", "s.yaml");
+    FAIL() << "loaded";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), "s.yaml:2:1: key given twice (got engagement_preset)");
+  }
+  EXPECT_THROW(LoadScenarioString("jitter:\n  level: low\n  level: extreme\n", "s.yaml"), Error);
+}
+
 TEST(ScenarioTest, AHugeValueStaysInTheErrorsValue) {
   const std::string huge(1000000, 'x');
   try {

@@ -205,6 +205,17 @@ TEST(SweepTest, DeepNestingIsOneLineNotAStackOverflow) {
                                      HasSubstr("YAML nested more than 500 levels deep")));
 }
 
+// Found by fuzz/sweep_fuzz (fuzz/regressions/sweep_fuzz/): a map or list where a text
+// value belongs was yaml-cpp's "bad conversion", exit 1; a repeated key meant two things.
+TEST(SweepTest, NonTextNamesAndRepeatedKeysAreOneLineErrors) {
+  EXPECT_THAT(LoadError("name: {a: 1}\n"), HasSubstr("t.yaml:1:7: name: expected a text value"));
+  EXPECT_THAT(LoadError("description: [a, b]\n"),
+              HasSubstr("t.yaml:1:14: description: expected a text value"));
+  EXPECT_THAT(LoadError("parts:\n  - name: [x]\n"),
+              HasSubstr("parts[0].name: expected a text value"));
+  EXPECT_THAT(LoadError("name: a\nname: b\n"), HasSubstr("t.yaml:2:1: key given twice (got name)"));
+}
+
 // Values are checked by the schema's typed ranges and names (not by re-reading its text).
 TEST(SweepTest, ValuesAreCheckedAgainstTheSchemasRanges) {
   EXPECT_THAT(LoadError("grid:\n  jitter.extreme_max_px: [5, 4]\n"),

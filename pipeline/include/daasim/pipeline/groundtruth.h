@@ -70,7 +70,7 @@ std::string GroundTruthJson(const GroundTruth& truth);
 // Reads groundtruth.json's text; `where` (its path) prefixes every error. Nesting is
 // bounded (ParseJson in json_file.h).
 GroundTruth ParseGroundTruth(std::string_view text, const std::string& where);
-// ParseGroundTruth(ReadInputFile(path), path).
+// ParseGroundTruth(ReadFile(path), path).
 GroundTruth ReadGroundTruthFile(const std::string& path);
 
 // The entries as eval's truth samples (centre NaN out of view; half-extent from bb).

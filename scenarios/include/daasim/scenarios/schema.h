@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -255,11 +256,18 @@ class Schema {
       throw Error("expected a map of keys", Dump(node),
                   Where(ctx.file, node) + (path.empty() ? "" : ": " + path));
     }
-    std::vector<std::string> keys;
+    std::vector<std::string> keys, seen;
     for (const auto& f : fields_) keys.push_back(f->key);
     for (const auto& kv : node) {
       const std::string key = kv.first.Scalar();
       const std::string child = path.empty() ? key : path + "." + key;
+      // yaml-cpp keeps both entries of a repeated key; a lookup sees the first, this loop
+      // the last, so a repeated key would mean two things at once.
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+        throw Error("key given twice", key,
+                    Where(ctx.file, kv.first) + (path.empty() ? "" : ": " + path));
+      }
+      seen.push_back(key);
       const Field* field = nullptr;
       for (const auto& f : fields_) {
         if (f->key == key) field = f.get();
