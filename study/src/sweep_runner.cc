@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -13,7 +14,6 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -82,14 +82,26 @@ nlohmann::json Manifest(const scenarios::SweepSpec& spec, const Shard& shard) {
 // A case's --detail run stages its outputs in cases/NNNN.partial-PID (and replaces an
 // older cases/NNNN through cases/NNNN.old-PID). With the folder's lock held and no case
 // started, every such folder is a killed run's leftover.
+// NNNN.partial-PID or NNNN.old-PID: at least four digits, the tag, at least one digit.
+bool IsCaseStagingName(const std::string& name) {
+  auto digits = [&](size_t from, size_t to) {
+    return to > from && std::all_of(name.begin() + from, name.begin() + to,
+                                    [](unsigned char c) { return std::isdigit(c) != 0; });
+  };
+  const size_t dot = name.find('.'), dash = name.find('-');
+  if (dot == std::string::npos || dash == std::string::npos || dash < dot) return false;
+  const std::string tag = name.substr(dot + 1, dash - dot - 1);
+  return dot >= 4 && digits(0, dot) && (tag == "partial" || tag == "old") &&
+         digits(dash + 1, name.size());
+}
+
 void RemoveStaleStaging(const std::string& dir) {
   const fs::path cases = fs::path(dir) / "cases";
   std::error_code ec;
   if (!fs::is_directory(cases, ec)) return;
-  static const std::regex kStaging(R"(\d{4,}\.(partial|old)-\d+)");
   std::vector<fs::path> stale;
   for (const auto& e : fs::directory_iterator(cases, ec)) {
-    if (std::regex_match(e.path().filename().string(), kStaging)) stale.push_back(e.path());
+    if (IsCaseStagingName(e.path().filename().string())) stale.push_back(e.path());
   }
   for (const auto& p : stale) {
     fs::remove_all(p, ec);
