@@ -116,7 +116,9 @@ nlohmann::ordered_json AlgorithmJson(const AlgorithmResult& a, std::optional<dou
 }  // namespace
 
 struct EngagementRun::Impl {
-  const scenarios::ScenarioConfig& config;
+  // A copy: the run outlives the caller's expression (FrameMaker and RunOutputs refer to
+  // this one).
+  const scenarios::ScenarioConfig config;
   RunOptions options;
   DetectorSet detectors;
   FrameMaker maker;
@@ -146,8 +148,8 @@ struct EngagementRun::Impl {
   Impl(const scenarios::ScenarioConfig& c, const RunOptions& o)
       : config(c),
         options(o),
-        detectors(MakeDetectors(c, o)),
-        maker(WithModelLoaded(c)),
+        detectors(MakeDetectors(config, o)),
+        maker(WithModelLoaded(config)),
         progress("run " + c.name, maker.frames(), ProgressBar::ShouldShow(o.quiet)),
         ring(o.pipelined ? kPipelineDepth : 1) {
     for (int i = 0; i < detectors.size(); ++i) scorers.emplace_back(config.eval);

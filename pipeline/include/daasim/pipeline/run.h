@@ -69,8 +69,8 @@ struct FrameRecord {
 
 class EngagementRun {
  public:
-  // Validates the scenario and opens every input (likelihood table, model) before the
-  // output folder exists; then opens the outputs. Throws daasim::Error.
+  // Validates the scenario (and keeps a copy of it) and opens every input (likelihood table, model)
+  // before the output folder exists; then opens the outputs. Throws daasim::Error.
   EngagementRun(const scenarios::ScenarioConfig& config, const RunOptions& options);
   ~EngagementRun();  // an unfinished run leaves no output folder
   EngagementRun(const EngagementRun&) = delete;
