@@ -67,6 +67,12 @@ bool SameCell(const std::string& a, const std::string& b) {
 
 // Every pinned row whose case the run made (all, or one shard's) must match.
 void ExpectPinned(const std::string& study, const std::string& flags, int shard_of) {
+#if defined(__SANITIZE_ADDRESS__)
+  // The pin is the release build's: the sanitizer build runs at -O1 (other float
+  // contraction and vectorisation, so other last bits in the HMM's sums) and needs more
+  // than ctest's 10 minutes for these 7000 frames.
+  GTEST_SKIP() << "pinned results are checked in the release build";
+#endif
   testing::ScratchDir dir("pinned-" + study);
   const std::string out = dir / study;
   const auto r = testing::RunCommand(kExe + " sweep " + kSource + "/scenarios/studies/" + study +
