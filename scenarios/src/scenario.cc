@@ -148,6 +148,29 @@ Schema<sim::JitterConfig> JitterSchema() {
   return s;
 }
 
+Schema<sim::GyroConfig> GyroSchema() {
+  using G = sim::GyroConfig;
+  Schema<G> s(
+      "Rate gyro on the camera mount, for stabilization.method gyro and hybrid (defaults: a "
+      "Bosch BMI088-class MEMS gyro, docs/sim.md)");
+  s.Value("sample_rate_hz", &G::sample_rate_hz, "Hz", "output data rate (>= the frame rate)",
+          Range::Positive());
+  s.Value("noise_density_dps_per_sqrt_hz", &G::noise_density_dps_per_sqrt_hz, "deg/s/sqrt(Hz)",
+          "white rate noise density", Range::AtLeast(0));
+  s.Value("bias_sigma_dps", &G::bias_sigma_dps, "deg/s",
+          "bias at start (per axis, 1 sigma) left after a start-up calibration", Range::AtLeast(0));
+  s.Value("bias_random_walk_dps_per_sqrt_s", &G::bias_random_walk_dps_per_sqrt_s, "deg/s/sqrt(s)",
+          "bias random walk", Range::AtLeast(0));
+  s.Value("scale_factor_sigma", &G::scale_factor_sigma, "",
+          "scale-factor error per axis (1 sigma, fixed per run)", Range::Between(0, 0.5));
+  s.Value("time_offset_s", &G::time_offset_s, "s",
+          "latency: a sample stamped t measured the rate at t minus this (< one frame)",
+          Range::AtLeast(0));
+  s.Value("quantum_dps", &G::quantum_dps, "deg/s", "output resolution (0: none)",
+          Range::AtLeast(0));
+  return s;
+}
+
 Schema<render::View> SceneSchema() {
   using render::View;
   Schema<render::Sun> sun("Sun direction and lighting");
@@ -327,6 +350,8 @@ Schema<ScenarioConfig> MakeScenarioSchema() {
       "camera", [](auto& c) -> auto& { return c.sim.camera; }, CameraSchema());
   s.Struct(
       "jitter", [](auto& c) -> auto& { return c.sim.jitter; }, JitterSchema());
+  s.Struct(
+      "gyro", [](auto& c) -> auto& { return c.sim.gyro; }, GyroSchema());
   s.Struct("scene", &S::scene, SceneSchema());
   s.Struct("detector", &S::detector, DetectorSchema());
   s.Struct("eval", &S::eval, EvalSchema());

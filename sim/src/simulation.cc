@@ -40,6 +40,7 @@ void SimConfig::Validate(std::string_view where) const {
   intruder_turbulence.Validate(Field(where, "intruder_turbulence"));
   camera.Validate(Field(where, "camera"));
   jitter.Validate(Field(where, "jitter"));
+  gyro.Validate(frame_rate_hz, Field(where, "gyro"));
   well_clear.Validate(Field(where, "well_clear"));
   horizon.Validate(Field(where, "horizon"));
   if (jitter.level != JitterLevel::kNone && jitter.model == JitterModel::kBandLimited) {
@@ -70,6 +71,11 @@ struct Simulation::Impl {
   JitterProcess jitter;
   JitterSample jitter_sample;
   int next_jitter_frame = 0;
+  Gyro gyro;
+  // The last frame computed, for the next frame's motion (FrameMotion).
+  int last_frame = -1;
+  Eigen::Matrix3d last_R_WC = Eigen::Matrix3d::Identity();
+  FrameMotion last_motion;
   int next_step_frame = 0;
   // Odometers at the last window_steps + 1 grid times (ring).
   std::vector<double> own_odo, intr_odo;
@@ -84,6 +90,7 @@ struct Simulation::Impl {
         own_turb(c.ownship_turbulence, dt_s, Rng::DeriveSeed(s, 2)),
         intr_turb(c.intruder_turbulence, dt_s, Rng::DeriveSeed(s, 3)),
         jitter(c.jitter, k, c.frame_rate_hz, Rng::DeriveSeed(s, 1)),
+        gyro(c.gyro, c.frame_rate_hz, Rng::DeriveSeed(s, 4)),
         own_odo(window_steps + 1),
         intr_odo(window_steps + 1) {
     Reset();
@@ -109,6 +116,9 @@ struct Simulation::Impl {
     intr_turb = Turbulence(config.intruder_turbulence, dt_s, Rng::DeriveSeed(seed, 3));
     jitter.Reset();
     next_jitter_frame = 0;
+    gyro.Reset();
+    last_frame = -1;
+    last_motion = FrameMotion();
     next_step_frame = 0;
     std::fill(own_odo.begin(), own_odo.end(), 0.0);
     std::fill(intr_odo.begin(), intr_odo.end(), 0.0);
@@ -192,6 +202,18 @@ FrameTruth Simulation::Impl::Frame(int kf) {
   const Eigen::Matrix3d R_WB_own = f.ownship.R_WB();
   f.camera.R_WC = R_WB_own * R_BC * f.jitter.R_CJ;
   f.camera.p_WC = f.ownship.p_W + R_WB_own * config.camera.mount.offset_B_m;
+  if (kf != last_frame) {
+    const Eigen::Matrix3d R_prev_cur = last_R_WC.transpose() * f.camera.R_WC;
+    const std::optional<Eigen::Matrix3d> measured = gyro.Measure(kf, f.camera.R_WC);
+    last_motion = FrameMotion();
+    if (kf == last_frame + 1 && measured) {
+      last_motion = BackgroundMotion(k, R_prev_cur);
+      last_motion.gyro_R_prev_cur = *measured;
+    }
+    last_frame = kf;
+    last_R_WC = f.camera.R_WC;
+  }
+  f.motion = last_motion;
 
   // Relative geometry.
   const Eigen::Vector3d r = f.intruder.p_W - f.ownship.p_W;

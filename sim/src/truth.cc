@@ -3,9 +3,11 @@
 #include <Eigen/Geometry>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "daasim/core/units.h"
+#include "daasim/sim/gyro.h"
 #include "validate.h"
 
 namespace daasim::sim {
@@ -34,6 +36,20 @@ Cpa StraightLineCpa(const Eigen::Vector3d& r, const Eigen::Vector3d& v) {
   return {t, (r + v * t).norm()};
 }
 
+FrameMotion BackgroundMotion(const CameraIntrinsics& k, const Eigen::Matrix3d& R_prev_cur) {
+  FrameMotion m;
+  m.valid = true;
+  m.R_prev_cur = R_prev_cur;
+  // The principal ray of the previous camera, seen from the current one.
+  const Eigen::Vector3d ray_cur = R_prev_cur.transpose() * Eigen::Vector3d::UnitZ();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto p = Project(k, ray_cur);
+  m.dx_px = p ? p->u - k.cx : nan;
+  m.dy_px = p ? p->v - k.cy : nan;
+  m.droll_rad = RotationLog(R_prev_cur).z();
+  return m;
+}
+
 namespace {
 constexpr std::string_view kHeader =
     "frame,t_s,"
@@ -48,7 +64,7 @@ constexpr std::string_view kHeader =
     "bbox_u_min_px,bbox_v_min_px,bbox_u_max_px,bbox_v_max_px,area_px2,above_horizon,"
     "cpa_time_s,cpa_dist_m,cpa_horiz_m,cpa_vert_m,tti_s,nmac,well_clear_lost,"
     "jitter_off_u_px,jitter_off_v_px,jitter_roll_deg,jitter_dx_px,jitter_dy_px,"
-    "jitter_droll_deg";
+    "jitter_droll_deg,motion_valid,motion_dx_px,motion_dy_px,motion_droll_deg";
 
 // Fixed-point text with `digits` decimals; "nan" for non-finite, no "-0".
 class Row {
@@ -143,6 +159,10 @@ void TruthCsvWriter::WriteRow(const FrameTruth& t) {
   r.Num(t.jitter.dx_px, 5);
   r.Num(t.jitter.dy_px, 5);
   r.Num(RadToDeg(t.jitter.droll_rad), 6);
+  r.Bool(t.motion.valid);
+  r.Num(t.motion.valid ? t.motion.dx_px : 0.0, 5);
+  r.Num(t.motion.valid ? t.motion.dy_px : 0.0, 5);
+  r.Num(t.motion.valid ? RadToDeg(t.motion.droll_rad) : 0.0, 6);
   line += '\n';
   out_ << line;
 }

@@ -13,6 +13,7 @@
 #include "daasim/sim/airframe.h"
 #include "daasim/sim/camera.h"
 #include "daasim/sim/encounter.h"
+#include "daasim/sim/gyro.h"
 #include "daasim/sim/jitter.h"
 #include "daasim/sim/truth.h"
 
@@ -29,6 +30,7 @@ struct SimConfig {
   TurbulenceConfig ownship_turbulence, intruder_turbulence;
   CameraConfig camera;
   JitterConfig jitter;
+  GyroConfig gyro;  // on the camera mount (FrameTruth::motion)
   WellClearConfig well_clear;
   HorizonConfig horizon;
   double frame_rate_hz = 15;

@@ -53,6 +53,23 @@ struct PixelBox {
   double u_min = 0, v_min = 0, u_max = 0, v_max = 0;
 };
 
+// How the camera turned since the previous frame, and the apparent background motion
+// that gives at the principal point: where a point at infinity seen at the principal
+// point of frame k−1 appears in frame k, minus the principal point (translation parallax
+// of near terrain is not in it). valid is false at frame 0 and when the frame does not
+// follow the last one computed.
+struct FrameMotion {
+  bool valid = false;
+  Eigen::Matrix3d R_prev_cur = Eigen::Matrix3d::Identity();  // R_WC(k−1)^T · R_WC(k)
+  double dx_px = 0, dy_px = 0;
+  double droll_rad = 0;  // the camera's roll about its optical axis, frame k−1 → k
+  // The gyro's measurement of R_prev_cur (GyroConfig), same validity.
+  Eigen::Matrix3d gyro_R_prev_cur = Eigen::Matrix3d::Identity();
+};
+
+// The background motion at the principal point for a camera rotation R_prev_cur.
+FrameMotion BackgroundMotion(const CameraIntrinsics& k, const Eigen::Matrix3d& R_prev_cur);
+
 struct FrameTruth {
   int frame = 0;
   double t_s = 0;
@@ -78,6 +95,7 @@ struct FrameTruth {
   bool nmac = false;
   bool well_clear_lost = false;
   JitterSample jitter;
+  FrameMotion motion;
 };
 
 // CSV: one header line naming units, one row per frame; fixed-precision formatting via
