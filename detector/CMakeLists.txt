@@ -1,5 +1,5 @@
 daasim_add_module(detector
-  SOURCES src/cmo.cc src/viterbi.cc src/hmm_bank.cc src/likelihood.cc
+  SOURCES src/cmo.cc src/viterbi.cc src/hmm_bank.cc src/likelihood.cc src/valid_mask.cc
   DEPS daasim::core ${OpenCV_LIBS})
 target_include_directories(daasim_detector PUBLIC ${OpenCV_INCLUDE_DIRS})
 # The Viterbi sweep is 16-bit integer work: 512-bit vectors do 32 pixels per instruction

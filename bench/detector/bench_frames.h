@@ -49,4 +49,14 @@ inline Image8 SkyFrame() {
   return im;
 }
 
+// A stabilising warp's mask of valid pixels: 255 inside, a `border` px frame of 0 around
+// it (about 6 % of the pixels at 1024×768 with 12 px).
+inline Image8 BorderMask(int border = 12) {
+  Image8 m(kWidth, kHeight, 0);
+  for (int r = border; r < kHeight - border; ++r) {
+    for (int c = border; c < kWidth - border; ++c) m.at(r, c) = 255;
+  }
+  return m;
+}
+
 }  // namespace daasim::detector::bench_frames

@@ -63,6 +63,20 @@ void BM_HmmBankTwoThreadsInterleaved(benchmark::State& state) {
 }
 BENCHMARK(BM_HmmBankTwoThreadsInterleaved)->Apply(bench::PerFrame);
 
+// The masked step (a 12 px border masked) against the unmasked one, interleaved in
+// blocks of 8 frames: speedup = time(unmasked) / time(masked), below 1 by the mask's cost.
+void BM_HmmBankMaskedInterleaved(benchmark::State& state) {
+  const std::vector<Image8> frames = MakeFrames();
+  const Image8 valid = bench_frames::BorderMask();
+  HmmBank plain{HmmConfig{}}, masked{HmmConfig{}};
+  plain.Step(frames[0]);
+  masked.Step(frames[0], &valid);
+  bench::Interleaved(
+      state, kFrames, [&](int k) { benchmark::DoNotOptimize(plain.Step(frames[k]).eta); },
+      [&](int k) { benchmark::DoNotOptimize(masked.Step(frames[k], &valid).eta); });
+}
+BENCHMARK(BM_HmmBankMaskedInterleaved)->Apply(bench::PerFrame);
+
 void BM_HmmBankReference(benchmark::State& state) {
   HmmConfig config;
   config.patch_radius = static_cast<int>(state.range(0));

@@ -45,5 +45,20 @@ void BM_ViterbiTwoThreadsInterleaved(benchmark::State& state) {
 }
 BENCHMARK(BM_ViterbiTwoThreadsInterleaved)->Apply(bench::PerFrame);
 
+// The masked step (a 12 px border masked) against the unmasked one, interleaved:
+// speedup = time(unmasked) / time(masked).
+void BM_ViterbiMaskedInterleaved(benchmark::State& state) {
+  const std::vector<Image8> frames = CmoLikeFrames();
+  const Image8 valid = bench_frames::BorderMask();
+  ViterbiFilter plain, masked;
+  plain.Step(frames[0]);
+  masked.Step(frames[0], &valid);
+  const int n = static_cast<int>(frames.size());
+  bench::Interleaved(
+      state, n, [&](int k) { benchmark::DoNotOptimize(plain.Step(frames[k]).statistic); },
+      [&](int k) { benchmark::DoNotOptimize(masked.Step(frames[k], &valid).statistic); });
+}
+BENCHMARK(BM_ViterbiMaskedInterleaved)->Apply(bench::PerFrame);
+
 }  // namespace
 }  // namespace daasim::detector

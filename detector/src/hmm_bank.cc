@@ -16,6 +16,7 @@
 #endif
 
 #include "daasim/core/error.h"
+#include "daasim/detector/valid_mask.h"
 
 namespace daasim::detector {
 namespace {
@@ -83,10 +84,11 @@ inline __mmask16 TailMask(int remaining) {
 }
 
 // One row of one filter; same arithmetic contract as the portable loops in SweepStripR.
-template <int R>
+// Masked (M): the floor is per pixel, frow[c] (0 at masked pixels, where brow is 0 too).
+template <int R, bool M>
 void SweepRow512(const float* src, float* newest, const float* const* rows, const float* wv_s,
-                 const float* wh_s, const float* brow, float floor_abs, float* out, int w,
-                 float* row_sum, float* row_max) {
+                 const float* wh_s, const float* brow, const float* frow, float floor_abs,
+                 float* out, int w, float* row_sum, float* row_max) {
   constexpr int K = 2 * R + 1;
   __m512 wv[K], wh[K];
   for (int i = 0; i < K; ++i) {
@@ -113,7 +115,11 @@ void SweepRow512(const float* src, float* newest, const float* const* rows, cons
     const __mmask16 m = TailMask(w - c);
     __m512 a = HorizontalTaps<R>(prev, cur, next, wh, std::make_integer_sequence<int, K>{});
     a = _mm512_mul_ps(a, _mm512_maskz_loadu_ps(m, brow + c));
-    a = _mm512_max_ps(a, floor_v);
+    if constexpr (M) {
+      a = _mm512_max_ps(a, _mm512_maskz_loadu_ps(m, frow + c));
+    } else {
+      a = _mm512_max_ps(a, floor_v);
+    }
     _mm512_mask_storeu_ps(out + c, m, a);
     sum = _mm512_mask_add_ps(sum, m, sum, a);
     mx = _mm512_mask_max_ps(mx, m, mx, a);
@@ -198,6 +204,7 @@ struct HmmBank::Strip {
   std::array<std::vector<float>, kHmmNumFilters> ring;
   std::vector<float> vpad;  // vertical-pass result with R zeros either side
   std::vector<float> brow;  // B(Y) of the current block of rows, shared by the four filters
+  std::vector<float> frow;  // masked steps: the floor per pixel of the block (0 where masked)
   std::array<double, kHmmNumFilters> sum{};
   std::array<float, kHmmNumFilters> max{};
   std::array<long, kHmmNumFilters> argmax{};
@@ -255,6 +262,7 @@ void HmmBank::Allocate(int width, int height) {
     for (auto& ring : st.ring) ring.assign(static_cast<size_t>(k) * width, 0.0f);
     st.vpad.assign(static_cast<size_t>(width) + 2 * r, 0.0f);
     st.brow.assign(static_cast<size_t>(kBlockRows) * width, 0.0f);
+    st.frow.assign(static_cast<size_t>(kBlockRows) * width, 0.0f);
   }
   halo_.assign(static_cast<size_t>(num_strips - 1), {});
   for (auto& boundary : halo_) {
@@ -278,9 +286,10 @@ void HmmBank::SaveHalos() {
   }
 }
 
-const HmmOutput& HmmBank::Step(const Image8& cmo) {
+const HmmOutput& HmmBank::Step(const Image8& cmo, const Image8* valid) {
   DAASIM_REQUIRE(!cmo.empty(), "HmmBank::Step", SizeText(cmo.width(), cmo.height()),
                  "CMO frame must be at least 1x1");
+  if (valid != nullptr) RequireValidMask(cmo, *valid, "HmmBank::Step");
   if (!started_) {
     if (!cmo.SameSize(width_, height_)) Allocate(cmo.width(), cmo.height());
     Reset();
@@ -306,6 +315,7 @@ const HmmOutput& HmmBank::Step(const Image8& cmo) {
     st.argmax.fill(0);
   }
   SaveHalos();
+  valid_ = valid;
   if (strips_.size() == 1) {
     SweepStrip(0, cmo);
   } else {
@@ -314,6 +324,7 @@ const HmmOutput& HmmBank::Step(const Image8& cmo) {
     pool_->ParallelForEach(static_cast<int>(strips_.size()),
                            [this, &cmo](int s) { SweepStrip(s, cmo); });
   }
+  valid_ = nullptr;
 
   rows_valid_ = true;
   const double decay = (config_.ewma_length - 1) / config_.ewma_length;
@@ -352,20 +363,24 @@ const HmmOutput& HmmBank::Step(const Image8& cmo) {
 }
 
 void HmmBank::SweepStrip(int strip, const Image8& cmo) {
+  const bool masked = valid_ != nullptr;
   switch (config_.patch_radius) {
     case 1:
-      return SweepStripR<1>(strip, cmo);
+      return masked ? SweepStripR<1, true>(strip, cmo) : SweepStripR<1, false>(strip, cmo);
     case 2:
-      return SweepStripR<2>(strip, cmo);
+      return masked ? SweepStripR<2, true>(strip, cmo) : SweepStripR<2, false>(strip, cmo);
     default:
-      return SweepStripR<3>(strip, cmo);
+      return masked ? SweepStripR<3, true>(strip, cmo) : SweepStripR<3, false>(strip, cmo);
   }
 }
 
 // One pass over the strip's rows does, per row and filter: the vertical taps (reading the
 // newest old row straight from the state and parking it in the ring), the horizontal taps,
 // × B(Y), the floor, the in-place store, the row sum (for N_k) and the row max (for γ_k).
-template <int R>
+// Masked (M): B and the floor are 0 at masked pixels, so they come out exactly 0, below
+// every valid pixel (>= floor): never γ_k, no mass of their own, and only what reaches
+// them from valid neighbours is lost. The unmasked instance is the unchanged sweep.
+template <int R, bool M>
 void HmmBank::SweepStripR(int strip, const Image8& cmo) {
   constexpr int K = 2 * R + 1;
   Strip& st = strips_[static_cast<size_t>(strip)];
@@ -404,6 +419,15 @@ void HmmBank::SweepStripR(int strip, const Image8& cmo) {
       DAASIM_HMM_SIMD
       for (int c = 0; c < w; ++c) b[c] = ratio[y[c]];
 #endif
+      if constexpr (M) {
+        const uint8_t* v = valid_->row(r);
+        float* const fl = st.frow.data() + static_cast<size_t>(r - block) * w;
+        DAASIM_HMM_SIMD
+        for (int c = 0; c < w; ++c) {
+          b[c] = v[c] != 0 ? b[c] : 0.0f;
+          fl[c] = v[c] != 0 ? floor_abs : 0.0f;
+        }
+      }
     }
     for (int f = 0; f < kHmmNumFilters; ++f) {
       float wv[K], wh[K];
@@ -417,10 +441,11 @@ void HmmBank::SweepStripR(int strip, const Image8& cmo) {
         float* const newest = ring_row(f, r + R);
         const float* const src = old_row(f, r + R);
         const float* const brow = st.brow.data() + static_cast<size_t>(r - block) * w;
+        const float* const frow = M ? st.frow.data() + static_cast<size_t>(r - block) * w : nullptr;
         float* const out = alpha_[f].row(r);
         float sum = 0, mx = 0;
 #if DAASIM_HMM_AVX512
-        SweepRow512<R>(src, newest, rows, wv, wh, brow, floor_abs, out, w, &sum, &mx);
+        SweepRow512<R, M>(src, newest, rows, wv, wh, brow, frow, floor_abs, out, w, &sum, &mx);
 #else
         float* const vpad = st.vpad.data();
         float* const vmid = vpad + R;
@@ -432,15 +457,28 @@ void HmmBank::SweepStripR(int strip, const Image8& cmo) {
           for (int i = 0; i < K - 1; ++i) acc += wv[i] * rows[i][c];
           vmid[c] = acc;
         }
-        DAASIM_HMM_SIMD_SUM_MAX
-        for (int c = 0; c < w; ++c) {
-          float a = wh[0] * vpad[c];
-          for (int t = 1; t < K; ++t) a += wh[t] * vpad[c + t];
-          a *= brow[c];
-          a = a > floor_abs ? a : floor_abs;
-          out[c] = a;
-          sum += a;
-          mx = a > mx ? a : mx;
+        if constexpr (M) {
+          DAASIM_HMM_SIMD_SUM_MAX
+          for (int c = 0; c < w; ++c) {
+            float a = wh[0] * vpad[c];
+            for (int t = 1; t < K; ++t) a += wh[t] * vpad[c + t];
+            a *= brow[c];
+            a = a > frow[c] ? a : frow[c];
+            out[c] = a;
+            sum += a;
+            mx = a > mx ? a : mx;
+          }
+        } else {
+          DAASIM_HMM_SIMD_SUM_MAX
+          for (int c = 0; c < w; ++c) {
+            float a = wh[0] * vpad[c];
+            for (int t = 1; t < K; ++t) a += wh[t] * vpad[c + t];
+            a *= brow[c];
+            a = a > floor_abs ? a : floor_abs;
+            out[c] = a;
+            sum += a;
+            mx = a > mx ? a : mx;
+          }
         }
 #endif
         st.sum[f] += sum;
@@ -526,9 +564,10 @@ void HmmBankReference::Reset() {
   for (auto& p : posterior_) p = ImageT<double>();
 }
 
-const HmmOutput& HmmBankReference::Step(const Image8& cmo) {
+const HmmOutput& HmmBankReference::Step(const Image8& cmo, const Image8* valid) {
   DAASIM_REQUIRE(!cmo.empty(), "HmmBankReference::Step", SizeText(cmo.width(), cmo.height()),
                  "CMO frame must be at least 1x1");
+  if (valid != nullptr) RequireValidMask(cmo, *valid, "HmmBankReference::Step");
   const int w = cmo.width(), h = cmo.height(), r = config_.patch_radius, k = 2 * r + 1;
   const double n = static_cast<double>(w) * h;
   if (output_.frame == 0) {
@@ -555,7 +594,8 @@ const HmmOutput& HmmBankReference::Step(const Image8& cmo) {
           }
         }
         const double b = std::clamp(likelihood_.ratio(cmo.at(row, col)), kMinRatio, kMaxRatio);
-        const double a = std::max(b * pred, floor_abs);
+        const double a =
+            valid != nullptr && valid->at(row, col) == 0 ? 0.0 : std::max(b * pred, floor_abs);
         scratch_.at(row, col) = a;
         sum += a;
       }

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <type_traits>
 
+#include "daasim/detector/valid_mask.h"
+
 namespace daasim::detector {
 
 void ViterbiConfig::Validate() const {
@@ -90,26 +92,35 @@ void HorizontalMax(const uint16_t* src, int dcol, uint16_t* dst, int n, int lead
 // takes NMS's vertical pass for row i - R: column_max = max of D_max over rows i-2R..i (p[0..2R-1]
 // the rows above), done here, where it hides in the time the loop waits for memory. Not inlined:
 // inlined into the sweep, gcc 12 loses the restrict guarantees and runs the loop scalar.
-template <int R>
+// Masked (M): D of every cell is 0 where valid[j] is 0 (the lowest state: never the
+// estimate, and a zero to its neighbours' backward sets, as if it were outside the image).
+template <int R, bool M>
 [[gnu::noinline]] uint16_t UpdateRow(
-    const uint8_t* __restrict y, uint16_t a, uint16_t b, const uint16_t* __restrict h0,
-    const uint16_t* __restrict o0, const uint16_t* __restrict h1, const uint16_t* __restrict o1,
-    const uint16_t* __restrict h2, const uint16_t* __restrict o2, const uint16_t* __restrict h3,
-    const uint16_t* __restrict o3, uint16_t* __restrict d0, uint16_t* __restrict d1,
-    uint16_t* __restrict d2, uint16_t* __restrict d3, uint16_t* __restrict dmax,
-    const uint16_t* __restrict p0, const uint16_t* __restrict p1, const uint16_t* __restrict p2,
-    const uint16_t* __restrict p3, const uint16_t* __restrict p4, const uint16_t* __restrict p5,
-    uint16_t* __restrict column_max, uint32_t* row_sum, int n) {
+    const uint8_t* __restrict y, const uint8_t* __restrict valid, uint16_t a, uint16_t b,
+    const uint16_t* __restrict h0, const uint16_t* __restrict o0, const uint16_t* __restrict h1,
+    const uint16_t* __restrict o1, const uint16_t* __restrict h2, const uint16_t* __restrict o2,
+    const uint16_t* __restrict h3, const uint16_t* __restrict o3, uint16_t* __restrict d0,
+    uint16_t* __restrict d1, uint16_t* __restrict d2, uint16_t* __restrict d3,
+    uint16_t* __restrict dmax, const uint16_t* __restrict p0, const uint16_t* __restrict p1,
+    const uint16_t* __restrict p2, const uint16_t* __restrict p3, const uint16_t* __restrict p4,
+    const uint16_t* __restrict p5, uint16_t* __restrict column_max, uint32_t* row_sum, int n) {
   static_assert(R >= 0 && R <= 3, "p0..p5 hold at most 2R = 6 rows");
   uint16_t row_max = 0;
   uint32_t sum = 0;  // <= 65 280 per pixel: exact for rows up to 65 000 pixels
 #pragma omp simd reduction(max : row_max) reduction(+ : sum)
   for (int j = 0; j < n; ++j) {
     const uint16_t y_high = YHigh(a, y[j]), y_low = YLow(a, y[j]);
-    const uint16_t v0 = Blend(y_high, y_low, b, Max(h0[j], o0[j]));
-    const uint16_t v1 = Blend(y_high, y_low, b, Max(h1[j], o1[j]));
-    const uint16_t v2 = Blend(y_high, y_low, b, Max(h2[j], o2[j]));
-    const uint16_t v3 = Blend(y_high, y_low, b, Max(h3[j], o3[j]));
+    uint16_t v0 = Blend(y_high, y_low, b, Max(h0[j], o0[j]));
+    uint16_t v1 = Blend(y_high, y_low, b, Max(h1[j], o1[j]));
+    uint16_t v2 = Blend(y_high, y_low, b, Max(h2[j], o2[j]));
+    uint16_t v3 = Blend(y_high, y_low, b, Max(h3[j], o3[j]));
+    if constexpr (M) {
+      const uint16_t keep = valid[j] != 0 ? uint16_t{0xFFFF} : uint16_t{0};
+      v0 &= keep;
+      v1 &= keep;
+      v2 &= keep;
+      v3 &= keep;
+    }
     d0[j] = v0;
     d1[j] = v1;
     d2[j] = v2;
@@ -191,6 +202,24 @@ void SuppressRowAny(const ViterbiState& dmax, int q, int r, uint16_t* __restrict
   const uint16_t* center = dmax.row(q);
 #pragma omp simd
   for (int j = 0; j < w; ++j) out[j] = center[j] >= window_max[j];
+}
+
+// The first column of a row holding `value` at a valid pixel (all of them when valid is
+// null), or -1.
+int FirstAt(const uint16_t* row, const uint8_t* valid, int w, uint16_t value) {
+  for (int j = 0; j < w; ++j) {
+    if (row[j] == value && (valid == nullptr || valid[j] != 0)) return j;
+  }
+  return -1;
+}
+
+// The first valid pixel in row-major order (a mask keeps at least one: RequireValidMask).
+void FirstValid(const Image8& valid, int* row, int* col) {
+  const uint8_t* v = valid.data();
+  const long n =
+      static_cast<long>(std::find_if(v, v + valid.size(), [](uint8_t x) { return x != 0; }) - v);
+  *row = static_cast<int>(n / valid.width());
+  *col = static_cast<int>(n % valid.width());
 }
 
 int StripBegin(int rows, int strips, int s) {
@@ -285,8 +314,9 @@ ImageF ViterbiFilter::suppressed() const {
   return out;
 }
 
-const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
+const ViterbiOutput& ViterbiFilter::Step(const Image8& y, const Image8* valid) {
   RequireFrame(y, dmax_, output_.frame, "ViterbiFilter::Step");
+  if (valid != nullptr) RequireValidMask(y, *valid, "ViterbiFilter::Step");
   DAASIM_REQUIRE(y.width() <= kViterbiMaxWidth, "ViterbiFilter::Step", y.width(),
                  "frame width must be <= " + ToText(kViterbiMaxWidth) +
                      " (the sweep sums a row of D_max in uint32)");
@@ -313,6 +343,7 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
     constexpr int align = kAlignPixels<uint16_t>;
     lead_ = std::min(w, (align - skew_) % align);
     output_ = ViterbiOutput{1, 0.0f, 0, 0};
+    if (valid != nullptr) FirstValid(*valid, &output_.row, &output_.col);
     return output_;
   }
 
@@ -327,9 +358,11 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y) {
     }
   }
   frame_ = &y;
+  valid_ = valid;
   // Capturing only `this` keeps std::function from allocating.
   pool_.ParallelForEach(strips_, [this](int s) { SweepStrip(s); });
   frame_ = nullptr;
+  valid_ = nullptr;
   // NMS rows whose window crosses into a neighbouring strip, now that all of D_max is
   // there (at most 2·radius rows per strip boundary).
   const int r = config_.nms_radius;
@@ -430,10 +463,19 @@ void ViterbiFilter::SweepStrip(int strip) {
     uint16_t* column_max = AlignedRow(st.line, w, kColumnMax, dmax_skew_);
     // Split at lead_ so that the long part's image accesses are 64-byte aligned.
     uint32_t part_sum = 0;
+    const uint8_t* const valid_row = valid_ != nullptr ? valid_->row(i) : nullptr;
     auto update = [&](int j0, int j1) {
       auto run = [&](auto radius) {
-        return UpdateRow<radius.value>(
-            frame_->row(i) + j0, a_, b_, current[0] + j0, other[0] + j0, current[1] + j0,
+        if (valid_row != nullptr) {
+          return UpdateRow<radius.value, true>(
+              frame_->row(i) + j0, valid_row + j0, a_, b_, current[0] + j0, other[0] + j0,
+              current[1] + j0, other[1] + j0, current[2] + j0, other[2] + j0, current[3] + j0,
+              other[3] + j0, cells_[0].row(i) + j0, cells_[1].row(i) + j0, cells_[2].row(i) + j0,
+              cells_[3].row(i) + j0, dmax + j0, above[0] + j0, above[1] + j0, above[2] + j0,
+              above[3] + j0, above[4] + j0, above[5] + j0, column_max + j0, &part_sum, j1 - j0);
+        }
+        return UpdateRow<radius.value, false>(
+            frame_->row(i) + j0, nullptr, a_, b_, current[0] + j0, other[0] + j0, current[1] + j0,
             other[1] + j0, current[2] + j0, other[2] + j0, current[3] + j0, other[3] + j0,
             cells_[0].row(i) + j0, cells_[1].row(i) + j0, cells_[2].row(i) + j0,
             cells_[3].row(i) + j0, dmax + j0, above[0] + j0, above[1] + j0, above[2] + j0,
@@ -449,9 +491,14 @@ void ViterbiFilter::SweepStrip(int strip) {
     row_sum_[i] = lead_sum + part_sum;
     row_max_[i] = row_max;
     if (row_max > st.best) {  // strict: the earliest row wins ties
-      st.best = row_max;
-      st.best_row = i;
-      st.best_col = static_cast<int>(std::find(dmax, dmax + w, row_max) - dmax);
+      // Masked pixels are 0 <= every valid one, so the row's maximum sits at a valid
+      // pixel unless the row has none.
+      const int col = FirstAt(dmax, valid_row, w, row_max);
+      if (col >= 0) {
+        st.best = row_max;
+        st.best_row = i;
+        st.best_col = col;
+      }
     }
     if (fused > 0) {
       WithRadius(fused, [&](auto radius) {
@@ -498,14 +545,17 @@ const ViterbiState& ViterbiReference::state(int i) const {
 
 ImageF ViterbiReference::cell(int i) const { return GreyLevels(state(i)); }
 
-const ViterbiOutput& ViterbiReference::Step(const Image8& y) {
+const ViterbiOutput& ViterbiReference::Step(const Image8& y, const Image8* valid) {
   RequireFrame(y, dmax_, output_.frame, "ViterbiReference::Step");
+  if (valid != nullptr) RequireValidMask(y, *valid, "ViterbiReference::Step");
+  auto masked = [&](int i, int j) { return valid != nullptr && valid->at(i, j) == 0; };
   const int w = y.width(), h = y.height();
   if (output_.frame == 0) {
     for (ViterbiState& d : cells_) d = ViterbiState(w, h, 0);
     dmax_ = ImageF(w, h, 0.0f);
     suppressed_ = ImageF(w, h, 0.0f);
     output_ = ViterbiOutput{1, 0.0f, 0, 0};
+    if (valid != nullptr) FirstValid(*valid, &output_.row, &output_.col);
     return output_;
   }
   const uint16_t b = static_cast<uint16_t>(ViterbiBetaQ16(config_.beta));
@@ -523,7 +573,7 @@ const ViterbiOutput& ViterbiReference::Step(const Image8& y) {
           if (inside(is[n], js[n])) m = std::max(m, prev.at(is[n], js[n]));
         }
         const uint8_t yv = y.at(i, j);
-        cells_[c].at(i, j) = Blend(YHigh(a, yv), YLow(a, yv), b, m);
+        cells_[c].at(i, j) = masked(i, j) ? uint16_t{0} : Blend(YHigh(a, yv), YLow(a, yv), b, m);
       }
     }
   }
@@ -534,7 +584,7 @@ const ViterbiOutput& ViterbiReference::Step(const Image8& y) {
       float m = GreyLevel(cells_[0].at(i, j));
       for (int c = 1; c < 4; ++c) m = std::max(m, GreyLevel(cells_[c].at(i, j)));
       dmax_.at(i, j) = m;
-      if (m > best) {
+      if (m > best && !masked(i, j)) {
         best = m;
         best_row = i;
         best_col = j;

@@ -87,10 +87,10 @@ const Detector* DetectorSet::Find(const std::string& name) const {
   return nullptr;
 }
 
-void DetectorSet::Step(const Image8& cmo) {
+void DetectorSet::Step(const Image8& cmo, const Image8* valid) {
   auto step_one = [&](int i) {
     const auto t0 = std::chrono::steady_clock::now();
-    detectors_[static_cast<size_t>(i)]->Step(cmo);
+    detectors_[static_cast<size_t>(i)]->Step(cmo, valid);
     last_step_s_[static_cast<size_t>(i)] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };

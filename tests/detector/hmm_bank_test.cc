@@ -446,5 +446,103 @@ TEST(HmmBankTest, ResetRestartsIdentically) {
   for (size_t k = 0; k < frames.size(); ++k) EXPECT_EQ(bank.Step(frames[k]).eta, first[k]);
 }
 
+// ---- masked steps (valid_mask.h)
+
+// A mask with a `border` px invalid frame around it, as a stabilising warp leaves.
+Image8 BorderMask(int w, int h, int border) {
+  Image8 m(w, h, 0);
+  for (int r = border; r < h - border; ++r) {
+    for (int c = border; c < w - border; ++c) m.at(r, c) = 255;
+  }
+  return m;
+}
+
+// CMO content that would be the strongest target in the frame: a 3x3 blob of CMO 40.
+void PaintBlob(Image8* y, int row, int col) {
+  for (int r = row - 1; r <= row + 1; ++r) {
+    for (int c = col - 1; c <= col + 1; ++c) y->at(r, c) = 40;
+  }
+}
+
+TEST(HmmBankTest, AllValidMaskIsBitIdenticalToNoMask) {
+  for (int threads : {1, 2}) {
+    HmmConfig config;
+    config.num_threads = threads;
+    HmmBank plain(config, TrainedTable()), masked(config, TrainedTable());
+    const Image8 all(61, 40, 255);
+    Rng rng(17);
+    for (int k = 0; k < 20; ++k) {
+      const Image8 y = CmoFrame(61, 40, rng, 20 + 0.5 * k, 15 + 0.5 * k, 4);
+      const HmmOutput& a = plain.Step(y);
+      const HmmOutput& b = masked.Step(y, &all);
+      ASSERT_EQ(a.eta, b.eta) << "frame " << k;
+      ASSERT_EQ(a.row, b.row);
+      ASSERT_EQ(a.col, b.col);
+      for (int f = 0; f < kHmmNumFilters; ++f) {
+        const ImageF& p = plain.posterior_unnormalised(f);
+        const ImageF& q = masked.posterior_unnormalised(f);
+        ASSERT_TRUE(std::equal(p.data(), p.data() + p.size(), q.data())) << "frame " << k;
+        ASSERT_EQ(plain.posterior_mass(f), masked.posterior_mass(f));
+      }
+    }
+  }
+}
+
+// A bright blob inside the masked border, the target inside: masked pixels are exactly 0,
+// never γ_k, and the bank matches the reference run with the same mask.
+TEST(HmmBankTest, MaskedBorderIsNeverTheEstimateAndMatchesReference) {
+  for (int radius : {1, 2, 3}) {
+    for (int threads : {1, 2}) {
+      HmmConfig config;
+      config.patch_radius = radius;
+      config.num_threads = threads;
+      HmmBank bank(config, TrainedTable());
+      HmmBankReference ref(config, TrainedTable());
+      HmmBank unmasked(config, TrainedTable());
+      const int w = 53, h = 41, border = 5;
+      const Image8 valid = BorderMask(w, h, border);
+      Rng rng(5 + radius);
+      int unmasked_on_blob = 0;
+      for (int k = 0; k < 25; ++k) {
+        Image8 y = CmoFrame(w, h, rng, 20, 26, k < 12 ? 0 : 3);
+        PaintBlob(&y, 2, 2);  // top-left corner, where the first maximum would be taken
+        const HmmOutput& a = bank.Step(y, &valid);
+        const HmmOutput& b = ref.Step(y, &valid);
+        const HmmOutput& u = unmasked.Step(y);
+        unmasked_on_blob += u.row <= 3 && u.col <= 3;
+        for (int f = 0; f < kHmmNumFilters; ++f) {
+          const HmmFilterOutput& o = a.filters[f];
+          ASSERT_NE(valid.at(o.row, o.col), 0) << "R" << radius << " frame " << k << " f " << f;
+          const ImageF& p = bank.posterior(f);
+          const ImageT<double>& q = ref.posterior(f);
+          double qmax = 0, worst = 0;
+          for (size_t i = 0; i < q.size(); ++i) qmax = std::max(qmax, q.data()[i]);
+          for (int r = 0; r < h; ++r) {
+            for (int c = 0; c < w; ++c) {
+              if (valid.at(r, c) == 0) {
+                ASSERT_EQ(p.at(r, c), 0.0f);
+              }
+              worst = std::max(worst, std::abs(p.at(r, c) - q.at(r, c)));
+            }
+          }
+          ASSERT_LE(worst, 2e-5 * qmax + 1e-12) << "R" << radius << " frame " << k;
+          ASSERT_NEAR(o.eta, b.filters[f].eta, 1e-4);
+        }
+      }
+      // Not vacuous: without the mask the blob is the estimate.
+      EXPECT_GT(unmasked_on_blob, 5) << "R" << radius;
+    }
+  }
+}
+
+TEST(HmmBankTest, MaskOfWrongSizeOrAllMaskedIsRefused) {
+  HmmBank bank;
+  const Image8 y(8, 6, 0);
+  const Image8 small(8, 5, 255), none(8, 6, 0);
+  EXPECT_THROW(bank.Step(y, &small), Error);
+  EXPECT_THROW(bank.Step(y, &none), Error);
+  EXPECT_NO_THROW(bank.Step(y, nullptr));
+}
+
 }  // namespace
 }  // namespace daasim::detector

@@ -403,5 +403,96 @@ TEST(ViterbiTest, ValidateNamesTheField) {
   EXPECT_THROW(filter.state(-1), Error);
 }
 
+// ---- masked steps (valid_mask.h)
+
+// A random mask: a frame of `border` px masked, plus scattered masked pixels inside.
+Image8 RandomMask(int w, int h, int border, uint64_t seed) {
+  Rng rng(seed);
+  Image8 m(w, h, 255);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const bool edge = r < border || c < border || r >= h - border || c >= w - border;
+      if (edge || rng.Uniform(0, 1) < 0.05) m.at(r, c) = 0;
+    }
+  }
+  m.at(h / 2, w / 2) = 255;  // keeps at least one pixel
+  return m;
+}
+
+TEST(ViterbiTest, MaskedStepEqualsReferenceAndAllValidEqualsNoMask) {
+  struct Case {
+    int w, h, threads, radius, border;
+  };
+  const Case cases[] = {{1, 1, 1, 2, 0},   {7, 5, 1, 1, 1},    {33, 17, 2, 2, 3},
+                        {33, 17, 1, 3, 2}, {129, 96, 2, 2, 6}, {50, 30, 2, 5, 4}};
+  uint64_t seed = 41;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(std::to_string(c.w) + "x" + std::to_string(c.h) + " threads " +
+                 std::to_string(c.threads));
+    const ViterbiConfig config{0.75, c.radius, c.threads};
+    ViterbiFilter fast(config), plain(config), all_valid(config);
+    ViterbiReference ref(config);
+    const Image8 valid = RandomMask(c.w, c.h, c.border, seed), all(c.w, c.h, 255);
+    for (const Image8& y : NoiseSequence(c.w, c.h, 12, seed++)) {
+      const ViterbiOutput a = fast.Step(y, &valid);
+      const ViterbiOutput b = ref.Step(y, &valid);
+      ASSERT_EQ(a.statistic, b.statistic);
+      ASSERT_EQ(a.row, b.row);
+      ASSERT_EQ(a.col, b.col);
+      ASSERT_NE(valid.at(a.row, a.col), 0);
+      for (int i = 0; i < 4; ++i) ASSERT_EQ(fast.state(i), ref.state(i)) << "cell " << i;
+      ASSERT_EQ(fast.suppressed(), ref.suppressed());
+      for (int i = 0; i < c.h; ++i) {
+        for (int j = 0; j < c.w; ++j) {
+          if (valid.at(i, j) == 0) {
+            ASSERT_EQ(fast.dmax_state().at(i, j), 0);
+          }
+        }
+      }
+      const ViterbiOutput p = plain.Step(y);
+      const ViterbiOutput q = all_valid.Step(y, &all);
+      ASSERT_EQ(p.statistic, q.statistic);
+      ASSERT_EQ(p.row, q.row);
+      ASSERT_EQ(p.col, q.col);
+      for (int i = 0; i < 4; ++i) ASSERT_EQ(plain.state(i), all_valid.state(i));
+      ASSERT_EQ(plain.nms_keep(), all_valid.nms_keep());
+    }
+  }
+}
+
+// A bright blob in the masked border: never the estimate, never a peak; without the mask
+// it is both.
+TEST(ViterbiTest, BrightBlobInMaskedBorderIsNeverTheEstimate) {
+  const int w = 40, h = 30, border = 4;
+  Image8 valid(w, h, 0);
+  for (int r = border; r < h - border; ++r) {
+    for (int c = border; c < w - border; ++c) valid.at(r, c) = 255;
+  }
+  ViterbiFilter masked, unmasked;
+  const Image8 small_mask(w - 1, h, 255), none_masked(w, h, 0);
+  std::vector<ViterbiPeak> peaks;
+  int unmasked_on_blob = 0;
+  for (int k = 0; k < 10; ++k) {
+    Image8 y(w, h, 0);
+    for (int r = 1; r <= 3; ++r) {
+      for (int c = 1; c <= 3; ++c) y.at(r, c) = 200;
+    }
+    y.at(15, 20) = 30;  // a faint target inside
+    const ViterbiOutput m = masked.Step(y, &valid);
+    const ViterbiOutput u = unmasked.Step(y);
+    ASSERT_NE(valid.at(m.row, m.col), 0) << "frame " << k;
+    masked.Peaks(0, 100, &peaks);
+    for (const ViterbiPeak& p : peaks) ASSERT_NE(valid.at(p.row, p.col), 0);
+    if (k > 0) {
+      EXPECT_EQ(m.row, 15);
+      EXPECT_EQ(m.col, 20);
+    }
+    unmasked_on_blob += u.row <= 3 && u.col <= 3 && u.statistic > 30;
+  }
+  EXPECT_GT(unmasked_on_blob, 5);
+  EXPECT_THROW(masked.Step(Image8(w, h, 0), &small_mask), Error);
+  EXPECT_THROW(masked.Step(Image8(w, h, 0), &none_masked), Error);
+}
+
 }  // namespace
 }  // namespace daasim::detector

@@ -24,6 +24,7 @@
 #include "daasim/core/image.h"
 #include "daasim/core/parallel.h"
 #include "daasim/detector/likelihood.h"
+#include "daasim/detector/valid_mask.h"
 
 namespace daasim::detector {
 
@@ -87,7 +88,10 @@ class HmmBank {
   void Reset();
   // One frame of CMO output. Throws daasim::Error for an empty image or a size that
   // differs from the previous frame's without a Reset().
-  const HmmOutput& Step(const Image8& cmo);
+  // With `valid` (valid_mask.h; null: every pixel valid, the same sweep as before),
+  // masked pixels get B = 0 and no floor: their α is exactly 0, below every valid pixel,
+  // so they are never γ_k, add nothing to N_k and feed nothing forward.
+  const HmmOutput& Step(const Image8& cmo, const Image8* valid = nullptr);
   const HmmOutput& output() const { return output_; }
 
   // x̂_k of filter 0..3 (sums to 1). Normalised into a cache on first access after each
@@ -113,7 +117,7 @@ class HmmBank {
   void Allocate(int width, int height);
   void SaveHalos();
   void SweepStrip(int strip, const Image8& cmo);
-  template <int R>
+  template <int R, bool Masked>
   void SweepStripR(int strip, const Image8& cmo);
 
   HmmConfig config_;
@@ -129,6 +133,7 @@ class HmmBank {
   // column c − R + t of the vertical result.
   std::array<std::array<float, 7>, kHmmNumFilters> vertical_w_{}, horizontal_w_{};
   float floor_abs_ = 0;
+  const Image8* valid_ = nullptr;  // the mask of the frame being swept, during Step only
   // Unnormalised posterior α_k = B·A·x̂_{k−1}, kept in place; x̂_k = α_k / mass_[f].
   std::array<ImageF, kHmmNumFilters> alpha_;
   std::array<double, kHmmNumFilters> mass_{};
@@ -154,7 +159,7 @@ class HmmBankReference {
   explicit HmmBankReference(const HmmConfig& config = {},
                             LikelihoodTable likelihood = LikelihoodTable::Default());
   void Reset();
-  const HmmOutput& Step(const Image8& cmo);
+  const HmmOutput& Step(const Image8& cmo, const Image8* valid = nullptr);
   const ImageT<double>& posterior(int filter) const {
     return posterior_[static_cast<size_t>(filter)];
   }

@@ -34,6 +34,7 @@
 
 #include "daasim/core/image.h"
 #include "daasim/core/parallel.h"
+#include "daasim/detector/valid_mask.h"
 
 namespace daasim::detector {
 
@@ -83,7 +84,10 @@ class ViterbiFilter {
   // Forgets all frames: the next Step is frame 1 and may have any size.
   void Reset();
   // Integrates one CMO frame (any size >= 1×1; the same size as the previous frame).
-  const ViterbiOutput& Step(const Image8& y);
+  // With `valid` (valid_mask.h; null: every pixel valid, the same sweep as before), D of
+  // every cell is 0 at masked pixels, the lowest state: never ς_k (ties go to valid
+  // pixels), never an NMS peak, and a 0 in its neighbours' backward sets.
+  const ViterbiOutput& Step(const Image8& y, const Image8* valid = nullptr);
 
   const ViterbiOutput& output() const { return output_; }
   // D_max,k: as state (Q8.8, what Step writes), and as grey levels (a float copy made on
@@ -127,6 +131,7 @@ class ViterbiFilter {
   Image8 keep_;                            // 1 where NMS keeps the pixel of dmax_
   ViterbiOutput output_;
   const Image8* frame_ = nullptr;  // the frame being integrated, during Step only
+  const Image8* valid_ = nullptr;  // its mask (null: all valid), during Step only
   // Per strip: copies of the D rows just outside it (taken before the strips run, since a
   // neighbouring strip overwrites them in place), line buffers, and its best pixel.
   struct StripState {
@@ -146,7 +151,7 @@ class ViterbiReference {
  public:
   explicit ViterbiReference(const ViterbiConfig& config = {});
   void Reset();
-  const ViterbiOutput& Step(const Image8& y);
+  const ViterbiOutput& Step(const Image8& y, const Image8* valid = nullptr);
   const ViterbiOutput& output() const { return output_; }
   const ImageF& dmax() const { return dmax_; }
   const ViterbiState& state(int i) const;

@@ -29,7 +29,10 @@ class Detector {
   virtual const std::string& name() const = 0;
   // Declare a target when the statistic exceeds this.
   virtual double threshold() const = 0;
-  virtual void Step(const Image8& cmo) = 0;
+  // One frame; `valid` (detector/valid_mask.h), when not null, marks the pixels with
+  // source data: the others are never the estimate nor a false alarm and feed nothing
+  // into the filter. Null: every pixel valid.
+  virtual void Step(const Image8& cmo, const Image8* valid) = 0;
   // The last frame's statistic and position.
   virtual eval::Estimate estimate() const = 0;
   // The last frame's output map scored against the truth (the map the statistic reads).
@@ -46,7 +49,7 @@ class HmmDetector : public Detector {
   HmmDetector(const detector::HmmConfig& config, detector::LikelihoodTable table, double threshold);
   const std::string& name() const override { return name_; }
   double threshold() const override { return threshold_; }
-  void Step(const Image8& cmo) override { bank_.Step(cmo); }
+  void Step(const Image8& cmo, const Image8* valid) override { bank_.Step(cmo, valid); }
   eval::Estimate estimate() const override;
   eval::FrameScore Score(const eval::TruthSample& truth,
                          const eval::EvalConfig& config) const override;
@@ -64,7 +67,7 @@ class ViterbiDetector : public Detector {
   ViterbiDetector(const detector::ViterbiConfig& config, double threshold);
   const std::string& name() const override { return name_; }
   double threshold() const override { return threshold_; }
-  void Step(const Image8& cmo) override { filter_.Step(cmo); }
+  void Step(const Image8& cmo, const Image8* valid) override { filter_.Step(cmo, valid); }
   eval::Estimate estimate() const override;
   eval::FrameScore Score(const eval::TruthSample& truth,
                          const eval::EvalConfig& config) const override;
@@ -107,8 +110,9 @@ class DetectorSet {
   // The detector of this name, or null.
   const Detector* Find(const std::string& name) const;
 
-  // Steps every detector on this frame's CMO output; returns when all are done.
-  void Step(const Image8& cmo);
+  // Steps every detector on this frame's CMO output; returns when all are done. `valid`:
+  // the frame's mask of valid pixels (Detector::Step), null when all are valid.
+  void Step(const Image8& cmo, const Image8* valid = nullptr);
   // Seconds detector i took on the last Step.
   double last_step_s(int i) const { return last_step_s_[static_cast<size_t>(i)]; }
 
