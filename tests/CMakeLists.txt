@@ -1,5 +1,6 @@
 add_subdirectory(core)
 add_subdirectory(detector)
+add_subdirectory(stabilize)
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(eval)

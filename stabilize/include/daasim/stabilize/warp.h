@@ -1,0 +1,24 @@
+#pragma once
+// Bilinear warps of an 8-bit frame with a validity mask. A sample whose source position
+// lies outside the frame takes the nearest edge pixel's value (so the detector's kernels
+// see no artificial edge) and is marked 0 in `valid`; every other pixel is 255.
+
+#include <Eigen/Core>
+
+#include "daasim/core/image.h"
+
+namespace daasim::stabilize {
+
+// out(u, v) = src(u - tx, v - ty): the content moves by (+tx, +ty). The sub-pixel weights
+// are the same for every pixel (1/256 px steps), so the interior is a fixed-point
+// four-tap blend of two source rows. Returns the number of invalid pixels.
+int WarpTranslate(const Image8& src, double tx, double ty, Image8* out, Image8* valid);
+
+// out(p) = src(H_src_from_out * p) (homogeneous pixels, bilinear). Runs of 16 output
+// pixels whose four taps come from the same two source rows and consecutive columns use
+// contiguous loads; the rest (rows crossing under a roll, the border) are sampled one by
+// one. Returns the number of invalid pixels.
+int WarpHomography(const Image8& src, const Eigen::Matrix3d& H_src_from_out, Image8* out,
+                   Image8* valid);
+
+}  // namespace daasim::stabilize

@@ -1,0 +1,122 @@
+#include "daasim/stabilize/warp.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "daasim/stabilize/stabilizer.h"
+#include "frames.h"
+
+namespace daasim::stabilize {
+namespace {
+
+using testing::Texture;
+
+// Reference bilinear sample in double.
+double Bilinear(const Image8& im, double x, double y) {
+  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
+  const double fx = x - x0, fy = y - y0;
+  auto at = [&](int r, int c) {
+    return static_cast<double>(
+        im.at(std::clamp(r, 0, im.height() - 1), std::clamp(c, 0, im.width() - 1)));
+  };
+  return (1 - fy) * ((1 - fx) * at(y0, x0) + fx * at(y0, x0 + 1)) +
+         fy * ((1 - fx) * at(y0 + 1, x0) + fx * at(y0 + 1, x0 + 1));
+}
+
+Image8 Frame(int w = 200, int h = 150) {
+  Rng noise(3);
+  return testing::Shifted(Texture(11), 0, 0, &noise, w, h);
+}
+
+TEST(WarpTranslate, IntegerShiftMovesContentExactly) {
+  const Image8 src = Frame();
+  Image8 out, valid;
+  const int invalid = WarpTranslate(src, 3, -2, &out, &valid);
+  EXPECT_EQ(invalid, 200 * 150 - 197 * 148);
+  for (int r = 0; r < 148; ++r)
+    for (int c = 3; c < 200; ++c) ASSERT_EQ(out.at(r, c), src.at(r + 2, c - 3)) << r << "," << c;
+  EXPECT_EQ(valid.at(10, 2), 0);
+  EXPECT_EQ(valid.at(10, 3), 255);
+  EXPECT_EQ(valid.at(148, 50), 0);
+  EXPECT_EQ(valid.at(147, 50), 255);
+  // The border holds the nearest edge pixel, not black.
+  EXPECT_EQ(out.at(10, 0), src.at(12, 0));
+}
+
+TEST(WarpTranslate, SubPixelShiftMatchesBilinearReference) {
+  const Image8 src = Frame();
+  Image8 out, valid;
+  const double tx = 2.3, ty = -1.7;
+  WarpTranslate(src, tx, ty, &out, &valid);
+  double worst = 0;
+  for (int r = 0; r < 150; ++r) {
+    for (int c = 0; c < 200; ++c) {
+      const double sx = c - tx, sy = r - ty;
+      const bool inside = sx >= 0 && sx <= 199 && sy >= 0 && sy <= 149;
+      ASSERT_EQ(valid.at(r, c), inside ? 255 : 0) << r << "," << c;
+      if (inside) worst = std::max(worst, std::abs(out.at(r, c) - Bilinear(src, sx, sy)));
+    }
+  }
+  EXPECT_LE(worst, 1.0);
+}
+
+TEST(WarpTranslate, ZeroShiftIsACopy) {
+  const Image8 src = Frame();
+  Image8 out, valid;
+  EXPECT_EQ(WarpTranslate(src, 0, 0, &out, &valid), 0);
+  EXPECT_EQ(out, src);
+}
+
+TEST(WarpHomography, IdentityIsACopyAndTranslationMatchesWarpTranslate) {
+  const Image8 src = Frame(301, 120);
+  Image8 out, valid, out2, valid2;
+  EXPECT_EQ(WarpHomography(src, Eigen::Matrix3d::Identity(), &out, &valid), 0);
+  EXPECT_EQ(out, src);
+  Eigen::Matrix3d H = Eigen::Matrix3d::Identity();
+  H(0, 2) = -4.25;  // src_from_out: out(u) = src(u - 4.25): content moves by +4.25
+  H(1, 2) = 1.5;
+  const int a = WarpHomography(src, H, &out, &valid);
+  const int b = WarpTranslate(src, 4.25, -1.5, &out2, &valid2);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(valid, valid2);
+  for (size_t i = 0; i < out.size(); ++i)
+    ASSERT_LE(std::abs(out.data()[i] - out2.data()[i]), 1) << i;
+}
+
+TEST(WarpHomography, RotationMatchesBilinearReference) {
+  const Image8 src = Frame(320, 240);
+  const double a = 0.03;
+  Eigen::Matrix3d H;
+  H << std::cos(a), -std::sin(a), 12, std::sin(a), std::cos(a), -7, 1e-5, -2e-5, 1;
+  Image8 out, valid;
+  WarpHomography(src, H, &out, &valid);
+  double worst = 0;
+  int inside_count = 0;
+  for (int r = 0; r < 240; ++r) {
+    for (int c = 0; c < 320; ++c) {
+      const Eigen::Vector3d p = H * Eigen::Vector3d(c, r, 1);
+      const double sx = p.x() / p.z(), sy = p.y() / p.z();
+      const bool inside = sx >= 0 && sx <= 319 && sy >= 0 && sy <= 239;
+      ASSERT_EQ(valid.at(r, c), inside ? 255 : 0) << r << "," << c;
+      if (!inside) continue;
+      ++inside_count;
+      worst = std::max(worst, std::abs(out.at(r, c) - Bilinear(src, sx, sy)));
+    }
+  }
+  EXPECT_GT(inside_count, 240 * 320 / 2);
+  EXPECT_LE(worst, 1.01);
+}
+
+TEST(ErodeValid, ShrinksTheValidRegionAndKeepsTheFrameEdge) {
+  Image8 valid(50, 40, 255), out;
+  ErodeValid(valid, 3, &out);
+  EXPECT_EQ(out, valid);  // outside the frame counts as valid
+  for (int r = 0; r < 40; ++r) valid.at(r, 0) = valid.at(r, 1) = 0;
+  ErodeValid(valid, 3, &out);
+  for (int c = 0; c < 50; ++c) EXPECT_EQ(out.at(20, c), c <= 4 ? 0 : 255) << c;
+  EXPECT_THROW(ErodeValid(valid, -1, &out), Error);
+}
+
+}  // namespace
+}  // namespace daasim::stabilize
