@@ -29,6 +29,10 @@ const char* TargetValueName(EvalConfig::TargetValue value) {
   return value == EvalConfig::TargetValue::kPeak ? "peak" : "mean";
 }
 
+const char* HmmMinValueName(EvalConfig::HmmMinValue value) {
+  return value == EvalConfig::HmmMinValue::kUniform ? "uniform" : "floor";
+}
+
 namespace {
 
 // Row sums of a uint16 map in uint64 (exact for any width); floats add as float, as the
@@ -71,14 +75,36 @@ FrameScore ScoreMap(const ScoredMap<T>& map, const TruthSample& truth, const Est
     c0 = std::max(0, static_cast<int>(std::floor(truth.centre.u - radius)));
     c1 = std::min(w - 1, static_cast<int>(std::ceil(truth.centre.u + radius)));
   }
+  // Values below map.min_value count as min_value in P_T, P_N and P_F (raw maxima too,
+  // for the detection window).
+  const double lo = map.min_value;
+  DAASIM_REQUIRE(lo >= 0 && std::isfinite(lo), "ScoreFrame min_value", lo, "must be >= 0");
   double total = 0, target_sum = 0, target_peak = 0;
   double p_f = -std::numeric_limits<double>::infinity();
   int target_n = 0;
   for (int r = 0; r < h; ++r) {
     const T* row = output.row(r);
-    if ((r < r0 || r > r1) && have_rows) {
+    if ((r < r0 || r > r1) && have_rows && lo == 0) {
       total += map.row_sum[static_cast<size_t>(r)];
       p_f = std::max(p_f, map.row_max[static_cast<size_t>(r)]);
+      continue;
+    }
+    if ((r < r0 || r > r1) && lo > 0) {
+      double row_sum = 0;
+      const double row_lo = lo;
+#pragma omp simd reduction(+ : row_sum)
+      for (int c = 0; c < w; ++c) {
+        const double v = row[c];
+        row_sum += v > row_lo ? v : row_lo;
+      }
+      total += row_sum;
+      double row_max = 0;
+      if (have_rows) {
+        row_max = map.row_max[static_cast<size_t>(r)];
+      } else {
+        for (int c = 0; c < w; ++c) row_max = std::max<double>(row_max, row[c]);
+      }
+      p_f = std::max(p_f, row_max);
       continue;
     }
     if (r < r0 || r > r1) {
@@ -95,10 +121,10 @@ FrameScore ScoreMap(const ScoredMap<T>& map, const TruthSample& truth, const Est
     }
     const double y = r - truth.centre.v;
     for (int c = 0; c < w; ++c) {
-      total += row[c];
+      total += std::max<double>(row[c], lo);
       const double x = c - truth.centre.u;
       if (c >= c0 && c <= c1 && x * x + y * y <= radius * radius) {
-        target_sum += row[c];
+        target_sum += std::max<double>(row[c], lo);
         target_peak = target_n == 0 ? row[c] : std::max<double>(target_peak, row[c]);
         ++target_n;
       } else {
@@ -108,10 +134,13 @@ FrameScore ScoreMap(const ScoredMap<T>& map, const TruthSample& truth, const Est
   }
   const long nontarget_n = static_cast<long>(w) * h - target_n;
   const bool peak = config.target_value == EvalConfig::TargetValue::kPeak;
-  s.p_t = target_n == 0 ? 0 : peak ? scale * target_peak : scale * target_sum / target_n;
-  s.p_n = nontarget_n > 0 ? scale * (total - target_sum) / nontarget_n : 0;
-  s.p_f = std::isfinite(p_f) ? scale * p_f : 0.0;
   s.target_peak = scale * target_peak;
+  s.non_target_peak = std::isfinite(p_f) ? scale * p_f : 0.0;
+  s.p_t = target_n == 0 ? 0
+          : peak        ? scale * std::max(target_peak, lo)
+                        : scale * target_sum / target_n;
+  s.p_n = nontarget_n > 0 ? scale * (total - target_sum) / nontarget_n : 0;
+  s.p_f = std::isfinite(p_f) ? scale * std::max(p_f, lo) : 0.0;
   s.tdsnr_db = Db(s.p_t, s.p_n);
   s.fdsnr_db = Db(s.p_f, s.p_n);
   s.delta_dsnr_db = Db(s.p_t, s.p_f);
@@ -161,7 +190,7 @@ void RunScorer::Add(const TruthSample& truth, const FrameScore& score) {
   s.tracking_fraction = s.frames_in_view > 0 ? static_cast<double>(tracked_) / s.frames_in_view : 0;
   if (score.false_alarm) ++s.false_alarms;
 
-  const auto events = window_.Add({score.target_peak, score.p_f, score.in_view,
+  const auto events = window_.Add({score.target_peak, score.non_target_peak, score.in_view,
                                    score.declared && score.on_target, score.delta_dsnr_db});
   if (events.consistent) {
     s.consistent_detection = true;

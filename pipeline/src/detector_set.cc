@@ -19,10 +19,15 @@ eval::Estimate HmmDetector::estimate() const {
 eval::FrameScore HmmDetector::Score(const eval::TruthSample& truth,
                                     const eval::EvalConfig& config) const {
   const int f = bank_.output().dominant;
-  return eval::ScoreFrame(
-      eval::ScoredMap<float>{bank_.posterior_unnormalised(f), 1.0 / bank_.posterior_mass(f),
-                             bank_.posterior_row_sums(f), bank_.posterior_row_maxima(f)},
-      truth, estimate(), threshold_, config);
+  const ImageF& alpha = bank_.posterior_unnormalised(f);
+  const double mass = bank_.posterior_mass(f);
+  // The uniform prior 1/N in α's units (x̂ = α / mass).
+  const double uniform = config.hmm_min_value == eval::EvalConfig::HmmMinValue::kUniform
+                             ? mass / static_cast<double>(alpha.size())
+                             : 0.0;
+  return eval::ScoreFrame(eval::ScoredMap<float>{alpha, 1.0 / mass, bank_.posterior_row_sums(f),
+                                                 bank_.posterior_row_maxima(f), uniform},
+                          truth, estimate(), threshold_, config);
 }
 
 ImageF HmmDetector::OutputMap() const { return bank_.posterior(bank_.output().dominant); }

@@ -291,6 +291,11 @@ Schema<eval::EvalConfig> EvalSchema() {
          {{eval::TargetValueName(E::TargetValue::kMean), E::TargetValue::kMean},
           {eval::TargetValueName(E::TargetValue::kPeak), E::TargetValue::kPeak}},
          "P_T in TDSNR/dDSNR: maximum (peak) or mean of the output over the target pixels");
+  s.Enum("hmm_min_value", &E::hmm_min_value,
+         {{eval::HmmMinValueName(E::HmmMinValue::kFloor), E::HmmMinValue::kFloor},
+          {eval::HmmMinValueName(E::HmmMinValue::kUniform), E::HmmMinValue::kUniform}},
+         "lowest HMM posterior value P_T/P_N/P_F see: the posterior floor, or the uniform prior "
+         "1/N (below it counts as 1/N)");
   return s;
 }
 

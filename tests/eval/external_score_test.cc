@@ -108,7 +108,7 @@ TEST(ScoreDetectionsTest, AgreesWithRunScorerOnTheSameFrames) {
     FrameScore s;
     s.in_view = true;
     s.target_peak = target[f];
-    s.p_f = clutter[f];
+    s.p_f = s.non_target_peak = clutter[f];
     s.declared = target[f] > 4.5;
     s.on_target = true;
     scorer.Add(truth[f], s);

@@ -66,6 +66,49 @@ TEST(ScoreFrameTest, PeakTargetValueUsesTheLargestTargetPixel) {
   EXPECT_NEAR(peak.tdsnr_db - mean.tdsnr_db, 20 * std::log10(100.0 / 52.0), 1e-9);
 }
 
+// min_value (the HMM's uniform reference): values below it count as it in P_T, P_N and
+// P_F, with and without the per-row sums; the detection window's raw maxima are kept.
+TEST(ScoreFrameTest, MinValueClipsPValuesButNotTheRawMaxima) {
+  ImageF map(10, 10, 1e-9f);  // a "floor" far below the reference 0.01
+  map.at(4, 4) = 0.5f;
+  map.at(8, 1) = 0.001f;  // the highest non-target value, below the reference
+  map.at(8, 8) = 0.2f;    // a second row with a value above it
+  EvalConfig config;
+  config.target_radius_min_px = 1.0;
+  std::vector<double> sums, maxima;
+  for (int r = 0; r < 10; ++r) {
+    double sum = 0, mx = 0;
+    for (int c = 0; c < 10; ++c) {
+      sum += map.at(r, c);
+      mx = std::max<double>(mx, map.at(r, c));
+    }
+    sums.push_back(sum);
+    maxima.push_back(mx);
+  }
+  for (bool rows : {false, true}) {
+    ScoredMap<float> m{map, 1.0};
+    if (rows) {
+      m.row_sum = sums;
+      m.row_max = maxima;
+    }
+    m.min_value = 0.01;
+    const FrameScore s = ScoreFrame(m, TruthAt(4, 4), {5.0, 4, 4}, 2.0, config);
+    // 95 non-target pixels: 0.2 and 94 clipped to 0.01.
+    EXPECT_NEAR(s.p_n, (0.2 + 94 * 0.01) / 95, 1e-7) << rows;
+    EXPECT_NEAR(s.p_f, 0.2, 1e-7);
+    EXPECT_NEAR(s.p_t, 0.5, 1e-7);
+    EXPECT_NEAR(s.non_target_peak, 0.2, 1e-7);
+    map.at(8, 8) = 1e-9f;  // now every non-target value is below the reference
+    if (rows) maxima[8] = 0.001;
+    const FrameScore t = ScoreFrame(m, TruthAt(4, 4), {5.0, 4, 4}, 2.0, config);
+    EXPECT_NEAR(t.p_f, 0.01, 1e-9) << rows;
+    EXPECT_NEAR(t.non_target_peak, 0.001, 1e-9) << rows;
+    EXPECT_NEAR(t.delta_dsnr_db, 20 * std::log10(0.5 / 0.01), 1e-5);
+    map.at(8, 8) = 0.2f;
+    if (rows) maxima[8] = 0.2;
+  }
+}
+
 // The Viterbi state is scored as uint16 with its scale (1/256): the same figures as the
 // float map of grey levels, up to the order of the sums.
 TEST(ScoreFrameTest, FixedPointMapScoresLikeItsFloatCopy) {
@@ -171,7 +214,7 @@ TEST(RunScorerTest, ConsistentDetectionNeedsTheFullWindowWithoutFalseAlarms) {
     s.in_view = true;
     // Target peak below the false peak until frame 15, except a lucky frame 5.
     s.target_peak = (k >= 15 || k == 5) ? 9.0 : 3.0;
-    s.p_f = 4.0;
+    s.p_f = s.non_target_peak = 4.0;
     s.delta_dsnr_db = 20 * std::log10(s.target_peak / s.p_f);
     s.tracked = k >= 15;
     s.on_target = s.tracked;
@@ -197,7 +240,7 @@ TEST(RunScorerTest, NoDetectionWhenTargetNeverBeatsClutter) {
     FrameScore s;
     s.in_view = true;
     s.target_peak = 1;
-    s.p_f = 2;
+    s.p_f = s.non_target_peak = 2;
     scorer.Add(TruthAt(0, 0, k), s);
   }
   EXPECT_FALSE(scorer.summary().consistent_detection);

@@ -26,10 +26,17 @@ struct EvalConfig {
   // "Which value is P_T").
   enum class TargetValue { kMean, kPeak };
   TargetValue target_value = TargetValue::kPeak;
+  // The lowest HMM posterior value P_T, P_N and P_F see (docs/metrics.md): the uniform
+  // prior 1/N (values below it count as 1/N; how far below is set by the posterior floor,
+  // an arbitrary constant, not by the data), or the floor itself (no clipping).
+  enum class HmmMinValue { kFloor, kUniform };
+  HmmMinValue hmm_min_value = HmmMinValue::kFloor;
   void Validate() const;
 };
 // The scenario spelling of a TargetValue (eval.target_value: mean | peak).
 const char* TargetValueName(EvalConfig::TargetValue value);
+// The scenario spelling of an HmmMinValue (eval.hmm_min_value: floor | uniform).
+const char* HmmMinValueName(EvalConfig::HmmMinValue value);
 
 struct TruthSample {
   int frame = 0;
@@ -47,10 +54,11 @@ struct Estimate {
 };
 
 struct FrameScore {
-  double p_t = 0;          // filter output at the target: peak (or mean) over target pixels
-  double p_n = 0;          // mean over non-target pixels
-  double p_f = 0;          // highest non-target value
-  double target_peak = 0;  // highest target-pixel value
+  double p_t = 0;              // filter output at the target: peak (or mean) over target pixels
+  double p_n = 0;              // mean over non-target pixels
+  double p_f = 0;              // highest non-target value
+  double target_peak = 0;      // highest target-pixel value (unclipped)
+  double non_target_peak = 0;  // highest non-target value (unclipped; p_f may be clipped)
   double tdsnr_db = 0, fdsnr_db = 0, delta_dsnr_db = 0;
   double error_px = 0;  // estimate to truth
   bool in_view = false;
@@ -75,6 +83,8 @@ struct ScoredMap {
   const ImageT<T>& image;
   double scale = 1;
   std::span<const double> row_sum = {}, row_max = {};
+  // Pixel values below this (pixel units, >= 0) count as it in P_T, P_N and P_F; 0: none.
+  double min_value = 0;
 };
 // Equal to ScoreFrame on the scaled float map up to the order of the sums.
 FrameScore ScoreFrame(const ScoredMap<float>& map, const TruthSample& truth,
