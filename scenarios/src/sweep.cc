@@ -287,10 +287,11 @@ SweepParameter ParseRandom(const std::string& key, const YAML::Node& v, const st
   return p;
 }
 
-const std::vector<std::string> kTopKeys = {"name", "description", "base",   "seed", "repetitions",
-                                           "set",  "grid",        "random", "link", "parts"};
+const std::vector<std::string> kTopKeys = {"name",        "description", "base", "seed",
+                                           "repetitions", "set",         "grid", "random",
+                                           "link",        "parts",       "paper"};
 const std::vector<std::string> kPartKeys = {"name", "base",   "repetitions", "set",
-                                            "grid", "random", "link"};
+                                            "grid", "random", "link",        "paper"};
 
 void CheckKeys(const YAML::Node& n, const std::vector<std::string>& allowed,
                const std::string& file, const std::string& ctx) {
@@ -344,6 +345,8 @@ void LoadBase(const YAML::Node& base, const std::string& file, const std::string
     throw Error("the base scenario must be a map of keys", "", part->base_name);
 }
 
+void AddPaper(const YAML::Node& paper, const std::string& file, SweepPart* part);
+
 void AddSection(const YAML::Node& src, const std::string& file, SweepPart* part) {
   if (const YAML::Node set = src["set"]) {
     RequireMap(set, file, "key paths to values");
@@ -368,6 +371,7 @@ void AddSection(const YAML::Node& src, const std::string& file, SweepPart* part)
     for (const auto& kv : random)
       part->random.push_back(ParseRandom(kv.first.Scalar(), kv.second, file, kv.first));
   }
+  if (const YAML::Node paper = src["paper"]) AddPaper(paper, file, part);
   if (const YAML::Node link = src["link"]) {
     RequireMap(link, file, "key paths to the key paths whose value they copy");
     for (const auto& kv : link) {
@@ -379,6 +383,109 @@ void AddSection(const YAML::Node& src, const std::string& file, SweepPart* part)
       part->link.emplace_back(key, kv.second.Scalar());
       // The source must be a set, grid or random key of the part (CheckPart, once the part
       // is complete).
+    }
+  }
+}
+
+// A text value (name, description): a scalar, else one Error naming the key's place.
+std::string TextValue(const YAML::Node& n, const std::string& file, const std::string& key) {
+  if (!n.IsScalar()) throw Error("expected a text value", NodeText(n), Where(file, n) + ": " + key);
+  return n.as<std::string>();
+}
+
+// paper: [{source: text, rows: [{KEY: value ..., outcome, note, ALGO_FIGURE: number ...}]}].
+// A row's key paths are checked here against the schema; that they select cases of the
+// part is checked once the part and the results columns are known (CheckPaperSelects).
+void AddPaper(const YAML::Node& paper, const std::string& file, SweepPart* part) {
+  const std::string ctx = ": paper";
+  if (!paper.IsSequence() || paper.size() == 0)
+    throw Error("expected a non-empty list of {source, rows}", NodeText(paper),
+                Where(file, paper) + ctx);
+  std::vector<std::string> figures;
+  for (const char* a : {"hmm", "viterbi"}) {
+    for (const auto& f : kPaperFigures) figures.push_back(std::string(a) + "_" + f);
+  }
+  for (const auto& table : paper) {
+    RequireMap(table, file, "paper table keys (source, rows)");
+    CheckKeys(table, {"source", "rows"}, file, ctx);
+    PaperTable t;
+    if (!table["source"] || !table["source"].IsScalar() || table["source"].Scalar().empty())
+      throw Error("a paper table needs its source (e.g. \"Table I\")", "",
+                  Where(file, table) + ctx);
+    t.source = table["source"].Scalar();
+    const YAML::Node rows = table["rows"];
+    if (!rows || !rows.IsSequence() || rows.size() == 0)
+      throw Error("a paper table needs a non-empty list of rows", rows ? NodeText(rows) : "",
+                  Where(file, rows ? rows : table) + ctx + ".rows");
+    for (const auto& rn : rows) {
+      RequireMap(rn, file, "a key path's value, outcome, note and figures");
+      PaperRow r;
+      r.where = Where(file, rn);
+      std::set<std::string> seen;
+      for (const auto& kv : rn) {
+        const std::string k = kv.first.Scalar();
+        const std::string where = Where(file, kv.first) + ctx + ".rows";
+        if (!seen.insert(k).second) throw Error("key given twice", k, where);
+        if (k == "outcome") {
+          const std::string o = kv.second.IsScalar() ? kv.second.Scalar() : NodeText(kv.second);
+          if (o != "success" && o != "failure")
+            throw Error(
+                "outcome: expected success or failure" + DidYouMean(o, {"success", "failure"}), o,
+                Where(file, kv.second) + ctx + ".rows.outcome");
+          r.outcome = o;
+        } else if (k == "note") {
+          r.note = TextValue(kv.second, file, "paper.rows.note");
+        } else if (std::find(figures.begin(), figures.end(), k) != figures.end()) {
+          r.figures.emplace_back(k, Number(kv.second, file, "paper figure " + k));
+        } else if (k.find('.') != std::string::npos || ScenarioKeys().count(Normalise(k))) {
+          const DocRow& row = CheckKey(k, where);
+          CheckValue(row, kv.second, Where(file, kv.second) + ctx + ".rows." + k);
+          r.select.emplace_back(k, NodeText(kv.second));
+        } else {
+          std::vector<std::string> names = figures;
+          names.insert(names.end(), {"outcome", "note"});
+          throw Error("unknown paper row key: expected a key path, outcome, note or a figure" +
+                          DidYouMean(k, names),
+                      k, where);
+        }
+      }
+      if (r.figures.empty())
+        throw Error("a paper row needs at least one figure (e.g. hmm_mean_delta_dsnr_db)", "",
+                    r.where + ctx);
+      t.rows.push_back(std::move(r));
+    }
+    part->paper.push_back(std::move(t));
+  }
+}
+
+// A paper row selects cases by grid or part-level set values: each key must be a results
+// column that the part gives that value.
+void CheckPaperSelects(const SweepPart& part, const std::vector<std::string>& columns) {
+  for (const auto& table : part.paper) {
+    for (const auto& row : table.rows) {
+      for (const auto& [key, value] : row.select) {
+        const std::string where = row.where + ": paper.rows." + key;
+        if (std::find(columns.begin(), columns.end(), key) == columns.end())
+          throw Error(
+              "a paper row selects by a key that is not a results column (a grid key or "
+              "a part's set key)",
+              key, where);
+        bool found = false, known = false;
+        for (const auto& g : part.grid) {
+          if (g.key != key) continue;
+          known = true;
+          for (const auto& v : g.values) found |= SameValueText(NodeText(v), value);
+        }
+        for (const auto& [k, v] : part.set) {
+          if (k != key) continue;
+          known = true;
+          found |= SameValueText(NodeText(v), value);
+        }
+        if (!known)
+          throw Error("part " + part.name + " does not set this key or vary it on a grid", key,
+                      where);
+        if (!found) throw Error("the value selects no case of part " + part.name, value, where);
+      }
     }
   }
 }
@@ -423,6 +530,17 @@ uint64_t Fnv1a(const std::string& s) {
 }
 
 }  // namespace
+
+const std::vector<std::string> kPaperFigures = {"mean_tdsnr_db", "mean_fdsnr_db",
+                                                "mean_delta_dsnr_db", "detection_range_m"};
+
+bool SameValueText(const std::string& a, const std::string& b) {
+  if (a == b) return true;
+  char* end_a = nullptr;
+  char* end_b = nullptr;
+  const double x = std::strtod(a.c_str(), &end_a), y = std::strtod(b.c_str(), &end_b);
+  return !a.empty() && !b.empty() && *end_a == '\0' && *end_b == '\0' && x == y;
+}
 
 int SweepPart::NumCases() const {
   long n = repetitions;
@@ -515,12 +633,6 @@ void SetKeyPath(YAML::Node root, const std::string& key, const YAML::Node& value
   }
 }
 
-// A text value (name, description): a scalar, else one Error naming the key's place.
-std::string TextValue(const YAML::Node& n, const std::string& file, const std::string& key) {
-  if (!n.IsScalar()) throw Error("expected a text value", NodeText(n), Where(file, n) + ": " + key);
-  return n.as<std::string>();
-}
-
 SweepSpec LoadSweepString(const std::string& text, const std::string& name,
                           const std::string& source_dir) {
   SweepSpec spec;
@@ -607,6 +719,7 @@ SweepSpec LoadSweepString(const std::string& text, const std::string& name,
     for (const auto& p : part.random) add(p.key);
     for (const auto& [k, s] : part.link) add(k);
   }
+  for (const auto& part : spec.parts) CheckPaperSelects(part, spec.columns);
   return spec;
 }
 

@@ -24,6 +24,28 @@ parts:
     repetitions: 4
     grid:
       jitter.level: [low, moderate, extreme]
+    # The paper's figures, shown beside ours by `daasim report`. Its outcome is per
+    # tracking period; ours per run (tracked in >= 50% of the in-view frames), so its
+    # moderate-jitter HMM periods stand beside our successful and failed runs.
+    paper:
+      - source: Lai, Mejias & Ford (2011), Table I (HMM filter bank, 5x5 patch)
+        rows:
+          - {jitter.level: low, outcome: success,
+             hmm_mean_tdsnr_db: 72.84, hmm_mean_fdsnr_db: 40.71, hmm_mean_delta_dsnr_db: 32.13}
+          - {jitter.level: moderate, outcome: success, note: success periods,
+             hmm_mean_tdsnr_db: 71.12, hmm_mean_fdsnr_db: 40.93, hmm_mean_delta_dsnr_db: 30.19}
+          - {jitter.level: moderate, outcome: failure, note: fail periods,
+             hmm_mean_tdsnr_db: -58.61, hmm_mean_fdsnr_db: 38.10, hmm_mean_delta_dsnr_db: -96.71}
+          - {jitter.level: extreme, outcome: failure,
+             hmm_mean_tdsnr_db: -57.60, hmm_mean_fdsnr_db: 35.61, hmm_mean_delta_dsnr_db: -93.21}
+      - source: Lai, Mejias & Ford (2011), Table II (Viterbi-based filter)
+        rows:
+          - {jitter.level: low, outcome: success, viterbi_mean_tdsnr_db: 36.20,
+             viterbi_mean_fdsnr_db: 33.28, viterbi_mean_delta_dsnr_db: 2.92}
+          - {jitter.level: moderate, outcome: success, viterbi_mean_tdsnr_db: 35.33,
+             viterbi_mean_fdsnr_db: 32.30, viterbi_mean_delta_dsnr_db: 3.03}
+          - {jitter.level: extreme, outcome: failure, viterbi_mean_tdsnr_db: 30.00,
+             viterbi_mean_fdsnr_db: 29.60, viterbi_mean_delta_dsnr_db: 0.40}
   - name: magnitude
     repetitions: 2
     set:

@@ -238,5 +238,96 @@ TEST(SweepTest, HashChangesWithTheFile) {
   EXPECT_NE(Load(kGrid).Hash(), Load(std::string(kGrid) + "# changed\n").Hash());
 }
 
+// paper: a reference's figures per part, rows selected by grid or part-level set values.
+const char* kPaper = R"(name: p
+base: {max_frames: 5}
+parts:
+  - name: levels
+    grid:
+      jitter.level: [low, extreme]
+    paper:
+      - source: Table I
+        rows:
+          - {jitter.level: low, outcome: success, note: success periods,
+             hmm_mean_delta_dsnr_db: 32.13, hmm_mean_tdsnr_db: 72.84}
+          - {jitter.level: extreme, outcome: failure, viterbi_mean_delta_dsnr_db: 0.4}
+  - name: custom
+    set:
+      jitter.level: custom
+    grid:
+      jitter.max_px: [1, 2]
+    paper:
+      - source: Table X
+        rows:
+          - {jitter.max_px: 2.0, hmm_detection_range_m: 412}
+)";
+
+TEST(SweepTest, PaperTablesAreReadPerPart) {
+  const SweepSpec spec = Load(kPaper);
+  ASSERT_EQ(spec.parts.size(), 2u);
+  ASSERT_EQ(spec.parts[0].paper.size(), 1u);
+  const PaperTable& t = spec.parts[0].paper[0];
+  EXPECT_EQ(t.source, "Table I");
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[0].select,
+            (std::vector<std::pair<std::string, std::string>>{{"jitter.level", "low"}}));
+  EXPECT_EQ(t.rows[0].outcome, "success");
+  EXPECT_EQ(t.rows[0].note, "success periods");
+  ASSERT_EQ(t.rows[0].figures.size(), 2u);
+  EXPECT_EQ(t.rows[0].figures[0].first, "hmm_mean_delta_dsnr_db");
+  EXPECT_DOUBLE_EQ(t.rows[0].figures[0].second, 32.13);
+  EXPECT_THAT(t.rows[1].where, HasSubstr("t.yaml:12:13"));
+  ASSERT_EQ(spec.parts[1].paper.size(), 1u);
+  EXPECT_EQ(spec.parts[1].paper[0].rows[0].select[0].second, "2.0");
+  EXPECT_TRUE(SameValueText("2.0", "2"));
+  EXPECT_FALSE(SameValueText("2", "2x"));
+  EXPECT_FALSE(SameValueText("", "0"));
+  // Parts without a table of their own take the top level's.
+  std::string top = kGrid;
+  top += "paper:\n  - {source: S, rows: [{jitter.level: low, hmm_mean_tdsnr_db: 1}]}\n";
+  EXPECT_EQ(Load(top).parts[0].paper.at(0).source, "S");
+}
+
+TEST(SweepTest, BadPaperTablesGiveFileLineErrors) {
+  auto with = [](const std::string& from, const std::string& to) {
+    std::string s = kPaper;
+    const size_t at = s.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return s.replace(at, from.size(), to);
+  };
+  EXPECT_THAT(LoadError(with("jitter.level: low, outcome", "jitter.level: moderate, outcome")),
+              HasSubstr("t.yaml:10:13: paper.rows.jitter.level: the value selects no case of "
+                        "part levels (got moderate)"));
+  EXPECT_THAT(LoadError(with("hmm_mean_delta_dsnr_db: 32.13", "hmm_mean_delta_dnsr_db: 32.13")),
+              HasSubstr("t.yaml:11:14: paper.rows: unknown paper row key: expected a key path, "
+                        "outcome, note or a figure (did you mean 'hmm_mean_delta_dsnr_db'?)"));
+  EXPECT_THAT(LoadError(with("outcome: success", "outcome: sucess")),
+              HasSubstr("t.yaml:10:42: paper.rows.outcome: outcome: expected success or failure"));
+  EXPECT_THAT(LoadError(with("jitter.level: low, outcome", "jitter.levl: low, outcome")),
+              HasSubstr("t.yaml:10:14: paper.rows: unknown scenario key path"));
+  EXPECT_THAT(
+      LoadError(with("jitter.level: low, outcome", "max_frames: 5, outcome")),
+      HasSubstr("t.yaml:10:13: paper.rows.max_frames: a paper row selects by a key that is not a "
+                "results column"));
+  EXPECT_THAT(LoadError(with("viterbi_mean_delta_dsnr_db: 0.4", "viterbi_mean_delta_dsnr_db: x")),
+              HasSubstr("t.yaml:12:83: expected a finite number for paper figure"));
+  EXPECT_THAT(
+      LoadError(with("{jitter.level: extreme, outcome: failure, viterbi_mean_delta_dsnr_db: "
+                     "0.4}",
+                     "{jitter.level: extreme}")),
+      HasSubstr("t.yaml:12:13: paper: a paper row needs at least one figure"));
+  EXPECT_THAT(LoadError(with("      - source: Table I\n", "      - source: ''\n")),
+              HasSubstr("a paper table needs its source"));
+  EXPECT_THAT(LoadError(with("source: Table X", "sorce: Table X")),
+              HasSubstr("unknown sweep key (did you mean 'source'?) (got sorce)"));
+  EXPECT_THAT(LoadError(with("    paper:\n      - source: Table X\n        rows:\n          - "
+                             "{jitter.max_px: 2.0, hmm_detection_range_m: 412}\n",
+                             "    paper: []\n")),
+              HasSubstr("expected a non-empty list of {source, rows}"));
+  // A row of the custom part selecting by a key the part does not vary on a grid.
+  EXPECT_THAT(LoadError(with("jitter.max_px: 2.0, hmm", "jitter.level: low, hmm")),
+              HasSubstr("the value selects no case of part custom (got low)"));
+}
+
 }  // namespace
 }  // namespace daasim::scenarios

@@ -17,6 +17,10 @@
 //   link: {jitter.min_px: jitter.max_px}   # copy another parameter's value
 //   parts:                         # optional: sub-sweeps run one after the other; each
 //     - {name: levels, grid: ...}  #   takes the keys above as defaults and overrides them
+//   paper:                         # optional, top level or per part: a reference's figures
+//     - source: "Table I"          #   that `daasim report` shows beside the study's own
+//       rows:
+//         - {jitter.level: low, outcome: success, hmm_mean_delta_dsnr_db: 32.13}
 //
 // Key paths are the scenario keys of docs/scenarios.md (`scene.clouds[0].coverage` for a
 // list item). Each case's values are applied to the base scenario's YAML tree and the
@@ -42,6 +46,23 @@ struct SweepParameter {
   bool integer = false;            // the key is an integer: draws are rounded
 };
 
+// One row of a reference's table: the cases it describes (those of its part with every
+// `select` value) and its figures, by results.csv column ("hmm_mean_delta_dsnr_db").
+struct PaperRow {
+  std::vector<std::pair<std::string, std::string>> select;  // key path -> value text
+  std::string outcome;  // "", "success" or "failure" (tracked in >= 50% of in-view frames)
+  std::string note;     // what the figure is where it differs from ours ("success periods")
+  std::vector<std::pair<std::string, double>> figures;
+  std::string where;  // sweep file:line:column
+};
+struct PaperTable {
+  std::string source;  // "Lai, Mejias & Ford (2011), Table I"
+  std::vector<PaperRow> rows;
+};
+// The figures a paper row may give (after the "hmm_" / "viterbi_" prefix): those the
+// report's tables show.
+extern const std::vector<std::string> kPaperFigures;
+
 struct SweepPart {
   std::string name;
   YAML::Node base;                  // the base scenario's tree (cloned per case)
@@ -49,6 +70,7 @@ struct SweepPart {
   std::vector<std::pair<std::string, YAML::Node>> set;
   std::vector<SweepParameter> grid, random;
   std::vector<std::pair<std::string, std::string>> link;  // key <- source key
+  std::vector<PaperTable> paper;  // the top level's tables, then the part's own
   int repetitions = 1;
   int first_case = 0;
   int NumCases() const;
@@ -89,6 +111,9 @@ std::string EmitCaseScenario(const SweepSpec& spec, const SweepCase& c);
 // Sets `key` (a dotted path, list items as name[i]) in `root` to `value`. Throws
 // daasim::Error when the path runs through a non-map or past a list's end.
 void SetKeyPath(YAML::Node root, const std::string& key, const YAML::Node& value);
+
+// Whether two results cells hold the same value: the same text, or the same number.
+bool SameValueText(const std::string& a, const std::string& b);
 
 // The text of a YAML value for a results cell: the scalar itself, or flow YAML.
 std::string NodeText(const YAML::Node& node);
