@@ -1,8 +1,10 @@
 # daasim report: PNG plots of a sweep's results (embedded in the daasim binary).
-# usage: report_plots.py ROWS.csv OUT_DIR SECTIONS  -- ROWS.csv: the ok rows of
+# usage: report_plots.py ROWS.csv OUT_DIR SECTIONS [PAPER.csv]  -- ROWS.csv: the ok rows of
 # results.csv as daasim report read them (torn lines dropped, an empty eval.target_value
 # filled with the default); SECTIONS: the report's sections, "jitter", "geometry" or
-# both, comma-separated. Writes the PNGs and prints one line per file written.
+# both, comma-separated; PAPER.csv: the paper's figures to mark (study::PaperMarksCsv:
+# target_value, kind, label, algorithm, outcome, figure, value, source). Writes the PNGs
+# and prints one line per file written.
 import csv
 import math
 import os
@@ -43,14 +45,36 @@ def save(fig, out_dir, name):
     print(path)
 
 
-def jitter_plots(rows, out_dir, suffix="", title_note=""):
+PAPER_MARKERS = {"success": "D", "failure": "X", "": "D"}
+
+
+def mark_paper(ax, marks, xs_by_label, algo, kind, shown=None):
+    """The paper's figures as black markers at their level's (or part's) x position; `shown`:
+    the legend labels already given."""
+    shown = set() if shown is None else shown
+    before = len(shown)
+    for m in marks:
+        if m["kind"] != kind or m["algorithm"] != algo or m["label"] not in xs_by_label:
+            continue
+        v = num(m["value"])
+        if v is None:
+            continue
+        outcome = m["outcome"]
+        label = "paper" + (f" ({outcome})" if outcome else "")
+        ax.plot([xs_by_label[m["label"]]], [v], linestyle="none", marker=PAPER_MARKERS.get(outcome, "D"),
+                color="k", markersize=7, label=None if label in shown else label, zorder=5)
+        shown.add(label)
+    return len(shown) > before
+
+
+def jitter_plots(rows, out_dir, suffix="", title_note="", marks=()):
     if "jitter.level" in rows[0]:
         levels = [lv for lv in ["none", "low", "moderate", "extreme"] if any(r.get("jitter.level") == lv for r in rows)]
         if levels:
             # One panel per algorithm on its own scale (the HMM's ΔDSNR is tens of times the
             # Viterbi filter's, as in the paper's Tables I and II), with the rule of thumb's
             # line 0.5·ΔDSNR_0 where low-jitter runs exist.
-            fig, axes = plt.subplots(1, len(ALGOS), figsize=(10, 4))
+            fig, axes = plt.subplots(1, len(ALGOS), figsize=(10, 4.8))
             for ax, (a, label, colour) in zip(axes, ALGOS):
                 ms, cis = [], []
                 for lv in levels:
@@ -59,10 +83,15 @@ def jitter_plots(rows, out_dir, suffix="", title_note=""):
                     ms.append(m)
                     cis.append(ci)
                 ax.bar(range(len(levels)), ms, 0.6, yerr=cis, capsize=4, color=colour)
+                legend = mark_paper(ax, marks, {lv: i for i, lv in enumerate(levels)}, a, "jitter")
                 if "low" in levels and math.isfinite(ms[levels.index("low")]):
                     ax.axhline(0.5 * ms[levels.index("low")], color="k", linestyle="--", linewidth=1,
                                label="rule of thumb: 0.5·ΔDSNR$_0$")
-                    ax.legend(loc="best", fontsize="small")
+                    legend = True
+                if legend:
+                    # Below the panel: markers and bars may be anywhere in it.
+                    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize="small",
+                              numpoints=1)
                 ax.axhline(0, color="grey", linewidth=0.5)
                 ax.set_xticks(range(len(levels)))
                 ax.set_xticklabels(levels)
@@ -100,7 +129,7 @@ def jitter_plots(rows, out_dir, suffix="", title_note=""):
         save(fig, out_dir, "jitter_magnitude" + suffix + ".png")
 
 
-def geometry_plots(rows, out_dir, suffix="", title_note=""):
+def geometry_plots(rows, out_dir, suffix="", title_note="", marks=()):
     parts = sorted({r["part"] for r in rows})
     ranges = {}
     for p in parts:
@@ -110,12 +139,18 @@ def geometry_plots(rows, out_dir, suffix="", title_note=""):
     if not any(ranges.values()):
         return
     fig, ax = plt.subplots(figsize=(6.4, 4))
-    data, labels = [], []
+    data, labels, xs = [], [], {}
     for (p, a), v in ranges.items():
         if v:
             data.append(v)
             labels.append(p + "\n" + a)
+            xs.setdefault(a, {})[p] = len(data)
     ax.boxplot(data)
+    legend, shown = False, set()
+    for a, _, _ in ALGOS:
+        legend |= mark_paper(ax, marks, xs.get(a, {}), a, "geometry", shown)
+    if legend:
+        ax.legend(loc="best", fontsize="small", numpoints=1)
     ax.set_xticks(range(1, len(labels) + 1))
     ax.set_xticklabels(labels)
     ax.set_ylabel("detection range [m]")
@@ -141,6 +176,10 @@ def main():
     path, out_dir, sections = sys.argv[1], sys.argv[2], sys.argv[3].split(",")
     with open(path, newline="") as f:
         rows = [r for r in csv.DictReader(f) if r.get("status") == "ok"]
+    marks = []
+    if len(sys.argv) > 4:
+        with open(sys.argv[4], newline="") as f:
+            marks = list(csv.DictReader(f))
     os.makedirs(out_dir, exist_ok=True)
     if not rows:
         return
@@ -149,10 +188,12 @@ def main():
     groups = [("", "", rows)] if len(values) < 2 else [
         ("_" + v, f" (P_T = {v})", [r for r in rows if r.get("eval.target_value") == v]) for v in values]
     for suffix, note, group in groups:
+        tv = suffix[1:]
+        group_marks = [m for m in marks if m["target_value"] == tv]
         if "jitter" in sections:
-            jitter_plots(group, out_dir, suffix, note)
+            jitter_plots(group, out_dir, suffix, note, group_marks)
         if "geometry" in sections:
-            geometry_plots(group, out_dir, suffix, note)
+            geometry_plots(group, out_dir, suffix, note, group_marks)
 
 
 if __name__ == "__main__":

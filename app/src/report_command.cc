@@ -25,13 +25,13 @@ namespace {
 // "geometry", comma-separated); returns the PNGs it wrote (none after one warning line on
 // stderr when python3-matplotlib is missing).
 std::vector<std::string> MakePlots(const std::string& rows_csv, const std::string& out_dir,
-                                   const std::string& sections) {
+                                   const std::string& sections, const std::string& paper_csv) {
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   std::vector<std::string> pngs;
   std::string last;
   try {
-    const ProcessResult r =
-        RunProcess({python, "-c", kReportPlotsScript, rows_csv, out_dir, sections}, true);
+    const ProcessResult r = RunProcess(
+        {python, "-c", kReportPlotsScript, rows_csv, out_dir, sections, paper_csv}, true);
     std::istringstream lines(r.output);
     for (std::string l; std::getline(lines, l);) {
       if (l.size() > 4 && l.substr(l.size() - 4) == ".png" && fs::exists(l)) pngs.push_back(l);
@@ -83,14 +83,18 @@ int ReportCommand(const std::vector<std::string>& args) {
     // The script reads the rows as read here: torn lines dropped, defaults filled in.
     const std::string rows_csv = (fs::path(out) / ".ok_rows.csv").string();
     WriteFileAtomically(rows_csv, study::RowsCsv(report.ok));
+    // The paper's figures that the study file gives, as markers.
+    const std::string paper_csv = (fs::path(out) / ".paper_marks.csv").string();
+    WriteFileAtomically(paper_csv, study::PaperMarksCsv(report));
     pngs = MakePlots(rows_csv, out,
                      std::string(report.jitter_section ? "jitter," : "") +
-                         (report.geometry_section ? "geometry" : ""));
+                         (report.geometry_section ? "geometry" : ""),
+                     paper_csv);
     fs::remove(rows_csv, ec);
+    fs::remove(paper_csv, ec);
   }
   WriteFileAtomically((fs::path(out) / "report.txt").string(), report.text);
-  WriteFileAtomically((fs::path(out) / "index.html").string(),
-                      study::ReportHtml(report.name, report.text, pngs));
+  WriteFileAtomically((fs::path(out) / "index.html").string(), study::ReportHtml(report, pngs));
   std::printf("\n  report: %s/index.html (%zu plots)\n", out.c_str(), pngs.size());
   return 0;
 }

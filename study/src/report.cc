@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -10,6 +11,8 @@
 
 #include "daasim/core/error.h"
 #include "daasim/eval/metrics.h"
+#include "daasim/scenarios/scenario.h"
+#include "daasim/study/results_row.h"
 
 namespace daasim::study {
 namespace fs = std::filesystem;
@@ -56,6 +59,10 @@ std::string Html(const std::string& s) {
       o += "&gt;";
     else if (c == '&')
       o += "&amp;";
+    else if (c == '"')
+      o += "&quot;";
+    else if (c == '\'')
+      o += "&#39;";
     else
       o += c;
   }
@@ -123,8 +130,45 @@ RuleOfThumbTable RuleOfThumb(const ReportRows& r, int a) {
   return t;
 }
 
-std::string JitterTables(const ReportRows& r) {
-  std::string s;
+namespace {
+
+// The paper figure `figure` of `algorithm` for the cases `rows` of which `in_line` picks
+// those of one table line: from a paper row of their part whose select values they all
+// hold (jitter lines: some of them) and whose outcome is the line's (or none).
+template <class InLine>
+std::optional<PaperFigure> FindPaper(const scenarios::SweepSpec* spec, const ReportRows& r,
+                                     int algorithm, const std::string& figure,
+                                     const std::string& outcome, bool all_rows, InLine in_line) {
+  if (!spec) return std::nullopt;
+  const std::string column = std::string(kAlgorithms[algorithm]) + "_" + figure;
+  for (const auto& part : spec->parts) {
+    for (const auto& table : part.paper) {
+      for (const auto& pr : table.rows) {
+        if (!pr.outcome.empty() && !outcome.empty() && pr.outcome != outcome) continue;
+        const auto f = std::find_if(pr.figures.begin(), pr.figures.end(),
+                                    [&](const auto& kv) { return kv.first == column; });
+        if (f == pr.figures.end()) continue;
+        int in = 0, matched = 0;
+        for (const auto& row : r.rows) {
+          if (row.part != part.name || !in_line(row)) continue;
+          ++in;
+          bool all = true;
+          for (const auto& [key, value] : pr.select)
+            all &= scenarios::SameValueText(r.schema.Value(row, key).value_or(""), value);
+          matched += all;
+        }
+        if (matched > 0 && (!all_rows || matched == in))
+          return PaperFigure{f->second, table.source, pr.note};
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+JitterSection MakeJitterSection(const ReportRows& r, const scenarios::SweepSpec* spec) {
+  JitterSection s;
   std::vector<std::string> conditions;
   for (const auto& row : r.rows) {
     const std::string c = Condition(r.schema, row);
@@ -132,15 +176,10 @@ std::string JitterTables(const ReportRows& r) {
       conditions.push_back(c);
   }
   if (conditions.empty()) return s;
-  s += "Jitter study (the paper's Tables I/II): mean over runs, +- 95% confidence interval; "
-       "outcome: tracked in >= 50% of in-view frames\n";
   for (int a = 0; a < static_cast<int>(std::size(kAlgorithms)); ++a) {
     if (!Algo(r.rows[0], a)) continue;
-    s += std::string("  ") + kAlgorithms[a] + "\n";
-    char buf[300];
-    std::snprintf(buf, sizeof(buf), "    %-16s %-8s %4s %18s %18s %18s\n", "jitter", "outcome", "n",
-                  "TDSNR [dB]", "FDSNR [dB]", "dDSNR [dB]");
-    s += buf;
+    JitterAlgorithm ja;
+    ja.algorithm = a;
     for (const auto& c : conditions) {
       for (const bool ok : {true, false}) {
         std::vector<double> t, f, d;
@@ -150,16 +189,45 @@ std::string JitterTables(const ReportRows& r) {
           f.push_back(Figure(row, a, &AlgorithmFigures::mean_fdsnr_db));
           d.push_back(Figure(row, a, &AlgorithmFigures::mean_delta_dsnr_db));
         }
-        if (t.empty()) continue;
-        const Stat st = MeanCi(t), sf = MeanCi(f), sd = MeanCi(d);
-        std::snprintf(buf, sizeof(buf),
-                      "    %-16s %-8s %4d %10.2f +- %-5.2f %10.2f +- %-5.2f %10.2f +- %-5.2f\n",
-                      c.c_str(), ok ? "success" : "failure", st.n, st.mean, st.ci, sf.mean, sf.ci,
-                      sd.mean, sd.ci);
-        s += buf;
+        // A paper row describes the runs of its condition; its outcome picks the line. A
+        // paper outcome that none of our runs had keeps its line, with n = 0.
+        auto in_condition = [&](const ResultRow& row) { return Condition(r.schema, row) == c; };
+        JitterLine line{c, ok, MeanCi(t), MeanCi(f), MeanCi(d), {}, {}, {}};
+        const std::string outcome = ok ? "success" : "failure";
+        line.paper_tdsnr = FindPaper(spec, r, a, "mean_tdsnr_db", outcome, false, in_condition);
+        line.paper_fdsnr = FindPaper(spec, r, a, "mean_fdsnr_db", outcome, false, in_condition);
+        line.paper_delta_dsnr =
+            FindPaper(spec, r, a, "mean_delta_dsnr_db", outcome, false, in_condition);
+        if (t.empty() && !line.paper_tdsnr && !line.paper_fdsnr && !line.paper_delta_dsnr) continue;
+        ja.lines.push_back(std::move(line));
       }
     }
-    const RuleOfThumbTable rule = RuleOfThumb(r, a);
+    ja.rule = RuleOfThumb(r, a);
+    s.algorithms.push_back(std::move(ja));
+  }
+  return s;
+}
+
+std::string JitterText(const JitterSection& js) {
+  std::string s;
+  if (js.algorithms.empty()) return s;
+  s += "Jitter study (the paper's Tables I/II): mean over runs, +- 95% confidence interval; "
+       "outcome: tracked in >= 50% of in-view frames\n";
+  for (const JitterAlgorithm& ja : js.algorithms) {
+    s += std::string("  ") + kAlgorithms[ja.algorithm] + "\n";
+    char buf[300];
+    std::snprintf(buf, sizeof(buf), "    %-16s %-8s %4s %18s %18s %18s\n", "jitter", "outcome", "n",
+                  "TDSNR [dB]", "FDSNR [dB]", "dDSNR [dB]");
+    s += buf;
+    for (const JitterLine& l : ja.lines) {
+      if (l.tdsnr.n == 0) continue;  // a paper figure only (the HTML page shows it)
+      std::snprintf(buf, sizeof(buf),
+                    "    %-16s %-8s %4d %10.2f +- %-5.2f %10.2f +- %-5.2f %10.2f +- %-5.2f\n",
+                    l.condition.c_str(), l.success ? "success" : "failure", l.tdsnr.n, l.tdsnr.mean,
+                    l.tdsnr.ci, l.fdsnr.mean, l.fdsnr.ci, l.delta_dsnr.mean, l.delta_dsnr.ci);
+      s += buf;
+    }
+    const RuleOfThumbTable& rule = ja.rule;
     if (rule.low_runs == 0) {
       s += "    rule of thumb: no low-jitter runs for dDSNR_0\n";
       continue;
@@ -179,51 +247,73 @@ std::string JitterTables(const ReportRows& r) {
   return s;
 }
 
-std::string GeometryTables(const ReportRows& r) {
+std::string JitterTables(const ReportRows& r) { return JitterText(MakeJitterSection(r, nullptr)); }
+
+GeometrySection MakeGeometrySection(const ReportRows& r, const scenarios::SweepSpec* spec) {
+  GeometrySection s;
   std::vector<std::string> parts;
   for (const auto& row : r.rows) {
     if (std::find(parts.begin(), parts.end(), row.part) == parts.end()) parts.push_back(row.part);
   }
+  for (const auto& p : parts) {
+    for (int a = 0; a < static_cast<int>(std::size(kAlgorithms)); ++a) {
+      GeometryLine l;
+      l.part = p;
+      l.algorithm = a;
+      auto in_line = [&](const ResultRow& row) { return row.part == p && Algo(row, a); };
+      for (const auto& row : r.rows) {
+        if (!in_line(row)) continue;
+        ++l.n;
+        if (Algo(row, a)->detection_range_m) l.ranges.push_back(*Algo(row, a)->detection_range_m);
+        if (Algo(row, a)->meets_12_5s_rule) ++l.meets_12_5s;
+      }
+      if (l.n == 0) continue;
+      for (double R : {250.0, 500.0, 750.0, 1000.0, 1500.0, 2000.0, 3000.0}) {
+        const auto k =
+            std::count_if(l.ranges.begin(), l.ranges.end(), [R](double x) { return x >= R; });
+        l.probability.emplace_back(R, static_cast<double>(k) / l.n);
+      }
+      l.paper_range = FindPaper(spec, r, a, "detection_range_m", "", true, in_line);
+      s.lines.push_back(std::move(l));
+    }
+  }
+  return s;
+}
+
+std::string GeometryText(const GeometrySection& gs) {
   std::string s = "Detection (consistent detection in the paper's sense) per part and algorithm\n";
   char buf[300];
   std::snprintf(buf, sizeof(buf), "  %-14s %-8s %4s %9s %8s %8s %8s %8s %8s %12s\n", "part", "algo",
                 "n", "detected", "min [m]", "p25", "median", "p75", "max", ">=12.5 s TTI");
   s += buf;
   std::string prob = "Probability of detection at range R or farther\n";
-  for (const auto& p : parts) {
-    for (int a = 0; a < static_cast<int>(std::size(kAlgorithms)); ++a) {
-      const char* name = kAlgorithms[a];
-      std::vector<double> range;
-      int n = 0, rule = 0;
-      for (const auto& row : r.rows) {
-        if (row.part != p || !Algo(row, a)) continue;
-        ++n;
-        if (Algo(row, a)->detection_range_m) range.push_back(*Algo(row, a)->detection_range_m);
-        if (Algo(row, a)->meets_12_5s_rule) ++rule;
-      }
-      if (n == 0) continue;
-      if (range.empty()) {
-        std::snprintf(buf, sizeof(buf), "  %-14s %-8s %4d %8.0f%% %8s %8s %8s %8s %8s %11.0f%%\n",
-                      p.c_str(), name, n, 0.0, "-", "-", "-", "-", "-", 0.0);
-      } else {
-        std::snprintf(buf, sizeof(buf),
-                      "  %-14s %-8s %4d %8.0f%% %8.0f %8.0f %8.0f %8.0f %8.0f %11.0f%%\n",
-                      p.c_str(), name, n, 100.0 * static_cast<double>(range.size()) / n,
-                      Quantile(range, 0), Quantile(range, 0.25), Quantile(range, 0.5),
-                      Quantile(range, 0.75), Quantile(range, 1), 100.0 * rule / n);
-      }
-      s += buf;
-      prob += "  " + p + " " + name + ":";
-      for (double R : {250.0, 500.0, 750.0, 1000.0, 1500.0, 2000.0, 3000.0}) {
-        const auto k = std::count_if(range.begin(), range.end(), [R](double x) { return x >= R; });
-        prob += Fmt(" %.0f m %.2f", R, static_cast<double>(k) / n);
-        prob += ",";
-      }
-      prob.pop_back();
-      prob += "\n";
+  for (const GeometryLine& l : gs.lines) {
+    const char* name = kAlgorithms[l.algorithm];
+    const auto& range = l.ranges;
+    if (range.empty()) {
+      std::snprintf(buf, sizeof(buf), "  %-14s %-8s %4d %8.0f%% %8s %8s %8s %8s %8s %11.0f%%\n",
+                    l.part.c_str(), name, l.n, 0.0, "-", "-", "-", "-", "-", 0.0);
+    } else {
+      std::snprintf(buf, sizeof(buf),
+                    "  %-14s %-8s %4d %8.0f%% %8.0f %8.0f %8.0f %8.0f %8.0f %11.0f%%\n",
+                    l.part.c_str(), name, l.n, 100.0 * static_cast<double>(range.size()) / l.n,
+                    Quantile(range, 0), Quantile(range, 0.25), Quantile(range, 0.5),
+                    Quantile(range, 0.75), Quantile(range, 1), 100.0 * l.meets_12_5s / l.n);
     }
+    s += buf;
+    prob += "  " + l.part + " " + name + ":";
+    for (const auto& [R, p] : l.probability) {
+      prob += Fmt(" %.0f m %.2f", R, p);
+      prob += ",";
+    }
+    prob.pop_back();
+    prob += "\n";
   }
   return s + prob;
+}
+
+std::string GeometryTables(const ReportRows& r) {
+  return GeometryText(MakeGeometrySection(r, nullptr));
 }
 
 // A sweep may vary eval.target_value (P_T as the target pixels' peak or mean). ΔDSNR of
@@ -244,14 +334,110 @@ std::vector<std::pair<std::string, ReportRows>> ByTargetValue(const ReportRows& 
   return groups;
 }
 
+namespace {
+
+struct ScenarioConfigSummary {
+  std::string target_value, jitter, jitter_model;
+  int max_frames = 0;
+};
+// The settings of case `index` that the definition shows (its scenario as the case ran).
+ScenarioConfigSummary SummariseCase(const scenarios::SweepSpec& spec, int index) {
+  ScenarioConfigSummary c;
+  const scenarios::ScenarioConfig config = CaseScenario(spec, ExpandCase(spec, index));
+  c.target_value = eval::TargetValueName(config.eval.target_value);
+  c.max_frames = config.max_frames;
+  const YAML::Node tree = YAML::Load(scenarios::EmitScenario(config));
+  const YAML::Node j = tree["jitter"];
+  c.jitter = scenarios::NodeText(j);
+  const std::string level = j["level"] ? j["level"].Scalar() : "";
+  const sim::JitterBand band = config.sim.jitter.Band();
+  c.jitter_model = level == "none" ? std::string("none: no jitter")
+                                   : level + ": " + Fmt("%g-%g px/frame", band.min_px, band.max_px);
+  if (level != "none") {
+    c.jitter_model += config.sim.jitter.model == sim::JitterModel::kIndependent
+                          ? "; independent: each frame a displacement of uniform magnitude in "
+                            "the band and a uniform random direction"
+                          : "; band-limited: an airframe vibration plus a gust term, every "
+                            "frame's displacement in the band";
+  }
+  return c;
+}
+
+}  // namespace
+
+StudyDefinition LoadStudyDefinition(const SweepResults& results) {
+  StudyDefinition d;
+  const fs::path copy = fs::path(results.dir) / "sweep.yaml";
+  const std::string original = results.manifest.value("sweep_file", std::string());
+  try {
+    if (results.dir.empty() || !fs::exists(copy))
+      throw Error("no copy of the sweep file", "", copy);
+    // Base paths are relative to the original file's folder.
+    const std::string source_dir =
+        original.empty() ? results.dir : fs::path(original).parent_path().string();
+    d.spec = scenarios::LoadSweepString(ReadAll(copy.string()), copy.string(), source_dir);
+    d.changed = d.spec->Hash() != results.manifest.value("sweep_hash", std::string());
+    for (const auto& part : d.spec->parts) {
+      StudyPart sp;
+      sp.name = part.name;
+      sp.base = fs::path(part.base_name).lexically_normal().string();
+      sp.first_case = part.first_case;
+      sp.cases = part.NumCases();
+      sp.repetitions = part.repetitions;
+      for (const auto& [k, v] : part.set)
+        sp.varied.push_back("set " + k + ": " + scenarios::NodeText(v));
+      for (const auto& g : part.grid) {
+        std::string vs;
+        for (const auto& v : g.values) vs += (vs.empty() ? "" : ", ") + scenarios::NodeText(v);
+        sp.varied.push_back("grid " + g.key + ": [" + vs + "]");
+      }
+      for (const auto& q : part.random) {
+        using K = scenarios::SweepParameter::Kind;
+        std::string dist;
+        if (q.kind == K::kUniform) dist = "uniform [" + Fmt("%g, %g", q.a, q.b) + ")";
+        if (q.kind == K::kLogUniform) dist = "log-uniform [" + Fmt("%g, %g", q.a, q.b) + ")";
+        if (q.kind == K::kNormal) dist = "normal mean " + Fmt("%g sigma %g", q.a, q.b);
+        if (q.kind == K::kChoice || q.kind == K::kList) {
+          for (const auto& v : q.values)
+            dist += (dist.empty() ? "choice of " : ", ") + scenarios::NodeText(v);
+        }
+        sp.varied.push_back("random " + q.key + ": " + dist + (q.integer ? ", rounded" : ""));
+      }
+      for (const auto& [k, src] : part.link) sp.varied.push_back("link " + k + " = " + src);
+      try {
+        const ScenarioConfigSummary c = SummariseCase(*d.spec, part.first_case);
+        sp.target_value = c.target_value;
+        sp.jitter = c.jitter;
+        sp.jitter_model = c.jitter_model;
+        sp.max_frames = c.max_frames;
+      } catch (const std::exception& e) {
+        // A case that does not load was recorded failed; the part's definition stays.
+        sp.target_value = sp.jitter = sp.jitter_model =
+            std::string("(its first case does not load: ") + e.what() + ")";
+        sp.max_frames = -1;
+      }
+      d.parts.push_back(std::move(sp));
+    }
+  } catch (const std::exception& e) {
+    d.spec.reset();
+    d.parts.clear();
+    d.error = e.what();
+  }
+  return d;
+}
+
 Report MakeReport(const SweepResults& results) {
   if (!results.schema)
     throw Error("no results yet (results.csv is missing or empty)", "", results.dir);
   Report rep;
   rep.name = results.manifest.value("name", std::string("?"));
+  rep.dir = results.dir;
+  rep.sweep_file = results.manifest.value("sweep_file", std::string());
+  rep.cases = results.cases();
   rep.ok.schema = *results.schema;
   int failed = 0;
   for (const auto& [i, row] : results.rows) {
+    rep.all.push_back(row);
     if (row.ok()) {
       rep.ok.rows.push_back(row);
     } else {
@@ -267,6 +453,9 @@ Report MakeReport(const SweepResults& results) {
       if (v.empty()) v = eval::TargetValueName(eval::EvalConfig{}.target_value);
     }
   }
+  rep.study = LoadStudyDefinition(results);
+  if (rep.study.spec) rep.description = rep.study.spec->description;
+  const scenarios::SweepSpec* spec = rep.study.spec ? &*rep.study.spec : nullptr;
   rep.text = "daasim report " + rep.name + ": " + std::to_string(results.rows.size()) + " of " +
              std::to_string(results.cases()) + " cases (" + std::to_string(rep.ok.rows.size()) +
              " ok, " + std::to_string(failed) + " failed)\n\n";
@@ -276,10 +465,17 @@ Report MakeReport(const SweepResults& results) {
     rep.geometry_section |= c.rfind("engagement.", 0) == 0 || c.rfind("intruder.", 0) == 0;
   for (const auto& [value, rows] : ByTargetValue(rep.ok)) {
     if (!value.empty()) rep.text += "P_T = " + value + " (" + kTargetValueKey + ")\n";
-    const std::string jitter = JitterTables(rows);
+    ReportGroup g;
+    g.target_value = value;
+    g.jitter = MakeJitterSection(rows, spec);
+    const std::string jitter = JitterText(g.jitter);
     if (!jitter.empty()) rep.text += jitter + "\n";
     rep.jitter_section |= !jitter.empty();
-    if (rep.geometry_section || jitter.empty()) rep.text += GeometryTables(rows);
+    if (rep.geometry_section || jitter.empty()) {
+      g.geometry = MakeGeometrySection(rows, spec);
+      rep.text += GeometryText(*g.geometry);
+    }
+    rep.groups.push_back(std::move(g));
   }
   rep.geometry_section |= !rep.jitter_section;
   return rep;
@@ -321,24 +517,337 @@ std::string Base64(const std::string& in) {
   return out;
 }
 
-std::string ReportHtml(const std::string& name, const std::string& text,
-                       const std::vector<std::string>& pngs) {
-  std::string html =
-      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>daasim report " + Html(name) +
-      "</title><style>body{font-family:sans-serif;margin:2em}pre{background:#f4f4f4;padding:1em}"
-      "img{max-width:100%;display:block;margin:1em 0}</style></head><body>\n<h1>daasim report: " +
-      Html(name) + "</h1>\n<pre>" + Html(text) + "</pre>\n";
-  for (const auto& png : pngs) {
-    html += "<h2>" + Html(fs::path(png).stem().string()) + "</h2>\n<img class=\"plot\" alt=\"" +
-            Html(fs::path(png).stem().string()) + "\" src=\"data:image/png;base64," +
-            Base64(ReadAll(png)) + "\">\n";
+std::string PaperMarksCsv(const Report& rep) {
+  std::string s = "target_value,kind,label,algorithm,outcome,figure,value,source\n";
+  auto add = [&](const std::string& tv, const char* kind, const std::string& label, int a,
+                 const std::string& outcome, const char* figure,
+                 const std::optional<PaperFigure>& f) {
+    if (!f) return;
+    s += CsvCell(tv) + "," + kind + "," + CsvCell(label) + "," + kAlgorithms[a] + "," + outcome +
+         "," + figure + "," + Fmt("%.17g", f->value) + "," + CsvCell(f->source) + "\n";
+  };
+  for (const ReportGroup& g : rep.groups) {
+    for (const JitterAlgorithm& ja : g.jitter.algorithms) {
+      for (const JitterLine& l : ja.lines)
+        add(g.target_value, "jitter", l.condition, ja.algorithm, l.success ? "success" : "failure",
+            "mean_delta_dsnr_db", l.paper_delta_dsnr);
+    }
+    if (!g.geometry) continue;
+    for (const GeometryLine& l : g.geometry->lines)
+      add(g.target_value, "geometry", l.part, l.algorithm, "", "detection_range_m", l.paper_range);
   }
-  // Once loaded, the page records how many plots decoded (checked in headless Chromium).
+  return s;
+}
+
+namespace {
+
+const char* AlgorithmTitle(int a) { return a == 0 ? "HMM filter bank" : "Viterbi-based filter"; }
+
+std::string Td(const std::string& s, const char* cls = nullptr) {
+  return std::string("<td") + (cls ? std::string(" class=\"") + cls + "\"" : "") + ">" + Html(s) +
+         "</td>";
+}
+
+// The paper's sources of one table, numbered for its cells' [n] marks.
+class Sources {
+ public:
+  std::string Cell(const std::optional<PaperFigure>& f, const char* format = "%.2f") {
+    if (!f) return "<td class=\"paper\">-</td>";
+    auto it = std::find(list_.begin(), list_.end(), f->source);
+    if (it == list_.end()) it = list_.insert(list_.end(), f->source);
+    const std::string n = std::to_string(it - list_.begin() + 1);
+    return "<td class=\"paper\">" + Html(Fmt(format, f->value)) + " <sup>[" + n + "]</sup>" +
+           (f->note.empty() ? "" : "<br><span class=\"note\">" + Html(f->note) + "</span>") +
+           "</td>";
+  }
+  std::string Caption(const std::string& text) const {
+    std::string c = "<caption>" + Html(text);
+    for (size_t i = 0; i < list_.size(); ++i)
+      c += "<br><span class=\"src\">[" + std::to_string(i + 1) + "] paper: " + Html(list_[i]) +
+           "</span>";
+    return c + "</caption>";
+  }
+
+ private:
+  std::vector<std::string> list_;
+};
+
+std::string Th(const std::vector<std::string>& cells) {
+  std::string s = "<thead><tr>";
+  for (const auto& c : cells) s += "<th>" + Html(c) + "</th>";
+  return s + "</tr></thead>";
+}
+
+std::string MeanCiText(const Stat& s) { return Fmt("%.2f", s.mean) + " ± " + Fmt("%.2f", s.ci); }
+
+std::string JitterHtml(const JitterSection& js) {
+  std::string h;
+  bool any_paper = false;
+  for (const auto& ja : js.algorithms) {
+    for (const auto& l : ja.lines)
+      any_paper |= l.paper_tdsnr || l.paper_fdsnr || l.paper_delta_dsnr;
+  }
+  for (const JitterAlgorithm& ja : js.algorithms) {
+    h += "<h4>" + Html(AlgorithmTitle(ja.algorithm)) + " (" + kAlgorithms[ja.algorithm] +
+         ")</h4>\n<table class=\"jitter\">";
+    Sources src;
+    std::string body = "<tbody>";
+    for (const JitterLine& l : ja.lines) {
+      auto ours = [&](const Stat& st) { return Td(st.n ? MeanCiText(st) : "no runs", "num"); };
+      body += "<tr>" + Td(l.condition, "label") + Td(l.success ? "success" : "failure") +
+              Td(std::to_string(l.tdsnr.n), "num") + ours(l.tdsnr) +
+              (any_paper ? src.Cell(l.paper_tdsnr) : "") + ours(l.fdsnr) +
+              (any_paper ? src.Cell(l.paper_fdsnr) : "") + ours(l.delta_dsnr) +
+              (any_paper ? src.Cell(l.paper_delta_dsnr) : "") + "</tr>";
+    }
+    body += "</tbody>";
+    std::vector<std::string> head = {"jitter", "outcome", "n", "TDSNR [dB]"};
+    if (any_paper) head.push_back("paper");
+    head.push_back("FDSNR [dB]");
+    if (any_paper) head.push_back("paper");
+    head.push_back("ΔDSNR [dB]");
+    if (any_paper) head.push_back("paper");
+    h += src.Caption(std::string(AlgorithmTitle(ja.algorithm)) +
+                     ": mean over runs ± 95% confidence interval, by jitter condition and "
+                     "outcome (success: tracked in ≥ 50% of the in-view frames)") +
+         Th(head) + body + "</table>\n";
+    const RuleOfThumbTable& r = ja.rule;
+    if (r.low_runs == 0) {
+      h += "<p>Rule of thumb: no low-jitter runs for ΔDSNR<sub>0</sub>.</p>\n";
+      continue;
+    }
+    const int total = r.tp + r.fp + r.fn + r.tn;
+    h += "<p>" +
+         Html("Rule of thumb (eq. 14): success predicted when ΔDSNR_x > 0.5 ΔDSNR_0; ΔDSNR_0 = " +
+              Fmt("%.2f", r.delta_dsnr_0_db) + " dB, the mean over " + std::to_string(r.low_runs) +
+              " low-jitter runs; over the " + std::to_string(total) +
+              " other runs its accuracy is " +
+              (total ? Fmt("%.1f%%", 100.0 * (r.tp + r.tn) / total) : std::string("-"))) +
+         ".</p>\n<table class=\"rule\"><caption>Prediction against outcome (runs)"
+         "</caption>" +
+         Th({"", "tracked", "not tracked"}) + "<tbody><tr>" + Td("predicted success") +
+         Td(std::to_string(r.tp), "num") + Td(std::to_string(r.fp), "num") + "</tr><tr>" +
+         Td("predicted failure") + Td(std::to_string(r.fn), "num") +
+         Td(std::to_string(r.tn), "num") + "</tr></tbody></table>\n";
+  }
+  return h;
+}
+
+std::string GeometryHtml(const GeometrySection& gs) {
+  bool any_paper = false;
+  for (const auto& l : gs.lines) any_paper |= l.paper_range.has_value();
+  Sources src;
+  std::string body = "<tbody>";
+  for (const GeometryLine& l : gs.lines) {
+    const auto& v = l.ranges;
+    auto q = [&](double p) { return v.empty() ? std::string("-") : Fmt("%.0f", Quantile(v, p)); };
+    body +=
+        "<tr>" + Td(l.part, "label") + Td(kAlgorithms[l.algorithm]) +
+        Td(std::to_string(l.n), "num") +
+        Td(Fmt("%.0f%%", v.empty() ? 0.0 : 100.0 * static_cast<double>(v.size()) / l.n), "num") +
+        Td(q(0), "num") + Td(q(0.25), "num") + Td(q(0.5), "num") +
+        (any_paper ? src.Cell(l.paper_range, "%.0f") : "") + Td(q(0.75), "num") + Td(q(1), "num") +
+        Td(Fmt("%.0f%%", 100.0 * l.meets_12_5s / l.n), "num") + "</tr>";
+  }
+  body += "</tbody>";
+  std::vector<std::string> head = {"part",    "algorithm", "n",         "detected",
+                                   "min [m]", "p25 [m]",   "median [m]"};
+  if (any_paper) head.push_back("paper");
+  head.insert(head.end(), {"p75 [m]", "max [m]", "TTI ≥ 12.5 s"});
+  std::string h = "<table class=\"geometry\">" +
+                  src.Caption(
+                      "Detection range (the first consistent detection: 10 successive "
+                      "frames over the threshold, no false alarm) per part and "
+                      "algorithm, quantiles over the detected runs") +
+                  Th(head) + body + "</table>\n";
+  if (gs.lines.empty()) return h;
+  std::vector<std::string> ph = {"part", "algorithm"};
+  for (const auto& [R, p] : gs.lines[0].probability) ph.push_back(Fmt("≥ %.0f m", R));
+  h += "<table class=\"probability\"><caption>Probability of detection at range R or farther "
+       "(over all runs of the part)</caption>" +
+       Th(ph) + "<tbody>";
+  for (const GeometryLine& l : gs.lines) {
+    h += "<tr>" + Td(l.part) + Td(kAlgorithms[l.algorithm]);
+    for (const auto& [R, p] : l.probability) h += Td(Fmt("%.2f", p), "num");
+    h += "</tr>";
+  }
+  return h + "</tbody></table>\n";
+}
+
+std::string TargetValueMeaning(const std::string& v) {
+  if (v == "peak")
+    return "peak: P_T is the highest filter output over the target pixels (the counterpart of "
+           "P_F, the highest non-target value)";
+  if (v == "mean") return "mean: P_T is the mean filter output over the target pixels";
+  return v;
+}
+
+std::string DefinitionHtml(const Report& rep) {
+  std::string h = "<section id=\"study\"><h2>The study</h2>\n";
+  if (!rep.description.empty()) h += "<p class=\"description\">" + Html(rep.description) + "</p>\n";
+  const StudyDefinition& d = rep.study;
+  int failed = 0;
+  for (const auto& row : rep.all) failed += !row.ok();
+  h += "<table class=\"definition\"><tbody>";
+  auto kv = [&](const std::string& k, const std::string& v) {
+    h += "<tr><th>" + Html(k) + "</th>" + Td(v) + "</tr>";
+  };
+  kv("sweep file", rep.sweep_file.empty() ? "-" : rep.sweep_file);
+  kv("results", rep.dir + "/results.csv: " + std::to_string(rep.all.size()) + " of " +
+                    std::to_string(rep.cases) + " cases (" + std::to_string(rep.ok.rows.size()) +
+                    " ok, " + std::to_string(failed) + " failed)");
+  if (d.spec) {
+    kv("seeds", "case i runs with seed DeriveSeed(" + std::to_string(d.spec->seed) +
+                    ", i); every draw of the case comes from its seed");
+  }
+  h += "</tbody></table>\n";
+  if (!d.spec) {
+    h += "<p class=\"warning\">" + Html("The study's definition is not available: " + d.error) +
+         "</p>\n";
+  } else {
+    if (d.changed)
+      h += "<p class=\"warning\">The sweep file or a base scenario has changed since this sweep "
+           "ran (its hash is not the manifest's): the definition below is today's.</p>\n";
+    // One column per part: a study has a few parts, each with long settings.
+    std::vector<std::string> head = {""};
+    std::vector<std::string> rows[8];
+    const char* names[8] = {"cases",          "runs per grid point",
+                            "base scenario",  "set and varied",
+                            "frames per run", "P_T (eval.target_value)",
+                            "jitter model",   "jitter settings (the first case's)"};
+    for (const StudyPart& p : d.parts) {
+      head.push_back("part " + p.name);
+      std::string varied;
+      for (const auto& v : p.varied) varied += (varied.empty() ? "" : "<br>") + Html(v);
+      int lo = -1, hi = -1;
+      for (const auto& row : rep.ok.rows) {
+        if (row.part != p.name) continue;
+        lo = lo < 0 ? row.frames : std::min(lo, row.frames);
+        hi = std::max(hi, row.frames);
+      }
+      std::string frames = p.max_frames > 0    ? "at most " + std::to_string(p.max_frames)
+                           : p.max_frames == 0 ? std::string("the whole engagement")
+                                               : std::string("-");
+      if (lo >= 0)
+        frames += "; ran " + std::to_string(lo) + (hi != lo ? "-" + std::to_string(hi) : "");
+      rows[0].push_back(Td(std::to_string(p.cases) + " (cases " + std::to_string(p.first_case) +
+                           "-" + std::to_string(p.first_case + p.cases - 1) + ")"));
+      rows[1].push_back(Td(std::to_string(p.repetitions)));
+      rows[2].push_back(Td(p.base));
+      rows[3].push_back("<td class=\"yaml\">" + varied + "</td>");
+      rows[4].push_back(Td(frames));
+      rows[5].push_back(Td(TargetValueMeaning(p.target_value)));
+      rows[6].push_back(Td(p.jitter_model));
+      rows[7].push_back(Td(p.jitter, "yaml"));
+    }
+    h += "<table class=\"parts\"><caption>The parts of the study: the base scenario, what each "
+         "part sets and varies, and the settings its cases ran with</caption>" +
+         Th(head) + "<tbody>";
+    for (int i = 0; i < 8; ++i) {
+      h += "<tr><th>" + Html(names[i]) + "</th>";
+      for (const auto& c : rows[i]) h += c;
+      h += "</tr>";
+    }
+    h += "</tbody></table>\n";
+  }
+  h += "<details><summary>Every case's seed</summary><table class=\"seeds\">" +
+       Th({"case", "part", "seed", "status"}) + "<tbody>";
+  for (const auto& row : rep.all) {
+    h += "<tr>" + Td(std::to_string(row.index), "num") + Td(row.part) +
+         Td(std::to_string(row.seed), "num") + Td(row.ok() ? "ok" : "failed: " + row.error) +
+         "</tr>";
+  }
+  h += "</tbody></table></details>\n</section>\n";
+  return h;
+}
+
+// What a plot of report_plots.py shows, from its file name.
+std::string PlotCaption(const std::string& stem) {
+  std::string base = stem, note;
+  for (const char* v : {"_mean", "_peak"}) {
+    if (base.size() > std::strlen(v) &&
+        base.compare(base.size() - std::strlen(v), std::string::npos, v) == 0) {
+      note = std::string(" (P_T = ") + (v + 1) + ")";
+      base.resize(base.size() - std::strlen(v));
+    }
+  }
+  std::string c;
+  if (base == "delta_dsnr_by_level")
+    c = "Mean ΔDSNR per jitter level, one panel per algorithm, with 95% confidence intervals; "
+        "dashed: the rule of thumb's 0.5·ΔDSNR_0; black markers: the paper's figures "
+        "(Tables I and II), where the study file gives them";
+  else if (base == "jitter_magnitude")
+    c = "Custom jitter of m px/frame: mean ΔDSNR per algorithm with 95% confidence intervals, "
+        "and the mean tracking fraction of both algorithms";
+  else if (base == "detection_range")
+    c = "Detection range per part and algorithm (box: quartiles, whiskers: 1.5 IQR) over the "
+        "detected runs; black markers: the paper's figures, where the study file gives them";
+  else if (base == "detection_probability")
+    c = "Probability of a consistent detection at range R or farther, per part and algorithm";
+  else
+    c = stem;
+  return c + note;
+}
+
+}  // namespace
+
+std::string ReportHtml(const Report& rep, const std::vector<std::string>& pngs) {
+  std::string html =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>daasim report " +
+      Html(rep.name) +
+      "</title><style>"
+      "body{font-family:sans-serif;margin:2em auto;max-width:75em;padding:0 1em;color:#222;"
+      "line-height:1.4}"
+      "table{border-collapse:collapse;margin:0.5em 0 1.5em}"
+      "th,td{border:1px solid #ccc;padding:0.25em 0.6em;vertical-align:top}"
+      "thead th{background:#eef2f7}tbody th{background:#f7f7f7;text-align:left}"
+      "td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}"
+      "td.paper{background:#fff8e6;text-align:right;white-space:nowrap}"
+      "td.yaml{font-family:monospace;font-size:0.85em}td.label{white-space:nowrap}"
+      "table.parts{width:100%;table-layout:fixed}table.parts td{overflow-wrap:anywhere}"
+      "table.parts thead th:first-child{width:11em}"
+      "caption{caption-side:top;text-align:left;padding:0.3em 0;font-size:0.95em}"
+      ".src,.note{color:#555;font-size:0.85em}.warning{color:#a40}"
+      "figure{margin:1em 0 2em}figure img{max-width:100%;display:block}"
+      "figcaption{font-size:0.95em;color:#333;margin-top:0.3em}"
+      "pre{background:#f4f4f4;padding:1em;overflow-x:auto}"
+      "</style></head><body>\n<h1>daasim report: " +
+      Html(rep.name) + "</h1>\n" + DefinitionHtml(rep);
+  html += "<section id=\"results\"><h2>Results</h2>\n";
+  for (const ReportGroup& g : rep.groups) {
+    const char* h = "h3";
+    if (!g.target_value.empty()) {
+      html += "<h3>" + Html(TargetValueMeaning(g.target_value)) + "</h3>\n";
+      h = "h4";
+    }
+    if (!g.jitter.algorithms.empty()) {
+      html += std::string("<") + h + ">Jitter study (the paper's Tables I and II)</" + h + ">\n" +
+              JitterHtml(g.jitter);
+    }
+    if (g.geometry) {
+      html += std::string("<") + h + ">Detection range</" + h + ">\n" + GeometryHtml(*g.geometry);
+    }
+  }
+  html += "</section>\n";
+  if (!pngs.empty()) html += "<section id=\"plots\"><h2>Plots</h2>\n";
+  for (const auto& png : pngs) {
+    const std::string caption = PlotCaption(fs::path(png).stem().string());
+    html += "<figure><img class=\"plot\" alt=\"" + Html(caption) +
+            "\" src=\"data:image/png;base64," + Base64(ReadAll(png)) + "\"><figcaption>" +
+            Html(caption) + "</figcaption></figure>\n";
+  }
+  if (!pngs.empty()) html += "</section>\n";
+  html += "<details><summary>The text report (report.txt)</summary><pre>" + Html(rep.text) +
+          "</pre></details>\n";
+  // Once loaded, the page records how many images decoded and how many tables have header
+  // cells and rows, as the browser parsed them (checked in headless Chromium).
   html +=
-      "<script>window.addEventListener('load',function(){var n=0;"
-      "document.querySelectorAll('img.plot').forEach(function(i){if(i.complete&&i.naturalWidth>0)n+"
-      "+;});"
-      "document.body.setAttribute('data-plots-loaded',String(n));});</script>\n";
+      "<script>window.addEventListener('load',function(){var n=0,t=0;"
+      "document.querySelectorAll('img').forEach(function(i){if(i.complete&&i.naturalWidth>0)n++;});"
+      "document.querySelectorAll('table').forEach(function(x){"
+      "if(x.querySelector('th')&&x.querySelector('tbody tr td'))t++;});"
+      "document.body.setAttribute('data-plots-loaded',String(n));"
+      "document.body.setAttribute('data-tables',String(t));});</script>\n";
   html += "</body></html>\n";
   return html;
 }

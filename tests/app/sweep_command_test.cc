@@ -450,8 +450,8 @@ TEST(SweepCommandTest, ReportPrintsTablesAndWritesASelfContainedPage) {
   EXPECT_THAT(r.output, HasSubstr("accuracy"));
   EXPECT_TRUE(fs::exists(dir / "out/report/delta_dsnr_by_level.png")) << r.output;
   const std::string html = testing::ReadFile(dir / "out/report/index.html");
-  EXPECT_THAT(html, HasSubstr("<img class=\"plot\" alt=\"delta_dsnr_by_level\" "
-                              "src=\"data:image/png;base64,iVBORw0KGgo"));
+  EXPECT_THAT(html, HasSubstr("<img class=\"plot\" alt=\"Mean ΔDSNR per jitter level"));
+  EXPECT_THAT(html, HasSubstr("src=\"data:image/png;base64,iVBORw0KGgo"));
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   EXPECT_EQ(html.find(".png\""), std::string::npos) << "images are embedded, not linked";
 }
@@ -526,21 +526,32 @@ TEST(SweepCommandTest, ReportCountsAnUnsetTargetValueAsTheDefault) {
   EXPECT_TRUE(fs::exists(dir / "out/report/delta_dsnr_by_level_peak.png")) << r.output;
 }
 
-// The report page in a real browser: every embedded plot decodes (the page's script counts
-// the images with a natural width into data-plots-loaded). Skipped without Chromium.
-TEST(SweepCommandTest, ReportPageShowsItsPlotsInHeadlessChromium) {
+// The report page in a real browser: every embedded image decodes and every table has
+// header cells and rows as Chromium parsed them (the page's script counts them into
+// data-plots-loaded and data-tables); the study's paper figures stand in a "paper" column
+// and each plot has a caption. Skipped without Chromium.
+TEST(SweepCommandTest, ReportPageShowsItsTablesAndPlotsInHeadlessChromium) {
   const std::string chromium = "/usr/bin/chromium";
   if (!fs::exists(chromium)) GTEST_SKIP() << "no " << chromium << " (scripts/setup installs it)";
   testing::ScratchDir dir("sweep-chromium");
   const std::string sweep = dir / "small.yaml";
-  testing::WriteFile(sweep, SmallSweep(1));
+  testing::WriteFile(sweep, SmallSweep(1) +
+                                "paper:\n  - source: Table <I>\n    rows:\n"
+                                "      - {jitter.level: low, outcome: success, "
+                                "hmm_mean_delta_dsnr_db: 32.13}\n"
+                                "      - {jitter.level: extreme, hmm_mean_tdsnr_db: -57.6}\n");
   Sweep(sweep + " --out " + (dir / "out"));
   const auto rep = RunCommand(kExe + " report " + (dir / "out"));
   ASSERT_EQ(rep.exit_code, 0) << rep.output;
   const std::string html = testing::ReadFile(dir / "out/report/index.html");
-  size_t images = 0;
-  for (size_t p = 0; (p = html.find("<img class=\"plot\"", p)) != std::string::npos; ++p) ++images;
+  auto count = [](const std::string& s, const std::string& what) {
+    size_t n = 0;
+    for (size_t p = 0; (p = s.find(what, p)) != std::string::npos; ++p) ++n;
+    return n;
+  };
+  const size_t images = count(html, "<img "), tables = count(html, "<table");
   ASSERT_GE(images, 1u);
+  ASSERT_GE(tables, 4u) << "the definition, the parts, the seeds, the jitter table, the rule";
   fs::create_directories(dir / "profile");
   const auto r =
       RunCommand(chromium +
@@ -549,8 +560,25 @@ TEST(SweepCommandTest, ReportPageShowsItsPlotsInHeadlessChromium) {
                  (dir / "profile") + " --virtual-time-budget=10000 --dump-dom file://" +
                  (dir / "out/report/index.html"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("data-plots-loaded=\"" + std::to_string(images) + "\""))
-      << r.output.substr(0, 2000);
+  const std::string& dom = r.output;
+  EXPECT_THAT(dom, HasSubstr("data-plots-loaded=\"" + std::to_string(images) + "\""))
+      << dom.substr(0, 2000);
+  EXPECT_THAT(dom, HasSubstr("data-tables=\"" + std::to_string(tables) + "\""));
+  EXPECT_THAT(dom, HasSubstr("<th>jitter</th><th>outcome</th><th>n</th><th>TDSNR [dB]</th>"
+                             "<th>paper</th><th>FDSNR [dB]</th><th>paper</th>"
+                             "<th>ΔDSNR [dB]</th><th>paper</th>"));
+  EXPECT_THAT(dom, HasSubstr("32.13 <sup>[1]</sup>"));
+  EXPECT_THAT(dom, HasSubstr("-57.60 <sup>[1]</sup>"));
+  EXPECT_THAT(dom, HasSubstr("[1] paper: Table &lt;I&gt;"));
+  EXPECT_THAT(dom, HasSubstr("<h2>The study</h2>"));
+  EXPECT_THAT(dom, HasSubstr("DeriveSeed(7, i)"));
+  EXPECT_THAT(dom, HasSubstr("grid jitter.level: [low, extreme]"));
+  EXPECT_THAT(dom, HasSubstr("at most 12"));
+  EXPECT_THAT(dom, HasSubstr("peak: P_T is the highest filter output"));
+  EXPECT_EQ(count(dom, "<figcaption>"), images);
+  EXPECT_THAT(dom, HasSubstr("<figcaption>Mean ΔDSNR per jitter level"));
+  EXPECT_THAT(dom, Not(HasSubstr("<h2>delta_dsnr_by_level</h2>"))) << "no file names as headings";
+  EXPECT_EQ(count(dom, "<table"), tables);
 }
 
 }  // namespace

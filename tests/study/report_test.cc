@@ -5,10 +5,15 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <stdlib.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "daasim/core/error.h"
+#include "daasim/scenarios/sweep.h"
 
 namespace daasim::study {
 namespace {
@@ -106,6 +111,193 @@ TEST(ReportTest, MakeReportCountsFailedRowsByTheirStatus) {
   EXPECT_THAT(RowsCsv(rep.ok), HasSubstr(",low,,peak,10,"));
   results.schema.reset();
   EXPECT_THROW(MakeReport(results), Error);
+}
+
+// A study of one part "p" (the part of Row's rows) with the paper's figures.
+const char* kPaperStudy = R"(name: s
+description: A <study> & its "paper"
+seed: 3
+base: {max_frames: 5}
+parts:
+  - name: p
+    grid:
+      jitter.level: [low, moderate, extreme]
+    paper:
+      - source: Table I
+        rows:
+          - {jitter.level: low, outcome: success, hmm_mean_delta_dsnr_db: 32.13}
+          - {jitter.level: moderate, outcome: failure, note: fail periods,
+             hmm_mean_delta_dsnr_db: -96.71, hmm_mean_tdsnr_db: -58.61}
+          - {jitter.level: extreme, outcome: failure, viterbi_mean_delta_dsnr_db: 0.4}
+      - source: Table III
+        rows:
+          - {hmm_detection_range_m: 412}
+)";
+
+scenarios::SweepSpec PaperStudy() {
+  return scenarios::LoadSweepString(kPaperStudy, "study.yaml", ".");
+}
+
+TEST(ReportTest, PaperFiguresStandBesideTheLinesTheySelect) {
+  const ReportRows r{kSchema,
+                     {Row("low", "", 8, 1), Row("low", "", 12, 1), Row("moderate", "", 4, 1),
+                      Row("extreme", "", 1, 0), Row("custom", "3", 2, 1)}};
+  const scenarios::SweepSpec spec = PaperStudy();
+  const JitterSection js = MakeJitterSection(r, &spec);
+  ASSERT_EQ(js.algorithms.size(), 1u) << "the Viterbi filter did not run";
+  const auto& lines = js.algorithms[0].lines;
+  auto line = [&](const std::string& c, bool ok) -> const JitterLine& {
+    for (const auto& l : lines) {
+      if (l.condition == c && l.success == ok) return l;
+    }
+    ADD_FAILURE() << "no line " << c << " " << ok;
+    return lines[0];
+  };
+  ASSERT_EQ(lines.size(), 5u) << "low, moderate (ours), moderate (the paper's only), extreme, "
+                                 "custom";
+  ASSERT_TRUE(line("low", true).paper_delta_dsnr);
+  EXPECT_DOUBLE_EQ(line("low", true).paper_delta_dsnr->value, 32.13);
+  EXPECT_EQ(line("low", true).paper_delta_dsnr->source, "Table I");
+  EXPECT_FALSE(line("low", true).paper_tdsnr) << "not given";
+  EXPECT_FALSE(line("moderate", true).paper_delta_dsnr) << "the paper's row is a failure";
+  const JitterLine& fail = line("moderate", false);
+  EXPECT_EQ(fail.tdsnr.n, 0) << "none of our moderate runs failed";
+  ASSERT_TRUE(fail.paper_tdsnr);
+  EXPECT_DOUBLE_EQ(fail.paper_tdsnr->value, -58.61);
+  EXPECT_EQ(fail.paper_delta_dsnr->note, "fail periods");
+  EXPECT_FALSE(line("extreme", false).paper_delta_dsnr) << "an HMM line; the row is Viterbi's";
+  EXPECT_FALSE(line("custom 3 px", true).paper_delta_dsnr);
+  // The text stays the tables without the paper (no line for a paper figure alone).
+  EXPECT_EQ(JitterText(js), JitterTables(r));
+  EXPECT_THAT(JitterText(js), Not(HasSubstr("96.71")));
+
+  // The detection table: the row without a key path covers the whole part.
+  GeometrySection gs = MakeGeometrySection(r, &spec);
+  ASSERT_EQ(gs.lines.size(), 1u);
+  ASSERT_TRUE(gs.lines[0].paper_range);
+  EXPECT_DOUBLE_EQ(gs.lines[0].paper_range->value, 412);
+  EXPECT_EQ(GeometryText(gs), GeometryTables(r));
+  EXPECT_FALSE(MakeGeometrySection(r, nullptr).lines[0].paper_range);
+  // Rows of another part are not the paper's.
+  ReportRows other = r;
+  for (auto& row : other.rows) row.part = "q";
+  EXPECT_FALSE(MakeJitterSection(other, &spec).algorithms[0].lines[0].paper_delta_dsnr);
+  EXPECT_FALSE(MakeGeometrySection(other, &spec).lines[0].paper_range);
+}
+
+TEST(ReportTest, ThePaperFiguresNameResultsColumns) {
+  const std::string header = ResultsSchema({}).Header();
+  for (const std::string& f : scenarios::kPaperFigures) {
+    for (const char* a : kAlgorithms) {
+      std::string column = ",";
+      column.append(a).append("_").append(f).append(",");
+      EXPECT_THAT(header, HasSubstr(column)) << f;
+    }
+  }
+}
+
+// A sweep folder as `daasim sweep` leaves it: sweep.yaml, the manifest, rows.
+class StudyFolder {
+ public:
+  StudyFolder() {
+    std::string t = (std::filesystem::temp_directory_path() / "daasim-report-XXXXXX").string();
+    dir_ = ::mkdtemp(t.data());
+    std::ofstream(dir_ + "/sweep.yaml") << kPaperStudy;
+  }
+  ~StudyFolder() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  SweepResults Results(const std::string& hash) const {
+    SweepResults results;
+    results.dir = dir_;
+    results.manifest = {{"name", "s<1>"},
+                        {"cases", 3},
+                        {"sweep_file", dir_ + "/original.yaml"},
+                        {"sweep_hash", hash}};
+    results.schema = kSchema;
+    results.header = kSchema.Header();
+    results.rows[0] = Row("low", "", 8, 1);
+    results.rows[1] = Row("moderate", "", 4, 1);
+    ResultRow failed;
+    failed.index = 2;
+    failed.part = "p";
+    failed.status = CaseStatus::kFailed;
+    failed.error = "bad <thing>";
+    failed.values = {"extreme", "", ""};
+    results.rows[2] = failed;
+    return results;
+  }
+
+ private:
+  std::string dir_;
+};
+
+TEST(ReportTest, TheStudyDefinitionComesFromTheFoldersSweepFile) {
+  const StudyFolder folder;
+  const std::string hash = PaperStudy().Hash();
+  const StudyDefinition d = LoadStudyDefinition(folder.Results(hash));
+  ASSERT_TRUE(d.spec) << d.error;
+  EXPECT_FALSE(d.changed);
+  ASSERT_EQ(d.parts.size(), 1u);
+  EXPECT_EQ(d.parts[0].cases, 3);
+  EXPECT_EQ(d.parts[0].max_frames, 5);
+  EXPECT_EQ(d.parts[0].target_value, "peak");
+  EXPECT_THAT(d.parts[0].varied, testing::Contains("grid jitter.level: [low, moderate, extreme]"));
+  EXPECT_THAT(d.parts[0].jitter, HasSubstr("level: low"));
+  EXPECT_THAT(d.parts[0].jitter_model, HasSubstr("low: 0-1 px/frame; independent"));
+  EXPECT_TRUE(LoadStudyDefinition(folder.Results("0123")).changed);
+  SweepResults none;
+  none.manifest = {{"name", "x"}};
+  EXPECT_FALSE(LoadStudyDefinition(none).spec);
+  EXPECT_THAT(LoadStudyDefinition(none).error, HasSubstr("no copy of the sweep file"));
+}
+
+int Count(const std::string& s, const std::string& what) {
+  int n = 0;
+  for (size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+  return n;
+}
+
+TEST(ReportTest, ThePageHasTablesThePapersColumnAndEscapedText) {
+  const StudyFolder folder;
+  const Report rep = MakeReport(folder.Results(PaperStudy().Hash()));
+  const std::string html = ReportHtml(rep, {});
+  EXPECT_THAT(html, HasSubstr("<title>daasim report s&lt;1&gt;</title>"));
+  EXPECT_THAT(html, HasSubstr("A &lt;study&gt; &amp; its &quot;paper&quot;"));
+  EXPECT_THAT(html, HasSubstr("failed: bad &lt;thing&gt;"));
+  EXPECT_THAT(html, Not(HasSubstr("<thing>")));
+  EXPECT_THAT(html, Not(HasSubstr("<study>")));
+  EXPECT_THAT(html, HasSubstr("<th>jitter</th><th>outcome</th><th>n</th><th>TDSNR [dB]</th>"
+                              "<th>paper</th><th>FDSNR [dB]</th><th>paper</th>"
+                              "<th>ΔDSNR [dB]</th><th>paper</th>"));
+  EXPECT_THAT(html, HasSubstr("32.13 <sup>[1]</sup>"));
+  EXPECT_THAT(html, HasSubstr("[1] paper: Table I"));
+  EXPECT_THAT(html, HasSubstr("DeriveSeed(3, i)"));
+  EXPECT_THAT(html, HasSubstr("at most 5"));
+  EXPECT_THAT(html, HasSubstr("peak: P_T is the highest filter output"));
+  EXPECT_EQ(Count(html, "<table"), Count(html, "</table>"));
+  EXPECT_EQ(Count(html, "<tr>"), Count(html, "</tr>"));
+  EXPECT_GE(Count(html, "<caption>"), 3);
+  EXPECT_THAT(html, HasSubstr("<pre>" + std::string("daasim report s&lt;1&gt;: 3 of 3 cases")));
+  EXPECT_THAT(html, Not(HasSubstr("http"))) << "self-contained";
+  // Without the study file: no paper column, and the page says why.
+  SweepResults bare = folder.Results("");
+  bare.dir = "";
+  const std::string plain = ReportHtml(MakeReport(bare), {});
+  EXPECT_THAT(plain, Not(HasSubstr("<th>paper</th>")));
+  EXPECT_THAT(plain, HasSubstr("<th>TDSNR [dB]</th><th>FDSNR [dB]</th>"));
+  EXPECT_THAT(plain, HasSubstr("definition is not available"));
+  EXPECT_EQ(MakeReport(bare).text, rep.text) << "the text does not depend on the study file";
+}
+
+TEST(ReportTest, PaperMarksForThePlots) {
+  const StudyFolder folder;
+  const std::string csv = PaperMarksCsv(MakeReport(folder.Results(PaperStudy().Hash())));
+  EXPECT_THAT(csv, HasSubstr("target_value,kind,label,algorithm,outcome,figure,value,source\n"));
+  EXPECT_THAT(csv, HasSubstr(",jitter,low,hmm,success,mean_delta_dsnr_db,32.130000000000003,"
+                             "Table I\n"));
+  EXPECT_THAT(csv, HasSubstr(",jitter,moderate,hmm,failure,mean_delta_dsnr_db,-96.7"));
 }
 
 TEST(ReportTest, Base64) {

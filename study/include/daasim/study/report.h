@@ -3,10 +3,12 @@
 // condition and outcome, the rule of thumb as a confusion matrix, detection-range
 // distributions per part, each split by the P_T definition when the sweep varies it.
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "daasim/scenarios/sweep.h"
 #include "daasim/study/results_log.h"
 
 namespace daasim::study {
@@ -39,6 +41,45 @@ struct RuleOfThumbTable {
 };
 RuleOfThumbTable RuleOfThumb(const ReportRows& r, int algorithm);
 
+// A reference's figure beside one of ours (the study file's `paper` tables).
+struct PaperFigure {
+  double value = 0;
+  std::string source, note;
+};
+
+// The jitter tables: per algorithm run, per condition and outcome, means with intervals.
+struct JitterLine {
+  std::string condition;
+  bool success = false;
+  Stat tdsnr, fdsnr, delta_dsnr;
+  std::optional<PaperFigure> paper_tdsnr, paper_fdsnr, paper_delta_dsnr;
+};
+struct JitterAlgorithm {
+  int algorithm = 0;
+  std::vector<JitterLine> lines;
+  RuleOfThumbTable rule;
+};
+struct JitterSection {
+  std::vector<JitterAlgorithm> algorithms;  // empty when the rows have no condition
+};
+// `spec` (may be null): the study whose paper figures go beside ours.
+JitterSection MakeJitterSection(const ReportRows& r, const scenarios::SweepSpec* spec);
+std::string JitterText(const JitterSection& s);
+
+// The detection tables: per part and algorithm, detection ranges and P(detected at >= R).
+struct GeometryLine {
+  std::string part;
+  int algorithm = 0, n = 0, meets_12_5s = 0;
+  std::vector<double> ranges;                          // of the detected runs
+  std::vector<std::pair<double, double>> probability;  // R [m], P(detected at >= R)
+  std::optional<PaperFigure> paper_range;
+};
+struct GeometrySection {
+  std::vector<GeometryLine> lines;
+};
+GeometrySection MakeGeometrySection(const ReportRows& r, const scenarios::SweepSpec* spec);
+std::string GeometryText(const GeometrySection& s);
+
 std::string JitterTables(const ReportRows& r);  // empty when the rows have no condition
 std::string GeometryTables(const ReportRows& r);
 
@@ -46,11 +87,41 @@ std::string GeometryTables(const ReportRows& r);
 // the sweep does not vary it (or all rows share one value).
 std::vector<std::pair<std::string, ReportRows>> ByTargetValue(const ReportRows& r);
 
+// What the study was, from the folder's copy of its sweep file (sweep.yaml, its base
+// files found beside the original file that the manifest names).
+struct StudyPart {
+  std::string name, base;
+  int first_case = 0, cases = 0, repetitions = 1;
+  std::vector<std::string> varied;  // "grid jitter.level: [low, moderate]", one per key
+  std::string target_value;         // eval.target_value of the part's first case
+  std::string jitter;               // its jitter section, flow YAML
+  std::string jitter_model;         // its band and model, in words
+  int max_frames = 0;               // 0: the whole engagement
+};
+struct StudyDefinition {
+  std::optional<scenarios::SweepSpec> spec;  // unset: `error` says why
+  std::string error;
+  bool changed = false;  // the files now differ from those the sweep ran (manifest hash)
+  std::vector<StudyPart> parts;
+};
+StudyDefinition LoadStudyDefinition(const SweepResults& results);
+
+// One block of the report: the rows of one P_T definition (value empty: not varied).
+struct ReportGroup {
+  std::string target_value;
+  JitterSection jitter;
+  std::optional<GeometrySection> geometry;
+};
+
 struct Report {
-  std::string name;
-  std::string text;  // the tables, as printed
-  ReportRows ok;     // unset eval.target_value filled with the default
+  std::string name, description, dir, sweep_file;
+  std::string text;            // the tables, as printed
+  ReportRows ok;               // unset eval.target_value filled with the default
+  std::vector<ResultRow> all;  // every row read, failed ones included, by case index
+  int cases = 0;
   bool jitter_section = false, geometry_section = false;
+  StudyDefinition study;
+  std::vector<ReportGroup> groups;
 };
 // The report of a sweep folder read by ReadSweepResults. Throws daasim::Error when it has
 // no results yet.
@@ -58,9 +129,13 @@ Report MakeReport(const SweepResults& results);
 
 // The ok rows as a results.csv for the plotting script.
 std::string RowsCsv(const ReportRows& r);
-// The self-contained HTML page: the text and the PNGs embedded as base64.
-std::string ReportHtml(const std::string& name, const std::string& text,
-                       const std::vector<std::string>& pngs);
+// The paper's figures that the plots mark, as CSV: target_value (the group's, empty when
+// not split), kind (jitter|geometry), label (the condition or the part), algorithm,
+// outcome, figure, value, source.
+std::string PaperMarksCsv(const Report& report);
+// The self-contained HTML page: the study's definition, the tables (the paper's figures
+// beside ours), the PNGs embedded as base64 with captions, and the text report.
+std::string ReportHtml(const Report& report, const std::vector<std::string>& pngs);
 std::string Base64(const std::string& bytes);
 
 }  // namespace daasim::study
