@@ -268,14 +268,9 @@ TEST(ReportTest, ThePageHasTablesThePapersColumnAndEscapedText) {
   EXPECT_THAT(html, HasSubstr("failed: bad &lt;thing&gt;"));
   EXPECT_THAT(html, Not(HasSubstr("<thing>")));
   EXPECT_THAT(html, Not(HasSubstr("<study>")));
-  EXPECT_THAT(html, HasSubstr("<th>jitter</th><th>outcome</th><th>n</th><th>TDSNR [dB]</th>"
-                              "<th>paper</th><th>FDSNR [dB]</th><th>paper</th>"
-                              "<th>ΔDSNR [dB]</th><th>paper</th>"));
-  EXPECT_THAT(html, HasSubstr("32.13 <sup>[1]</sup>"));
-  EXPECT_THAT(html, HasSubstr("[1] paper: Table I"));
-  EXPECT_THAT(html, HasSubstr("DeriveSeed(3, i)"));
-  EXPECT_THAT(html, HasSubstr("at most 5"));
-  EXPECT_THAT(html, HasSubstr("peak: P_T is the highest filter output"));
+  // (The header cells, the study's definition and the captions: the Chromium test.)
+  EXPECT_THAT(html, HasSubstr("<th>TDSNR [dB]</th><th>paper</th>"));
+  EXPECT_THAT(html, HasSubstr("[1] paper: Table I<"));
   EXPECT_EQ(Count(html, "<table"), Count(html, "</table>"));
   EXPECT_EQ(Count(html, "<tr>"), Count(html, "</tr>"));
   EXPECT_GE(Count(html, "<caption>"), 3);
