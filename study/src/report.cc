@@ -711,10 +711,14 @@ std::string DefinitionHtml(const Report& rep) {
     // One column per part: a study has a few parts, each with long settings.
     std::vector<std::string> head = {""};
     std::vector<std::string> rows[8];
-    const char* names[8] = {"cases",          "runs per grid point",
-                            "base scenario",  "set and varied",
-                            "frames per run", "P_T (eval.target_value)",
-                            "jitter model",   "jitter settings (the first case's)"};
+    const char* names[8] = {"cases",
+                            "runs per grid point",
+                            "base scenario",
+                            "set and varied",
+                            "frames per run",
+                            "P_T (eval.target_value)",
+                            "jitter model (the first case's)",
+                            "jitter settings (the first case's)"};
     for (const StudyPart& p : d.parts) {
       head.push_back("part " + p.name);
       std::string varied;
