@@ -1,6 +1,7 @@
 daasim_add_module(scenarios
   SOURCES src/schema.cc src/scenario.cc
-  DEPS daasim::core daasim::sim daasim::render daasim::detector daasim::eval yaml-cpp)
+  DEPS daasim::core daasim::sim daasim::render daasim::detector daasim::eval daasim::stabilize
+       yaml-cpp)
 # Shipped data (models, likelihood table) is found in the source tree unless
 # $DAASIM_ASSETS points elsewhere (an installed copy, a cluster's shared folder).
 target_compile_definitions(daasim_scenarios PRIVATE

@@ -13,6 +13,7 @@
 #include "daasim/pipeline/detect.h"
 #include "daasim/pipeline/frame_source.h"
 #include "daasim/pipeline/synthetic_sequence.h"
+#include "daasim/stabilize/stabilizer.h"
 
 namespace daasim::app {
 namespace {
@@ -34,6 +35,8 @@ const std::vector<FlagSpec>& DetectFlags() {
        "declare when the Viterbi statistic lambda > X (default " +
            ToText(kDefaultThresholdViterbi) + ")"},
       {"--likelihood", "FILE", "HMM likelihood-ratio table (CSV cmo_value,ratio)"},
+      {"--stabilize", "none|image|phase",
+       "compensate camera motion before CMO (default none); estimates go to motion.csv"},
       {"--synthetic", "", "use the built-in sequence: a dim moving point in noise"},
       {"--frames", "N", "frames of the synthetic sequence (default 150)"},
       {"--seed", "N", "seed of the synthetic sequence (default 1)"},
@@ -93,6 +96,8 @@ int DetectCommand(const std::vector<std::string>& args) {
   } else {
     source = pipeline::OpenFrameSource(a.positional()[0]);
   }
+  options.stabilization.method =
+      stabilize::ParseMethod(a.GetString("--stabilize", "none"), "--stabilize");
   options.write_maps = a.Has("--maps");
   options.quiet = a.Has("--quiet");
   options.out_dir = a.GetString("--out", "out/detect");
@@ -116,16 +121,24 @@ int DetectCommand(const std::vector<std::string>& args) {
     if (synth) std::printf("  %11.1f%%", 100.0 * s.tracked_frames / n);
     std::printf("\n");
   }
-  std::printf("  outputs: %s/detections.csv%s%s\n", r.out_dir.c_str(), synth ? ", truth.csv" : "",
+  std::printf("  outputs: %s/detections.csv%s%s%s\n", r.out_dir.c_str(), synth ? ", truth.csv" : "",
+              options.stabilization.method != stabilize::Method::kNone ? ", motion.csv" : "",
               options.write_maps ? ", maps/*.tiff" : "");
+  if (options.stabilization.method != stabilize::Method::kNone) {
+    std::printf("  stabilize %s: no motion estimate on %d of %d frames\n",
+                stabilize::MethodName(options.stabilization.method),
+                r.frames_without_motion_estimate, std::max(r.frames - 1, 0));
+  }
   if (a.Has("--profile")) {
     const pipeline::DetectProfile& p = r.profile;
     std::printf(
-        "profile (%d frames, ms/frame): decode %.3f | cmo %.3f || filters %.3f | write %.3f\n"
-        "  stage 1 (decode+cmo) %.3f ms, stage 2 (filters+write) %.3f ms%s; wall %.3f "
-        "ms/frame = %.1f frames/s\n",
-        r.frames, 1e3 * p.decode_s / n, 1e3 * p.cmo_s / n, 1e3 * p.filters_s / n,
-        1e3 * p.write_s / n, 1e3 * (p.decode_s + p.cmo_s) / n, 1e3 * (p.filters_s + p.write_s) / n,
+        "profile (%d frames, ms/frame): decode %.3f | stabilize %.3f | cmo %.3f || filters "
+        "%.3f | write %.3f\n"
+        "  stage 1 (decode+stabilize+cmo) %.3f ms, stage 2 (filters+write) %.3f ms%s; wall "
+        "%.3f ms/frame = %.1f frames/s\n",
+        r.frames, 1e3 * p.decode_s / n, 1e3 * p.stabilize_s / n, 1e3 * p.cmo_s / n,
+        1e3 * p.filters_s / n, 1e3 * p.write_s / n,
+        1e3 * (p.decode_s + p.stabilize_s + p.cmo_s) / n, 1e3 * (p.filters_s + p.write_s) / n,
         options.overlap_decode ? " (overlapped)" : "", 1e3 * p.wall_s / n,
         n / std::max(p.wall_s, 1e-9));
   }

@@ -93,6 +93,16 @@ std::string FormatRunTable(const scenarios::ScenarioConfig& config, const pipeli
   };
   row("hmm", r.hmm);
   row("viterbi", r.viterbi);
+  const pipeline::StabilizationSummary& st = r.stabilization;
+  if (st.method != "none") {
+    std::snprintf(buf, sizeof(buf),
+                  "  stabilize %s: estimate error RMS %.2f px (p95 %.2f, max %.2f), no estimate on "
+                  "%.0f%% of frames; motion left %.2f px RMS (raw %.2f)\n",
+                  st.method.c_str(), st.estimate_error_px.rms, st.estimate_error_px.p95,
+                  st.estimate_error_px.max, 100 * st.no_estimate_fraction,
+                  st.residual_motion_px.rms, st.raw_motion_px.rms);
+    s += buf;
+  }
   s += "  outputs: " + r.out_dir + "/\n";
   return s;
 }
@@ -101,13 +111,13 @@ std::string FormatProfile(const pipeline::StageTimes& t) {
   const int n = std::max(t.frames, 1);
   char buf[800];
   std::snprintf(buf, sizeof(buf),
-                "profile (%d frames, ms/frame): sim %.3f | render %.3f | cmo %.3f || hmm %.3f | "
-                "viterbi %.3f | eval %.3f | write %.3f\n"
-                "  stage 1 (sim+render+cmo) %.3f ms, stage 2 (detect+eval+write) %.3f ms; "
-                "wall %.3f ms/frame = %.1f frames/s\n",
-                t.frames, 1e3 * t.sim_s / n, 1e3 * t.render_s / n, 1e3 * t.cmo_s / n,
-                1e3 * t.hmm_s / n, 1e3 * t.viterbi_s / n, 1e3 * t.eval_s / n, 1e3 * t.write_s / n,
-                1e3 * (t.sim_s + t.render_s + t.cmo_s) / n,
+                "profile (%d frames, ms/frame): sim %.3f | render %.3f | stabilize %.3f | "
+                "cmo %.3f || hmm %.3f | viterbi %.3f | eval %.3f | write %.3f\n"
+                "  stage 1 (sim+render+stabilize+cmo) %.3f ms, stage 2 (detect+eval+write) "
+                "%.3f ms; wall %.3f ms/frame = %.1f frames/s\n",
+                t.frames, 1e3 * t.sim_s / n, 1e3 * t.render_s / n, 1e3 * t.stabilize_s / n,
+                1e3 * t.cmo_s / n, 1e3 * t.hmm_s / n, 1e3 * t.viterbi_s / n, 1e3 * t.eval_s / n,
+                1e3 * t.write_s / n, 1e3 * (t.sim_s + t.render_s + t.stabilize_s + t.cmo_s) / n,
                 1e3 * (t.hmm_s + t.viterbi_s + t.eval_s + t.write_s) / n, 1e3 * t.wall_s / n,
                 n / std::max(t.wall_s, 1e-9));
   return buf;

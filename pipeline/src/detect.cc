@@ -15,6 +15,8 @@
 #include "daasim/core/progress.h"
 #include "daasim/detector/cv_interop.h"
 #include "daasim/pipeline/float_map.h"
+#include "daasim/pipeline/frame_maker.h"
+#include "daasim/pipeline/stabilization_stats.h"
 
 namespace daasim::pipeline {
 namespace {
@@ -29,9 +31,10 @@ bool Within2px(int row, int col, const PixelPos& truth) {
   return du * du + dv * dv <= 4.0;
 }
 
-// A decoded frame and its CMO output.
+// A decoded frame, its stabilised version and its CMO output.
 struct DecodedFrame {
   Image8 frame, cmo;
+  StabilizedStage stage;
   double decode_s = 0, cmo_s = 0;
 };
 
@@ -39,8 +42,9 @@ struct DecodedFrame {
 // slots: the one the filters read and the one being filled.
 class FrameReader {
  public:
-  FrameReader(FrameSource* source, const detector::CmoConfig& cmo, bool overlap)
-      : source_(source), cmo_(cmo) {
+  FrameReader(FrameSource* source, const detector::CmoConfig& cmo,
+              const stabilize::StabilizerConfig& stabilization, bool overlap)
+      : source_(source), cmo_(cmo), stabilization_(stabilization) {
     if (overlap) thread_ = std::thread([this] { Loop(); });
   }
   ~FrameReader() {
@@ -74,9 +78,26 @@ class FrameReader {
     const auto t0 = Clock::now();
     if (!source_->Next(&d->frame)) return false;
     const auto t1 = Clock::now();
-    detector::Cmo(d->frame, &d->cmo, cmo_);
+    d->stage.applied = false;
+    if (stabilization_.method != stabilize::Method::kNone) {
+      if (!stabilizer_) {
+        // Translation methods need only the image centre; footage has no focal length.
+        stabilize::PinholeIntrinsics k;
+        k.fx = k.fy = std::max(d->frame.width(), d->frame.height());
+        k.cx = 0.5 * (d->frame.width() - 1);
+        k.cy = 0.5 * (d->frame.height() - 1);
+        stabilizer_ = std::make_unique<stabilize::Stabilizer>(stabilization_, k);
+      }
+      d->stage.result = stabilizer_->Process(d->frame, nullptr, &d->stage.frame, &d->stage.valid);
+      stabilize::ErodeValid(d->stage.valid, cmo_.length - 1, &d->stage.detect_mask);
+      d->stage.applied = true;
+    }
+    const auto t2 = Clock::now();
+    d->stage.seconds = Seconds(t1, t2);
+    detector::Cmo(d->stage.applied ? d->stage.frame : d->frame, &d->cmo, cmo_);
+    if (d->stage.applied) MaskCmo(d->stage.detect_mask, &d->cmo);
     d->decode_s = Seconds(t0, t1);
-    d->cmo_s = Seconds(t1, Clock::now());
+    d->cmo_s = Seconds(t2, Clock::now());
     return true;
   }
 
@@ -104,6 +125,8 @@ class FrameReader {
 
   FrameSource* source_;
   detector::CmoConfig cmo_;
+  stabilize::StabilizerConfig stabilization_;
+  std::unique_ptr<stabilize::Stabilizer> stabilizer_;
   DecodedFrame slots_[2];
   std::thread thread_;
   std::mutex mu_;
@@ -118,6 +141,11 @@ class FrameReader {
 
 DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthetic,
                            const detector::LikelihoodTable& table, const DetectOptions& options) {
+  const stabilize::Method method = options.stabilization.method;
+  DAASIM_REQUIRE(method != stabilize::Method::kGyro && method != stabilize::Method::kHybrid,
+                 "--stabilize", stabilize::MethodName(method),
+                 "footage comes without a gyro log: use image, phase or none");
+  options.stabilization.Validate("--stabilize");
   DetectorSet detectors(options.detectors, table);
   DetectResult result;
   for (int i = 0; i < detectors.size(); ++i) {
@@ -131,6 +159,13 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
   StagedOutputDir out(options.out_dir, options.force);
   std::ofstream csv(out.Path("detections.csv"), std::ios::binary);
   csv << "frame,algorithm,statistic,row,col,declared\n";
+  const bool stabilized = method != stabilize::Method::kNone;
+  std::ofstream motion_csv;
+  if (stabilized) {
+    motion_csv.open(out.Path("motion.csv"), std::ios::binary);
+    motion_csv << "frame,valid,dx_px,dy_px,confidence,support,correction_u_px,correction_v_px,"
+                  "reason\n";
+  }
   std::ofstream truth_csv;
   if (synthetic) {
     truth_csv.open(out.Path("truth.csv"), std::ios::binary);
@@ -138,7 +173,7 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
   }
 
   ProgressBar progress("detect", source->FrameCount(), ProgressBar::ShouldShow(options.quiet));
-  FrameReader reader(source, options.cmo, options.overlap_decode);
+  FrameReader reader(source, options.cmo, options.stabilization, options.overlap_decode);
   DetectProfile& prof = result.profile;
   const auto wall0 = Clock::now();
   char line[160];
@@ -149,15 +184,18 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
       return result;
     }
     prof.decode_s += d->decode_s;
+    prof.stabilize_s += d->stage.seconds;
     prof.cmo_s += d->cmo_s;
     const auto t0 = Clock::now();
-    detectors.Step(d->cmo);
+    detectors.Step(d->cmo, d->stage.applied ? &d->stage.detect_mask : nullptr);
     const auto t1 = Clock::now();
     prof.filters_s += Seconds(t0, t1);
     for (int i = 0; i < detectors.size(); ++i) {
       const Detector& det = detectors.at(i);
       DetectAlgorithmStats& s = result.algorithms[static_cast<size_t>(i)];
-      const eval::Estimate e = det.estimate();
+      eval::Estimate e = det.estimate();
+      // Reported in the input frame's pixels, what a user overlays on the footage.
+      if (d->stage.applied) ToRawFrame(d->stage.result.H_out_from_raw, &e.row, &e.col);
       const bool declared = e.statistic > det.threshold();
       std::snprintf(line, sizeof(line), "%d,%s,%.9g,%d,%d,%d\n", k, det.name().c_str(), e.statistic,
                     e.row, e.col, declared ? 1 : 0);
@@ -169,6 +207,21 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
       s.max_statistic = std::max(s.max_statistic, e.statistic);
       s.filter_s += detectors.last_step_s(i);
       if (synthetic && Within2px(e.row, e.col, synthetic->TargetAt(k))) ++s.tracked_frames;
+    }
+    if (stabilized) {
+      const stabilize::MotionEstimate& m = d->stage.result.estimate;
+      // Where the stabilised frame's centre came from: the correction applied there.
+      const Eigen::Matrix3d& H = d->stage.result.H_out_from_raw;
+      const PixelPos c{0.5 * (d->frame.width() - 1), 0.5 * (d->frame.height() - 1)};
+      const PixelPos moved = ApplyHomography(H, c);
+      std::snprintf(line, sizeof(line), "%d,%d,%.5f,%.5f,%.4f,%d,%.5f,%.5f,", k, m.valid ? 1 : 0,
+                    m.dx_px, m.dy_px, m.confidence, m.support, moved.u - c.u, moved.v - c.v);
+      std::string reason = m.valid ? "" : m.reason;
+      for (char& ch : reason) {
+        if (ch == ',' || ch == '\n' || ch == '"') ch = ';';  // one CSV cell, unquoted
+      }
+      motion_csv << line << reason << '\n';
+      if (k > 0 && !m.valid) ++result.frames_without_motion_estimate;
     }
     if (synthetic) {
       const PixelPos t = synthetic->TargetAt(k);
@@ -193,6 +246,10 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
   result.frames = k;
   csv.close();
   if (!csv) throw Error("write failed (disk full?)", "", out.Path("detections.csv"));
+  if (motion_csv.is_open()) {
+    motion_csv.close();
+    if (!motion_csv) throw Error("write failed (disk full?)", "", out.Path("motion.csv"));
+  }
   if (truth_csv.is_open()) {
     truth_csv.close();
     if (!truth_csv) throw Error("write failed (disk full?)", "", out.Path("truth.csv"));

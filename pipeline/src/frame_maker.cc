@@ -22,12 +22,34 @@ FrameMaker::FrameMaker(const scenarios::ScenarioConfig& config, bool with_intrud
       with_intruder_(with_intruder),
       frames_(config.NumFrames()) {
   view_ = SceneView(config, simulation_.intrinsics());
+  if (config.stabilization.method != stabilize::Method::kNone) {
+    stabilizer_ = std::make_unique<stabilize::Stabilizer>(config.stabilization,
+                                                          ToPinhole(simulation_.intrinsics()));
+  }
+}
+
+stabilize::PinholeIntrinsics ToPinhole(const sim::CameraIntrinsics& k) {
+  stabilize::PinholeIntrinsics p;
+  p.fx = k.fx;
+  p.fy = k.fy;
+  p.cx = k.cx;
+  p.cy = k.cy;
+  return p;
+}
+
+void MaskCmo(const Image8& detect_mask, Image8* cmo) {
+  DAASIM_CHECK(detect_mask.SameSize(*cmo));
+  uint8_t* c = cmo->data();
+  const uint8_t* m = detect_mask.data();
+  const size_t n = cmo->size();
+#pragma omp simd
+  for (size_t i = 0; i < n; ++i) c[i] = m[i] ? c[i] : 0;
 }
 
 FrameMaker::~FrameMaker() = default;
 
 void FrameMaker::Make(int k, sim::FrameTruth* truth, Image8* image, Image8* cmo, double* sim_s,
-                      double* render_s, double* cmo_s) {
+                      double* render_s, double* cmo_s, StabilizedStage* stages) {
   DAASIM_CHECK(k == next_);
   ++next_;
   auto t0 = Clock::now();
@@ -44,12 +66,29 @@ void FrameMaker::Make(int k, sim::FrameTruth* truth, Image8* image, Image8* cmo,
     renderer_->Render(view_, image);
   }
   auto t2 = Clock::now();
-  if (cmo && image) detector::Cmo(*image, cmo, config_.detector.cmo);
+  StabilizedStage& stage = stages ? *stages : own_stage_;
+  stage.applied = false;
+  stage.seconds = 0;
+  if (stabilizer_ && image) {
+    if (k != last_stabilized_ + 1) stabilizer_->Reset();
+    last_stabilized_ = k;
+    const Eigen::Matrix3d* gyro = t.motion.valid ? &t.motion.gyro_R_prev_cur : nullptr;
+    stage.result = stabilizer_->Process(*image, gyro, &stage.frame, &stage.valid);
+    // CMO reads length - 1 pixels around each output pixel (close, then open).
+    stabilize::ErodeValid(stage.valid, config_.detector.cmo.length - 1, &stage.detect_mask);
+    stage.applied = true;
+  }
+  auto t2s = Clock::now();
+  stage.seconds = Seconds(t2, t2s);
+  if (cmo && image) {
+    detector::Cmo(stage.applied ? stage.frame : *image, cmo, config_.detector.cmo);
+    if (stage.applied) MaskCmo(stage.detect_mask, cmo);
+  }
   auto t3 = Clock::now();
   if (truth) *truth = t;
   if (sim_s) *sim_s = Seconds(t0, t1);
   if (render_s) *render_s = Seconds(t1, t2);
-  if (cmo_s) *cmo_s = Seconds(t2, t3);
+  if (cmo_s) *cmo_s = Seconds(t2s, t3);
 }
 
 }  // namespace daasim::pipeline

@@ -28,6 +28,7 @@ double Since(Clock::time_point t0) {
 struct FramePacket {
   sim::FrameTruth truth;
   Image8 image, cmo;
+  StabilizedStage stage;
   double sim_s = 0, render_s = 0, cmo_s = 0;
   bool last = false;  // end of the run (or stage 1 failed): no frame in this packet
 };
@@ -113,6 +114,29 @@ nlohmann::ordered_json AlgorithmJson(const AlgorithmResult& a, std::optional<dou
   return j;
 }
 
+nlohmann::ordered_json MagnitudeJson(const MagnitudeStats& m) {
+  nlohmann::ordered_json j;
+  j["frames"] = m.count;
+  j["rms"] = m.rms;
+  j["p95"] = m.p95;
+  j["max"] = m.max;
+  j["fraction_over_1px"] = m.over_1px;
+  j["fraction_over_3px"] = m.over_3px;
+  return j;
+}
+
+nlohmann::ordered_json StabilizationJson(const StabilizationSummary& s) {
+  nlohmann::ordered_json j;
+  j["method"] = s.method;
+  j["frames"] = s.frames;
+  j["frames_without_estimate"] = s.frames_without_estimate;
+  j["no_estimate_fraction"] = s.no_estimate_fraction;
+  j["estimate_error_px"] = MagnitudeJson(s.estimate_error_px);
+  j["residual_motion_px"] = MagnitudeJson(s.residual_motion_px);
+  j["raw_motion_px"] = MagnitudeJson(s.raw_motion_px);
+  return j;
+}
+
 }  // namespace
 
 struct EngagementRun::Impl {
@@ -123,7 +147,8 @@ struct EngagementRun::Impl {
   DetectorSet detectors;
   FrameMaker maker;
   std::vector<eval::RunScorer> scorers;  // one per detector
-  std::unique_ptr<RunOutputs> outputs;   // null: nothing written
+  StabilizationScorer stabilization_scorer;
+  std::unique_ptr<RunOutputs> outputs;  // null: nothing written
   RunResult result;
   FrameRecord record;
   int done = 0;
@@ -150,6 +175,8 @@ struct EngagementRun::Impl {
         options(o),
         detectors(MakeDetectors(config, o)),
         maker(WithModelLoaded(config)),
+        stabilization_scorer(stabilize::MethodName(config.stabilization.method),
+                             maker.intrinsics()),
         progress("run " + c.name, maker.frames(), ProgressBar::ShouldShow(o.quiet)),
         ring(o.pipelined ? kPipelineDepth : 1) {
     for (int i = 0; i < detectors.size(); ++i) scorers.emplace_back(config.eval);
@@ -174,7 +201,7 @@ struct EngagementRun::Impl {
 
   // Stage 1: step sim, render, CMO.
   void MakeFrame(int k, FramePacket* p) {
-    maker.Make(k, &p->truth, &p->image, &p->cmo, &p->sim_s, &p->render_s, &p->cmo_s);
+    maker.Make(k, &p->truth, &p->image, &p->cmo, &p->sim_s, &p->render_s, &p->cmo_s, &p->stage);
     p->last = false;
   }
 
@@ -213,7 +240,7 @@ struct EngagementRun::Impl {
   }
 
   void Detect(const FramePacket& p) {
-    detectors.Step(p.cmo);
+    detectors.Step(p.cmo, p.stage.applied ? &p.stage.detect_mask : nullptr);
     for (int i = 0; i < detectors.size(); ++i) {
       const double s = detectors.last_step_s(i);
       (detectors.at(i).name() == "hmm" ? result.times.hmm_s : result.times.viterbi_s) += s;
@@ -222,16 +249,38 @@ struct EngagementRun::Impl {
 
   void Score(const FramePacket& p) {
     record.truth = p.truth;
+    record.stabilization =
+        stabilization_scorer.Score(p.truth, p.stage.applied ? &p.stage.result : nullptr);
     record.detections.resize(static_cast<size_t>(detectors.size()));
-    const eval::TruthSample ts = ToTruthSample(p.truth);
+    const eval::TruthSample ts = DetectorFrameTruth(p);
     for (int i = 0; i < detectors.size(); ++i) {
       const Detector& d = detectors.at(i);
       FrameRecord::Detection& out = record.detections[static_cast<size_t>(i)];
       out.algorithm = d.name();
-      out.estimate = d.estimate();
+      out.estimate = ToRenderedFrame(d.estimate(), p);
       out.score = d.Score(ts, config.eval);
       scorers[static_cast<size_t>(i)].Add(ts, out.score);
     }
+  }
+
+  // The truth in the frame the detectors see: carried through the stabiliser's warp, and
+  // out of view where the warp left no data.
+  static eval::TruthSample DetectorFrameTruth(const FramePacket& p) {
+    eval::TruthSample ts = ToTruthSample(p.truth);
+    if (!p.stage.applied || !ts.in_view) return ts;
+    ts.centre = ApplyHomography(p.stage.result.H_out_from_raw, ts.centre);
+    const int col = static_cast<int>(std::lround(ts.centre.u));
+    const int row = static_cast<int>(std::lround(ts.centre.v));
+    const Image8& mask = p.stage.detect_mask;
+    ts.in_view =
+        row >= 0 && col >= 0 && row < mask.height() && col < mask.width() && mask.at(row, col) != 0;
+    return ts;
+  }
+
+  // A detector's estimate, from the stabilised frame back to the rendered one.
+  static eval::Estimate ToRenderedFrame(eval::Estimate e, const FramePacket& p) {
+    if (p.stage.applied) ToRawFrame(p.stage.result.H_out_from_raw, &e.row, &e.col);
+    return e;
   }
 
   bool Step() {
@@ -246,6 +295,7 @@ struct EngagementRun::Impl {
     StageTimes& times = result.times;
     times.sim_s += p->sim_s;
     times.render_s += p->render_s;
+    times.stabilize_s += p->stage.seconds;
     times.cmo_s += p->cmo_s;
     Detect(*p);
     const auto t0 = Clock::now();
@@ -271,6 +321,7 @@ struct EngagementRun::Impl {
     result.times.frames = done;
     result.times.wall_s = Since(wall0);
     result.frames = done;
+    result.stabilization = stabilization_scorer.summary();
     for (int i = 0; i < detectors.size(); ++i) {
       AlgorithmResult& a = detectors.at(i).name() == "hmm" ? result.hmm : result.viterbi;
       a.summary = scorers[static_cast<size_t>(i)].summary();
@@ -317,6 +368,7 @@ nlohmann::ordered_json RunSummaryJson(const scenarios::ScenarioConfig& config,
   j["frame_rate_hz"] = config.sim.frame_rate_hz;
   // What the ΔDSNR figures mean (docs/validation.md, "Which value is P_T").
   j["eval"] = {{"target_value", eval::TargetValueName(config.eval.target_value)}};
+  j["stabilization"] = StabilizationJson(result.stabilization);
   j["algorithms"] = nlohmann::ordered_json::object();
   if (result.hmm.enabled) {
     j["algorithms"]["hmm"] =

@@ -1,5 +1,6 @@
 #include "run_outputs.h"
 
+#include <cmath>
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -65,7 +66,9 @@ RunOutputs::RunOutputs(const scenarios::ScenarioConfig& config, const std::strin
                        bool force, const sim::CameraIntrinsics& intrinsics)
     : config_(config), settings_(config.output), dir_(out_dir, force), truth_writer_(truth_file_) {
   truth_file_.open(dir_.Path("truth.csv"), std::ios::binary);
-  truth_writer_.WriteHeader();
+  truth_writer_.WriteHeader(
+      ",stab_applied,stab_valid,stab_dx_px,stab_dy_px,stab_confidence,stab_error_dx_px,"
+      "stab_error_dy_px,residual_dx_px,residual_dy_px");
   detections_file_.open(dir_.Path("detections.csv"), std::ios::binary);
   detections_file_ << "frame,t_s,range_m,algorithm,statistic,row,col,error_px,tracked,declared,"
                       "false_alarm,tdsnr_db,fdsnr_db,delta_dsnr_db\n";
@@ -90,7 +93,14 @@ void RunOutputs::WriteFrame(const FrameRecord& r, const Image8& image, const Ima
                   s.delta_dsnr_db);
     detections_file_ << line;
   }
-  truth_writer_.WriteRow(t);
+  const StabilizationRecord& st = r.stabilization;
+  // One spelling for a missing value, as in the truth's columns ("-nan" never).
+  auto num = [](double v) { return std::isfinite(v) ? v : std::nan(""); };
+  std::snprintf(line, sizeof(line), ",%d,%d,%.5f,%.5f,%.4f,%.5f,%.5f,%.5f,%.5f", st.applied,
+                st.estimate.valid, st.estimate.dx_px, st.estimate.dy_px, st.estimate.confidence,
+                num(st.error_dx_px), num(st.error_dy_px), num(st.residual_dx_px),
+                num(st.residual_dy_px));
+  truth_writer_.WriteRow(t, line);
   if (settings_.video) {
     DrawOverlay(image, r, &overlay_);
     video_.write(overlay_);

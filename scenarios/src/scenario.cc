@@ -171,6 +171,70 @@ Schema<sim::GyroConfig> GyroSchema() {
   return s;
 }
 
+Schema<stabilize::StabilizerConfig> StabilizationSchema() {
+  using St = stabilize::StabilizerConfig;
+  using Im = stabilize::ImageMethodConfig;
+  using Ph = stabilize::PhaseMethodConfig;
+  Schema<Im> image("The image method: templates and Lucas-Kanade features in textured tiles");
+  image.Value("tile_px", &Im::tile_px, "px", "tile side (multiple of 8)", Range::Between(32, 256));
+  image.Value("max_tiles", &Im::max_tiles, "", "tiles used per frame (the most textured)",
+              Range::Between(1, 64));
+  image.Value("min_tiles", &Im::min_tiles, "", "fewer textured tiles: no estimate",
+              Range::Between(1, 64));
+  image.Value("min_texture", &Im::min_texture, "DN^2",
+              "smaller structure-tensor eigenvalue above which a tile counts as textured",
+              Range::AtLeast(0));
+  image.Value("features_per_tile", &Im::features_per_tile, "", "corners tracked per tile",
+              Range::Between(0, 64));
+  image.Value("lk_window_px", &Im::lk_window_px, "px", "Lucas-Kanade window side (odd)",
+              Range::Between(5, 63));
+  image.Value("lk_iterations", &Im::lk_iterations, "", "Lucas-Kanade iterations per level",
+              Range::Between(1, 100));
+  image.Value("min_ncc", &Im::min_ncc, "", "template peaks below this correlation are dropped",
+              Range::Between(-1, 1));
+  image.Value("max_shift_px", &Im::max_shift_px, "px", "search range; larger: no estimate",
+              Range::Positive());
+  image.Value("inlier_px", &Im::inlier_px, "px",
+              "agreement: votes within this of the median agree", Range::Positive());
+  image.Value("average_px", &Im::average_px, "px",
+              "the result averages the votes within this of the median (<= inlier_px)",
+              Range::Positive());
+  image.Value("min_support", &Im::min_support, "", "fewer agreeing estimates: no estimate",
+              Range::AtLeast(1));
+  image.Value("min_inlier_fraction", &Im::min_inlier_fraction, "",
+              "fewer agreeing: the estimates disagree, no estimate", Range::Between(0, 1));
+  Schema<Ph> phase("The phase method: windowed phase correlation on textured patches");
+  phase.Value("patch_px", &Ph::patch_px, "px", "patch side (power of two)",
+              Range::Between(32, 512));
+  phase.Value("patches", &Ph::patches, "", "patches per frame (2+ must agree)",
+              Range::Between(1, 4));
+  phase.Value("min_response", &Ph::min_response, "", "weaker correlation peak: no estimate",
+              Range::Between(0, 1));
+  phase.Value("min_texture", &Ph::min_texture, "DN^2", "as image.min_texture", Range::AtLeast(0));
+  phase.Value("agree_px", &Ph::agree_px, "px", "patches must lie within this of their median",
+              Range::Positive());
+  phase.Value("max_shift_px", &Ph::max_shift_px, "px", "larger: no estimate", Range::Positive());
+  Schema<St> s("Ego-motion compensation between render and CMO (docs/stabilize.md)");
+  s.Enum("method", &St::method,
+         {{"none", stabilize::Method::kNone},
+          {"image", stabilize::Method::kImage},
+          {"phase", stabilize::Method::kPhase},
+          {"gyro", stabilize::Method::kGyro},
+          {"hybrid", stabilize::Method::kHybrid}},
+         "none; image (LK features + template matching, the paper's); phase (phase "
+         "correlation); gyro (the mount gyro's rotation); hybrid (gyro refined by image)");
+  s.Value("correction_decay", &St::correction_decay, "",
+          "per frame, the applied correction decays by this factor towards zero",
+          Range::Between(0, 1));
+  s.Value("max_correction_px", &St::max_correction_px, "px",
+          "a larger accumulated correction resets to zero", Range::Positive());
+  s.Value("hybrid_search_px", &St::hybrid_search_px, "px",
+          "hybrid: image search within this of the gyro's prediction", Range::Positive());
+  s.Struct("image", &St::image, image);
+  s.Struct("phase", &St::phase, phase);
+  return s;
+}
+
 Schema<render::View> SceneSchema() {
   using render::View;
   Schema<render::Sun> sun("Sun direction and lighting");
@@ -358,6 +422,7 @@ Schema<ScenarioConfig> MakeScenarioSchema() {
   s.Struct(
       "gyro", [](auto& c) -> auto& { return c.sim.gyro; }, GyroSchema());
   s.Struct("scene", &S::scene, SceneSchema());
+  s.Struct("stabilization", &S::stabilization, StabilizationSchema());
   s.Struct("detector", &S::detector, DetectorSchema());
   s.Struct("eval", &S::eval, EvalSchema());
   s.Struct("output", &S::output, out);
@@ -414,6 +479,7 @@ void ScenarioConfig::Validate() const {
   render::View v = scene;
   v.intrinsics = {};
   v.Validate("scene");
+  stabilization.Validate("stabilization");
   detector.cmo.Validate();
   detector.hmm.Validate("detector.hmm");
   detector.viterbi.Validate();

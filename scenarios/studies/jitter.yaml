@@ -5,8 +5,13 @@
 #
 #   part "levels":    the paper's bands low (0-1), moderate (1-3), extreme (4-8 px/frame)
 #   part "magnitude": a finer sweep, custom jitter of exactly m px/frame, m = 0, 1, ... 8
+#   part "stabilization": each level again with a compensation stage before detection
+#                     (none, image, phase, gyro, hybrid; docs/stabilize.md): the residual
+#                     motion, tracking and ΔDSNR per method, and whether the rule of thumb
+#                     still predicts tracking after compensation
 #
-# Default size (well under a minute on two cores): 3 x 4 + 9 x 2 = 30 cases of 150 frames.
+# Default size (about a minute on two cores): 3 x 4 + 9 x 2 + 3 x 5 x 2 = 60 cases of
+# 150 frames.
 # Full size (the numbers in docs/scaling.md): repetitions 20 and 10, max_frames 0 (the
 # whole 20 s, 300 frames): 150 cases, 45 000 frames, about 6-7 minutes of one core
 # (the rate measured on 2026-12-15).
@@ -54,3 +59,8 @@ parts:
       jitter.max_px: {start: 0, stop: 8, step: 1}
     link:
       jitter.min_px: jitter.max_px
+  - name: stabilization
+    repetitions: 2
+    grid:
+      jitter.level: [low, moderate, extreme]
+      stabilization.method: [none, image, phase, gyro, hybrid]

@@ -112,9 +112,11 @@ void Aircraft(Row& r, const AircraftState& a) {
 
 std::string_view TruthCsvHeader() { return kHeader; }
 
-void TruthCsvWriter::WriteHeader() { out_ << kHeader << '\n'; }
+void TruthCsvWriter::WriteHeader(std::string_view extra_columns) {
+  out_ << kHeader << extra_columns << '\n';
+}
 
-void TruthCsvWriter::WriteRow(const FrameTruth& t) {
+void TruthCsvWriter::WriteRow(const FrameTruth& t, std::string_view extra_cells) {
   std::string line;
   line.reserve(900);
   Row r(&line);
@@ -163,6 +165,7 @@ void TruthCsvWriter::WriteRow(const FrameTruth& t) {
   r.Num(t.motion.valid ? t.motion.dx_px : 0.0, 5);
   r.Num(t.motion.valid ? t.motion.dy_px : 0.0, 5);
   r.Num(t.motion.valid ? RadToDeg(t.motion.droll_rad) : 0.0, 6);
+  line += extra_cells;
   line += '\n';
   out_ << line;
 }

@@ -59,9 +59,14 @@ MotionEstimate CombineVotes(const std::vector<ShiftVote>& votes, const ImageMeth
   int inliers = 0, lk_inliers = 0;
   double sx = 0, sy = 0, lx = 0, ly = 0;
   uint64_t tiles = 0;
+  // Agreement is judged within inlier_px (wide enough for terrain parallax); the result
+  // averages only the votes within average_px, so the parallax tails do not pull it.
   for (const ShiftVote& v : votes) {
-    if (std::hypot(v.dx - mx, v.dy - my) > c.inlier_px) continue;
+    const double d = std::hypot(v.dx - mx, v.dy - my);
+    if (d > c.inlier_px) continue;
     ++inliers;
+    tiles |= uint64_t{1} << (v.tile % 64);
+    if (d > c.average_px) continue;
     sx += v.dx;
     sy += v.dy;
     if (v.lk) {
@@ -69,8 +74,9 @@ MotionEstimate CombineVotes(const std::vector<ShiftVote>& votes, const ImageMeth
       lx += v.dx;
       ly += v.dy;
     }
-    tiles |= uint64_t{1} << (v.tile % 64);
   }
+  int averaged = 0;
+  for (const ShiftVote& v : votes) averaged += std::hypot(v.dx - mx, v.dy - my) <= c.average_px;
   e.support = inliers;
   const double fraction = static_cast<double>(inliers) / n;
   if (inliers < c.min_support) {
@@ -91,9 +97,12 @@ MotionEstimate CombineVotes(const std::vector<ShiftVote>& votes, const ImageMeth
   if (lk_inliers >= 3) {
     e.dx_px = lx / lk_inliers;
     e.dy_px = ly / lk_inliers;
+  } else if (averaged > 0) {
+    e.dx_px = sx / averaged;
+    e.dy_px = sy / averaged;
   } else {
-    e.dx_px = sx / inliers;
-    e.dy_px = sy / inliers;
+    e.dx_px = mx;
+    e.dy_px = my;
   }
   if (std::hypot(e.dx_px, e.dy_px) > c.max_shift_px) {
     e.reason = "shift " + ToText(std::hypot(e.dx_px, e.dy_px)) + " px exceeds max_shift_px " +

@@ -76,6 +76,7 @@ void ImageMethodConfig::Validate(std::string_view where) const {
   RequireRange(where, "min_ncc", min_ncc, 0, 1);
   RequireRange(where, "max_shift_px", max_shift_px, 1, 64);
   RequireRange(where, "inlier_px", inlier_px, 0.01, 10);
+  RequireRange(where, "average_px", average_px, 0.01, inlier_px);
   RequireRange(where, "min_support", min_support, 2, 10000);
   RequireRange(where, "min_inlier_fraction", min_inlier_fraction, 0, 1);
 }

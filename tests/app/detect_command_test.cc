@@ -3,8 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "test_util.h"
@@ -108,6 +111,70 @@ TEST(DetectCommandTest, FolderInputRuns) {
   EXPECT_EQ(ReadCsv(dir / "out/detections.csv").size(), 1u + 2 * 4);
 }
 
+// Footage whose camera shakes by known shifts: `--stabilize image` recovers the shifts
+// (motion.csv) and the detectors still find the target, reported in the input frames'
+// pixels (where the target is drawn), not in the stabilised frames'.
+TEST(DetectCommandTest, StabilizedFootageReportsMotionAndInputFramePixels) {
+  testing::ScratchDir dir("stab");
+  fs::create_directories(dir / "frames");
+  const int w = 320, h = 240, n = 30;
+  cv::Mat texture(h + 64, w + 64, CV_8UC1);
+  cv::RNG rng(5);
+  rng.fill(texture, cv::RNG::UNIFORM, 40, 160);
+  cv::GaussianBlur(texture, texture, cv::Size(0, 0), 4);
+  cv::normalize(texture, texture, 30, 170, cv::NORM_MINMAX);
+  std::vector<cv::Point2d> offset(n), target(n);
+  double ox = 0, oy = 0;
+  for (int i = 0; i < n; ++i) {
+    if (i > 0) {
+      ox = std::clamp(ox + rng.uniform(-5.0, 5.0), -20.0, 20.0);
+      oy = std::clamp(oy + rng.uniform(-5.0, 5.0), -20.0, 20.0);
+    }
+    offset[i] = {ox, oy};
+    // The frame shows the texture moved by the offset (camera shake), sub-pixel.
+    cv::Mat shift = (cv::Mat_<double>(2, 3) << 1, 0, ox - 32, 0, 1, oy - 32);
+    cv::Mat frame;
+    cv::warpAffine(texture, frame, shift, cv::Size(w, h), cv::INTER_LINEAR);
+    // A small bright target, still in the world: it shakes with the background.
+    target[i] = {160 + ox, 120 + oy};
+    cv::circle(frame,
+               cv::Point(static_cast<int>(std::lround(target[i].x)),
+                         static_cast<int>(std::lround(target[i].y))),
+               1, cv::Scalar(250), cv::FILLED);
+    char name[32];
+    std::snprintf(name, sizeof(name), "frames/%03d.png", i);
+    cv::imwrite(dir / name, frame);
+  }
+  auto r = RunCommand(kExe + " detect " + dir / "frames" + " --stabilize image --quiet --out " +
+                      dir / "out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("motion.csv"));
+  const auto motion = ReadCsv(dir / "out/motion.csv");
+  ASSERT_EQ(motion.size(), 1u + n);
+  EXPECT_EQ(motion[0][0], "frame");
+  int valid = 0;
+  for (int i = 1; i < n; ++i) {
+    const auto& row = motion[static_cast<size_t>(i) + 1];
+    if (row[1] != "1") continue;
+    ++valid;
+    EXPECT_NEAR(std::stod(row[2]), offset[i].x - offset[i - 1].x, 0.25) << i;
+    EXPECT_NEAR(std::stod(row[3]), offset[i].y - offset[i - 1].y, 0.25) << i;
+  }
+  EXPECT_GE(valid, n - 3);
+  // Over the last 10 frames both detectors are on the target in the input frames.
+  const auto det = ReadCsv(dir / "out/detections.csv");
+  int near = 0, rows = 0;
+  for (size_t i = 1; i < det.size(); ++i) {
+    const int k = std::stoi(det[i][0]);
+    if (k < n - 10) continue;
+    ++rows;
+    const double du = std::stoi(det[i][4]) - target[k].x, dv = std::stoi(det[i][3]) - target[k].y;
+    near += std::hypot(du, dv) <= 2.5;
+  }
+  EXPECT_EQ(rows, 20);
+  EXPECT_GE(near, 18) << "estimates in the input frames' pixels";
+}
+
 struct BadCase {
   std::string name, args, message;
 };
@@ -156,6 +223,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"NonImage", "DIR/mixed", "readme.txt: not an image frame"},
         BadCase{"TinyFrames", "DIR/tiny", "frame too small"},
         BadCase{"DifferingSizes", "DIR/sizes", "frame size differs"},
+        BadCase{"DifferingSizesStabilized", "DIR/sizes --stabilize image", "frame size differs"},
+        BadCase{"UnknownStabilizeMethod", "--synthetic --stabilize kalman", "--stabilize"},
+        BadCase{"GyroOnFootage", "--synthetic --stabilize gyro", "without a gyro"},
         BadCase{"UnknownFlag", "--synthetic --mapz", "unknown flag (did you mean '--maps'?)"},
         BadCase{"UnknownAlgo", "--synthetic --algo kalman",
                 "--algo: expected hmm, viterbi or both"},

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -132,6 +133,41 @@ TEST(RunCommandTest, ExtremeJitterCollapsesBothAlgorithmsTracking) {
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_THAT(refused.output, HasSubstr("eval.target_value"));
   EXPECT_FALSE(fs::exists(dir / "refused/summary.json"));
+}
+
+// The paper's flight-test input: raw extreme jitter (band-limited, > 4 px/frame on most
+// frames). The image method's estimates must land near the true background motion (the
+// terrain's parallax at these ranges is ≲ 0.3 px/frame, docs/stabilize.md) and take the
+// motion the detectors see well below the raw motion; the CSV carries the same figures.
+TEST(RunCommandTest, ImageStabilizationTakesOutMostOfTheRawExtremeJitter) {
+  testing::ScratchDir dir("stab");
+  const RunOutput o =
+      RunScenarioFile(kLibrary + "engagement1_flight.yaml", dir / "out", "--max-frames 90");
+  const auto& st = o.summary["stabilization"];
+  ASSERT_EQ(st["method"], "image") << st.dump(2);
+  EXPECT_EQ(st["frames"].get<int>(), 89);
+  EXPECT_GT(st["raw_motion_px"]["p95"].get<double>(), 4.0);
+  EXPECT_LT(st["no_estimate_fraction"].get<double>(), 0.1);
+  EXPECT_LT(st["estimate_error_px"]["rms"].get<double>(), 0.5);
+  EXPECT_LT(st["residual_motion_px"]["rms"].get<double>(),
+            0.5 * st["raw_motion_px"]["rms"].get<double>());
+  int with_estimate = 0;
+  double sum2 = 0;
+  for (const Row& t : o.truth) {
+    if (t.at("stab_valid") != "1" || t.at("motion_valid") != "1") continue;
+    ++with_estimate;
+    const double ex = std::stod(t.at("stab_dx_px")) - std::stod(t.at("motion_dx_px"));
+    const double ey = std::stod(t.at("stab_dy_px")) - std::stod(t.at("motion_dy_px"));
+    EXPECT_NEAR(ex, std::stod(t.at("stab_error_dx_px")), 2e-5);
+    sum2 += ex * ex + ey * ey;
+  }
+  EXPECT_EQ(with_estimate, st["estimate_error_px"]["frames"].get<int>());
+  EXPECT_NEAR(std::sqrt(sum2 / with_estimate), st["estimate_error_px"]["rms"].get<double>(), 1e-3);
+  // Estimates stay in the rendered frame's pixels.
+  for (const Row& d : o.detections) {
+    const int row = std::stoi(d.at("row")), col = std::stoi(d.at("col"));
+    EXPECT_TRUE(row >= -64 && row < 768 + 64 && col >= -64 && col < 1024 + 64) << row << "," << col;
+  }
 }
 
 TEST(RunCommandTest, SameSeedSameBytesDifferentSeedDifferentTruth) {

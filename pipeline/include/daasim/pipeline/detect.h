@@ -13,12 +13,16 @@
 #include "daasim/pipeline/detector_set.h"
 #include "daasim/pipeline/frame_source.h"
 #include "daasim/pipeline/synthetic_sequence.h"
+#include "daasim/stabilize/stabilizer.h"
 
 namespace daasim::pipeline {
 
 struct DetectOptions {
   DetectorSetConfig detectors;
   detector::CmoConfig cmo;
+  // Between decode and CMO. Footage has no gyro: image, phase or none. Declarations are
+  // still reported in the input frames' pixels, and motion.csv has each frame's estimate.
+  stabilize::StabilizerConfig stabilization;
   std::string out_dir = "out/detect";  // detections.csv (+ truth.csv, maps/)
   bool force = false;       // replace out_dir even if it holds files daasim did not write
   bool write_maps = false;  // maps/{cmo,<detector>}_NNNNNN.tiff
@@ -39,11 +43,12 @@ struct DetectAlgorithmStats {
 
 // Seconds summed over frames per stage; wall_s is the whole loop.
 struct DetectProfile {
-  double decode_s = 0, cmo_s = 0, filters_s = 0, write_s = 0, wall_s = 0;
+  double decode_s = 0, stabilize_s = 0, cmo_s = 0, filters_s = 0, write_s = 0, wall_s = 0;
 };
 
 struct DetectResult {
   int frames = 0, width = 0, height = 0;
+  int frames_without_motion_estimate = 0;        // with a stabilisation method, frames 1..n-1
   std::vector<DetectAlgorithmStats> algorithms;  // DetectorSet order
   DetectProfile profile;
   bool interrupted = false;  // nothing was written then

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "daasim/eval/metrics.h"
+#include "daasim/pipeline/stabilization_stats.h"
 #include "daasim/scenarios/scenario.h"
 #include "daasim/sim/aircraft.h"
 #include "daasim/sim/truth.h"
@@ -37,7 +38,8 @@ struct RunOptions {
 };
 
 struct StageTimes {
-  double sim_s = 0, render_s = 0, cmo_s = 0, hmm_s = 0, viterbi_s = 0, eval_s = 0, write_s = 0;
+  double sim_s = 0, render_s = 0, stabilize_s = 0, cmo_s = 0, hmm_s = 0, viterbi_s = 0, eval_s = 0,
+         write_s = 0;
   double wall_s = 0;
   int frames = 0;
 };
@@ -50,13 +52,16 @@ struct AlgorithmResult {
 
 struct RunResult {
   AlgorithmResult hmm, viterbi;
+  StabilizationSummary stabilization;
   StageTimes times;
   int frames = 0;
   std::string out_dir;
 };
 
-// What one frame gave: the truth and, per detector (in DetectorSet order), its estimate
-// and score.
+// What one frame gave: the truth, the stabilisation stage and, per detector (in
+// DetectorSet order), its estimate and score. Estimates are in the rendered frame's
+// pixels (what truth.csv and the video use); scores are taken in the frame the detectors
+// saw (the stabilised one, with the truth carried through the same warp).
 struct FrameRecord {
   struct Detection {
     std::string algorithm;  // "hmm", "viterbi"
@@ -64,6 +69,7 @@ struct FrameRecord {
     eval::FrameScore score;
   };
   sim::FrameTruth truth;
+  StabilizationRecord stabilization;
   std::vector<Detection> detections;
 };
 

@@ -13,6 +13,7 @@
 #include "daasim/render/view.h"
 #include "daasim/scenarios/schema.h"
 #include "daasim/sim/simulation.h"
+#include "daasim/stabilize/stabilizer.h"
 
 namespace daasim::scenarios {
 
@@ -55,6 +56,8 @@ struct ScenarioConfig {
   AircraftSetup ownship{"flamingo", ""};
   AircraftSetup intruder{"boomerang", ""};
   render::View scene;  // intrinsics, poses, instances and frame index are set per frame
+  // Between render and CMO (docs/stabilize.md); method none: the rendered frame as is.
+  stabilize::StabilizerConfig stabilization;
   DetectorSettings detector;
   eval::EvalConfig eval;
   OutputSettings output;

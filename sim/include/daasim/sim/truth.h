@@ -103,8 +103,10 @@ struct FrameTruth {
 class TruthCsvWriter {
  public:
   explicit TruthCsvWriter(std::ostream& out) : out_(out) {}
-  void WriteHeader();
-  void WriteRow(const FrameTruth& t);
+  // extra: further columns another stage appends to every row (",name,name"), written
+  // after the truth's own.
+  void WriteHeader(std::string_view extra_columns = {});
+  void WriteRow(const FrameTruth& t, std::string_view extra_cells = {});
 
  private:
   std::ostream& out_;

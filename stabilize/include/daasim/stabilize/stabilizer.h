@@ -57,7 +57,13 @@ struct ImageMethodConfig {
   int lk_iterations = 10;     // Lucas-Kanade iterations per level
   double min_ncc = 0.6;       // template peaks with a lower normalised correlation are dropped
   double max_shift_px = 16;   // larger estimated shifts: no estimate (also the search range)
-  double inlier_px = 0.5;     // consensus: |estimate - median| within max(this, 3 * MAD sigma)
+  // Consensus: |estimate - median| within max(this, 3 * MAD sigma). 1 px because the
+  // terrain's translation parallax spreads the features by up to ~0.5 px/frame at 26 m/s,
+  // 450 m AGL (docs/stabilize.md); checked on the jitter-study scene, not the engagements.
+  double inlier_px = 1.0;
+  // The result is the mean of the votes within this of the median (Lucas-Kanade ones when
+  // there are 3 or more): tighter than inlier_px, so parallax tails do not pull it.
+  double average_px = 0.5;
   int min_support = 6;        // fewer agreeing features + templates: no estimate
   double min_inlier_fraction = 0.5;  // fewer agreeing: "estimates disagree", no estimate
   void Validate(std::string_view where = "stabilization.image") const;
