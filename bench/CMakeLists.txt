@@ -5,3 +5,4 @@ daasim_add_bench(detector_bench
 add_subdirectory(sim)
 add_subdirectory(render)
 add_subdirectory(app)
+add_subdirectory(stabilize)

@@ -91,59 +91,87 @@ int WarpTranslate(const Image8& src, double tx, double ty, Image8* out, Image8* 
   return invalid;
 }
 
+namespace {
+
+// One run of output pixels o[0..n) whose taps are a[j], a[j+1] (row y) and b[j], b[j+1]
+// (row y+1), with sub-pixel weights linear in j (fixed point: positions in 1/65536 px,
+// weights in 1/256). fx, fy may leave [0, 1] by round-off only; they are clamped.
+void BlendRun(const uint8_t* __restrict a, const uint8_t* __restrict b, uint8_t* __restrict o,
+              uint8_t* __restrict m, int n, double fx0, double dfx, double fy0, double dfy) {
+  const int32_t qx0 = static_cast<int32_t>(std::lround(fx0 * 65536)),
+                qdx = static_cast<int32_t>(std::lround(dfx * 65536)),
+                qy0 = static_cast<int32_t>(std::lround(fy0 * 65536)),
+                qdy = static_cast<int32_t>(std::lround(dfy * 65536));
+#pragma omp simd
+  for (int j = 0; j < n; ++j) {
+    const int32_t wx = std::clamp((qx0 + j * qdx + 128) >> 8, 0, 256);
+    const int32_t wy = std::clamp((qy0 + j * qdy + 128) >> 8, 0, 256);
+    const int32_t top = (256 - wx) * a[j] + wx * a[j + 1];
+    const int32_t bot = (256 - wx) * b[j] + wx * b[j + 1];
+    o[j] = static_cast<uint8_t>(((256 - wy) * top + wy * bot + 32768) >> 16);
+    m[j] = 255;
+  }
+}
+
+// The first l > l0 (or `limit`) at which floor(v0 + l * dv) leaves `base`.
+int RunEnd(double v0, double dv, double base, int l0, int limit) {
+  double l;
+  if (dv > 1e-12) {
+    l = std::ceil((base + 1 - v0) / dv);
+  } else if (dv < -1e-12) {
+    l = std::floor((base - v0) / dv) + 1;
+  } else {
+    return limit;
+  }
+  return static_cast<int>(std::clamp(l, l0 + 1.0, static_cast<double>(limit)));
+}
+
+}  // namespace
+
 int WarpHomography(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Image8* valid) {
   PrepareOutputs(src, out, valid);
   const int w = src.width(), h = src.height();
   if (src.empty()) return 0;
-  constexpr int kRun = 16;
-  const float h00 = H(0, 0), h10 = H(1, 0), h20 = H(2, 0);
+  // The map is evaluated exactly every kRun pixels and linearly in between: its bend over
+  // a run is ~ theta / f * kRun^2 / 4 px for a rotation theta (0.01 px at 0.01 rad, ~10 px).
+  constexpr int kRun = 64;
+  const auto map = [&](double u, double v, double* x, double* y) {
+    const double z = H(2, 0) * u + H(2, 1) * v + H(2, 2);
+    *x = (H(0, 0) * u + H(0, 1) * v + H(0, 2)) / z;
+    *y = (H(1, 0) * u + H(1, 1) * v + H(1, 2)) / z;
+  };
   int invalid = 0;
-  alignas(64) float sx[kRun], sy[kRun];
-  alignas(64) int ix[kRun], iy[kRun];
   for (int r = 0; r < h; ++r) {
-    // Row constants in double: the per-pixel terms stay small, so float keeps ~1e-4 px.
-    const float bx = H(0, 1) * r + H(0, 2), by = H(1, 1) * r + H(1, 2), bz = H(2, 1) * r + H(2, 2);
     uint8_t* o = out->row(r);
     uint8_t* m = valid->row(r);
     for (int c0 = 0; c0 < w; c0 += kRun) {
       const int n = std::min(kRun, w - c0);
-#pragma omp simd
-      for (int l = 0; l < kRun; ++l) {
-        const float u = static_cast<float>(c0 + l);
-        const float inv = 1.0f / (h20 * u + bz);
-        sx[l] = (h00 * u + bx) * inv;
-        sy[l] = (h10 * u + by) * inv;
-        ix[l] = static_cast<int>(std::floor(sx[l]));
-        iy[l] = static_cast<int>(std::floor(sy[l]));
-      }
-      // Fast run: one source row pair, consecutive columns, all taps inside.
-      bool fast =
-          n == kRun && ix[0] >= 0 && iy[0] >= 0 && iy[0] + 1 <= h - 1 && ix[0] + kRun <= w - 1;
-      for (int l = 1; l < kRun && fast; ++l) fast = iy[l] == iy[0] && ix[l] == ix[0] + l;
-      if (fast) {
-        const uint8_t* a = src.row(iy[0]) + ix[0];
-        const uint8_t* b = a + w;
-#pragma omp simd
-        for (int l = 0; l < kRun; ++l) {
-          const float fx = sx[l] - static_cast<float>(ix[0] + l);
-          const float fy = sy[l] - static_cast<float>(iy[0]);
-          const float top = a[l] + fx * (static_cast<float>(a[l + 1]) - a[l]);
-          const float bot = b[l] + fx * (static_cast<float>(b[l + 1]) - b[l]);
-          o[c0 + l] = static_cast<uint8_t>(top + fy * (bot - top) + 0.5f);
-          m[c0 + l] = 255;
+      double sx0, sy0, sx1, sy1;
+      map(c0, r, &sx0, &sy0);
+      map(c0 + n - 1, r, &sx1, &sy1);
+      const double dsx = n > 1 ? (sx1 - sx0) / (n - 1) : 1, dsy = n > 1 ? (sy1 - sy0) / (n - 1) : 0;
+      // Split into sub-runs with one source row pair and consecutive source columns.
+      for (int l = 0; l < n;) {
+        const double px = sx0 + l * dsx, py = sy0 + l * dsy;
+        const double yb = std::floor(py), xb = std::floor(px) - l;  // x base relative to l
+        const int e = std::min(RunEnd(sy0, dsy, yb, l, n), RunEnd(sx0 - 0.0, dsx - 1, xb, l, n));
+        const int x_first = static_cast<int>(xb) + l, x_last = static_cast<int>(xb) + e - 1;
+        if (yb >= 0 && yb + 1 <= h - 1 && x_first >= 0 && x_last + 1 <= w - 1) {
+          const uint8_t* a = src.row(static_cast<int>(yb)) + x_first;
+          BlendRun(a, a + w, o + c0 + l, m + c0 + l, e - l, px - std::floor(px), dsx - 1, py - yb,
+                   dsy);
+        } else {
+          for (int j = l; j < e; ++j) {
+            // The border: exact map, clamped taps.
+            double x, y;
+            map(c0 + j, r, &x, &y);
+            o[c0 + j] = SampleClamped(src, x, y);
+            const bool in = Inside(x, w) && Inside(y, h);
+            m[c0 + j] = in ? 255 : 0;
+            invalid += in ? 0 : 1;
+          }
         }
-        continue;
-      }
-      for (int l = 0; l < n; ++l) {
-        // Recompute in double at the border so the inside test is exact for integer maps.
-        const double u = c0 + l;
-        const double z = H(2, 0) * u + H(2, 1) * r + H(2, 2);
-        const double px = (H(0, 0) * u + H(0, 1) * r + H(0, 2)) / z;
-        const double py = (H(1, 0) * u + H(1, 1) * r + H(1, 2)) / z;
-        o[c0 + l] = SampleClamped(src, px, py);
-        const bool in = Inside(px, w) && Inside(py, h);
-        m[c0 + l] = in ? 255 : 0;
-        invalid += in ? 0 : 1;
+        l = e;
       }
     }
   }
