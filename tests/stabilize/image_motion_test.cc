@@ -121,6 +121,8 @@ TEST(ImageMotion, RecoversKnownShiftsOnARenderedTerrainFrame) {
     ASSERT_TRUE(e.valid) << s[0] << "," << s[1] << ": " << e.reason;
     sum += std::pow(e.dx_px - s[0], 2) + std::pow(e.dy_px - s[1], 2);
     ++n;
+    std::printf("  shift (%.2f, %.2f): error (%+.3f, %+.3f), support %d\n", s[0], s[1],
+                e.dx_px - s[0], e.dy_px - s[1], e.support);
   }
   const double rms = std::sqrt(sum / n);
   std::printf("image method, rendered terrain: RMS error %.4f px over %d shifts\n", rms, n);

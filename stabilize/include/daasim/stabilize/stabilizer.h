@@ -52,14 +52,14 @@ struct ImageMethodConfig {
   // Sobel/8 gradients, DN^2) above which it counts as textured. Sensor noise of 3.5 DN
   // gives ~0.1; the rendered terrain's field edges give 1..50.
   double min_texture = 0.5;
-  int features_per_tile = 4;  // Shi-Tomasi corners tracked by Lucas-Kanade per tile
+  int features_per_tile = 8;  // Shi-Tomasi corners tracked by Lucas-Kanade per tile
   int lk_window_px = 15;      // Lucas-Kanade window side (odd)
   int lk_iterations = 10;     // Lucas-Kanade iterations per level
   double min_ncc = 0.6;       // template peaks with a lower normalised correlation are dropped
   double max_shift_px = 16;   // larger estimated shifts: no estimate (also the search range)
   double inlier_px = 0.5;     // consensus: |estimate - median| within max(this, 3 * MAD sigma)
   int min_support = 6;        // fewer agreeing features + templates: no estimate
-  double min_inlier_fraction = 0.5;  // fewer agreeing: "estimates disagree", no estimate
+  double min_inlier_fraction = 0.4;  // fewer agreeing: "estimates disagree", no estimate
   void Validate(std::string_view where = "stabilization.image") const;
 };
 
