@@ -108,17 +108,7 @@ MotionEstimate CombineVotes(const std::vector<ShiftVote>& votes, const ImageMeth
 ImageMotion::ImageMotion(const ImageMethodConfig& config) : config_(config) { config_.Validate(); }
 
 MotionEstimate ImageMotion::Estimate(const Image8& cur, const ShiftPrior* prior) {
-  cur_tex_.Compute(cur, config_.tile_px);
-  MotionEstimate e;
-  if (has_prev_) {
-    e = EstimateFromPrev(cur, prior);
-  } else {
-    e.reason = "first frame";
-  }
-  std::swap(prev_tex_, cur_tex_);
-  prev_ = cur;
-  has_prev_ = true;
-  return e;
+  return history_.Step(cur, config_.tile_px, [&] { return EstimateFromPrev(cur, prior); });
 }
 
 bool ImageMotion::CoarseShift(cv::Point2d* shift) {
@@ -128,9 +118,9 @@ bool ImageMotion::CoarseShift(cv::Point2d* shift) {
   scratch_x_.clear();
   scratch_y_.clear();
   for (const Tile& t : tiles_) {
-    const cv::Mat tmpl = prev_tex_.reduced()(cv::Rect(t.x / kR, t.y / kR, rt, rt));
+    const cv::Mat tmpl = history_.prev_tex.reduced()(cv::Rect(t.x / kR, t.y / kR, rt, rt));
     const cv::Mat area =
-        cur_tex_.reduced()(cv::Rect(t.x / kR - s, t.y / kR - s, rt + 2 * s, rt + 2 * s));
+        history_.cur_tex.reduced()(cv::Rect(t.x / kR - s, t.y / kR - s, rt + 2 * s, rt + 2 * s));
     cv::matchTemplate(area, tmpl, ncc_, cv::TM_CCOEFF_NORMED);
     double px, py, value;
     if (!Peak(ncc_, &px, &py, &value) || value < config_.min_ncc) continue;
@@ -146,7 +136,7 @@ MotionEstimate ImageMotion::EstimateFromPrev(const Image8& cur, const ShiftPrior
   MotionEstimate e;
   const ImageMethodConfig& c = config_;
   const int margin = static_cast<int>(std::ceil(c.max_shift_px)) + 8 + c.lk_window_px;
-  prev_tex_.Best(c.max_tiles, c.min_texture, margin, &tiles_);
+  history_.prev_tex.Best(c.max_tiles, c.min_texture, margin, &tiles_);
   if (static_cast<int>(tiles_.size()) < c.min_tiles) {
     e.reason = "featureless: " + std::to_string(tiles_.size()) + " textured tiles < min_tiles " +
                std::to_string(c.min_tiles);
@@ -167,7 +157,7 @@ MotionEstimate ImageMotion::EstimateFromPrev(const Image8& cur, const ShiftPrior
     const Eigen::Vector3d q = prior->H_cur_from_prev * Eigen::Vector3d(x, y, 1);
     return cv::Point2d(q.x() / q.z() - x, q.y() / q.z() - y);
   };
-  const cv::Mat prev = internal::View(prev_), now = internal::View(cur);
+  const cv::Mat prev = internal::View(history_.prev), now = internal::View(cur);
   const int half = c.tile_px / 2, quarter = c.tile_px / 4;
   const int w = cur.width(), h = cur.height();
   votes_.clear();

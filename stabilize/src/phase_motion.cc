@@ -14,28 +14,18 @@ PhaseMotion::PhaseMotion(const PhaseMethodConfig& config) : config_(config) {
 }
 
 MotionEstimate PhaseMotion::Estimate(const Image8& cur) {
-  cur_tex_.Compute(cur, config_.patch_px);
-  MotionEstimate e;
-  if (has_prev_) {
-    e = EstimateFromPrev(cur);
-  } else {
-    e.reason = "first frame";
-  }
-  std::swap(prev_tex_, cur_tex_);
-  prev_ = cur;
-  has_prev_ = true;
-  return e;
+  return history_.Step(cur, config_.patch_px, [&] { return EstimateFromPrev(cur); });
 }
 
 MotionEstimate PhaseMotion::EstimateFromPrev(const Image8& cur) {
   const PhaseMethodConfig& c = config_;
   MotionEstimate e;
-  prev_tex_.Best(c.patches, c.min_texture, 0, &tiles_);
+  history_.prev_tex.Best(c.patches, c.min_texture, 0, &tiles_);
   if (tiles_.empty()) {
     e.reason = "featureless: no patch reaches min_texture " + ToText(c.min_texture);
     return e;
   }
-  const cv::Mat prev = internal::View(prev_), now = internal::View(cur);
+  const cv::Mat prev = internal::View(history_.prev), now = internal::View(cur);
   xs_.clear();
   ys_.clear();
   double response_sum = 0;

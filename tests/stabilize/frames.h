@@ -2,6 +2,7 @@
 // Test frames for the stabilisation tests: an analytic texture (a sum of sinusoids, so a
 // sub-pixel shift is exact, not interpolated), featureless skies, sensor noise.
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "daasim/core/image.h"
 #include "daasim/core/rng.h"
+#include "daasim/stabilize/stabilizer.h"
 
 namespace daasim::stabilize::testing {
 
@@ -111,6 +113,46 @@ inline Image8 Sky(bool gradient, Rng* noise) {
       im.at(r, c) =
           ToDn((gradient ? 90 + 80.0 * r / kH + 6.0 * c / kW : 140) + noise->Normal(0, kNoiseDn));
   return im;
+}
+
+// The paper's camera (fx, fy from the lens angles; principal point at the centre).
+inline const PinholeIntrinsics kK{1064, 1070, 511.5, 383.5};
+
+// Camera rotation (previous -> current): roll about z, then pitch about x, yaw about y.
+inline Eigen::Matrix3d Rot(double roll, double pitch, double yaw) {
+  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()))
+      .toRotationMatrix();
+}
+
+// Known shifts, integer and sub-pixel, 0..8 px.
+inline constexpr double kShifts[][2] = {
+    {0, 0},   {1, 0},     {0, -2},      {3, 4},       {-5, 2},    {8, 0},       {0, 8},
+    {-6, -5}, {0.3, 0.7}, {-1.45, 2.2}, {4.5, -3.25}, {7.8, 1.1}, {-2.6, -7.4}, {0.05, -0.5}};
+
+// The RMS error of an estimator over kShifts, each from a fresh pair: frame(dx, dy) makes
+// the frame moved by (dx, dy). Every estimate must be valid; per-shift errors are printed.
+template <class Estimator, class MakeFrame>
+double ShiftRms(Estimator* est, MakeFrame&& frame, const char* label) {
+  double sum = 0;
+  int n = 0;
+  for (const auto& s : kShifts) {
+    est->Reset();
+    est->Estimate(frame(0.0, 0.0));
+    const MotionEstimate e = est->Estimate(frame(s[0], s[1]));
+    EXPECT_TRUE(e.valid) << s[0] << "," << s[1] << ": " << e.reason;
+    if (!e.valid) continue;
+    EXPECT_GT(e.confidence, 0.3);
+    sum += std::pow(e.dx_px - s[0], 2) + std::pow(e.dy_px - s[1], 2);
+    ++n;
+    std::printf("  shift (%.2f, %.2f): error (%+.3f, %+.3f), support %d, confidence %.2f\n", s[0],
+                s[1], e.dx_px - s[0], e.dy_px - s[1], e.support, e.confidence);
+  }
+  EXPECT_EQ(n, static_cast<int>(std::size(kShifts)));
+  const double rms = std::sqrt(sum / std::max(1, n));
+  std::printf("%s: RMS error %.4f px over %d shifts\n", label, rms, n);
+  return rms;
 }
 
 inline std::string DataPath(const std::string& name) {

@@ -12,14 +12,8 @@
 namespace daasim::stabilize {
 namespace {
 
-const PinholeIntrinsics kK{1064, 1070, 511.5, 383.5};
-
-Eigen::Matrix3d Rot(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()) *
-          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()))
-      .toRotationMatrix();
-}
+using testing::kK;
+using testing::Rot;
 
 Eigen::Vector2d Project(const Eigen::Vector3d& d) {
   return {kK.fx * d.x() / d.z() + kK.cx, kK.fy * d.y() / d.z() + kK.cy};

@@ -18,14 +18,8 @@ using testing::kW;
 using testing::Shifted;
 using testing::Texture;
 
-const PinholeIntrinsics kK{1064, 1070, 511.5, 383.5};
-
-Eigen::Matrix3d Rot(double roll, double pitch, double yaw) {
-  return (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitX()) *
-          Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()))
-      .toRotationMatrix();
-}
+using testing::kK;
+using testing::Rot;
 
 // The frame a camera rotated by R_prev_cur from the reference camera sees (scene at
 // infinity, the reference frame being texture(u, v)).

@@ -32,12 +32,35 @@ struct ShiftVote {
 // Median + inlier consensus of votes (the image method's robust combination).
 MotionEstimate CombineVotes(const std::vector<ShiftVote>& votes, const ImageMethodConfig& c);
 
+// The previous frame and the texture maps, shared by the estimators.
+struct FrameHistory {
+  // Computes cur's texture map, runs estimate() when there is a previous frame (else "first
+  // frame"), then keeps cur as the previous frame.
+  template <class F>
+  MotionEstimate Step(const Image8& cur, int tile_px, F&& estimate) {
+    cur_tex.Compute(cur, tile_px);
+    MotionEstimate e;
+    if (has_prev) {
+      e = estimate();
+    } else {
+      e.reason = "first frame";
+    }
+    std::swap(prev_tex, cur_tex);
+    prev = cur;
+    has_prev = true;
+    return e;
+  }
+  bool has_prev = false;
+  Image8 prev;
+  TextureMap prev_tex, cur_tex;
+};
+
 class ImageMotion {
  public:
   explicit ImageMotion(const ImageMethodConfig& config);
   // Motion from the previous frame given to Estimate (or Reset) to `cur`; invalid at the first.
   MotionEstimate Estimate(const Image8& cur, const ShiftPrior* prior = nullptr);
-  void Reset() { has_prev_ = false; }
+  void Reset() { history_.has_prev = false; }
   // The votes of the last estimate (tests, diagnostics).
   const std::vector<ShiftVote>& votes() const { return votes_; }
 
@@ -45,9 +68,7 @@ class ImageMotion {
   MotionEstimate EstimateFromPrev(const Image8& cur, const ShiftPrior* prior);
   bool CoarseShift(cv::Point2d* shift);
   ImageMethodConfig config_;
-  bool has_prev_ = false;
-  Image8 prev_;
-  TextureMap prev_tex_, cur_tex_;
+  FrameHistory history_;
   std::vector<Tile> tiles_;
   std::vector<ShiftVote> votes_;
   std::vector<double> scratch_x_, scratch_y_;
@@ -61,14 +82,12 @@ class PhaseMotion {
  public:
   explicit PhaseMotion(const PhaseMethodConfig& config);
   MotionEstimate Estimate(const Image8& cur);
-  void Reset() { has_prev_ = false; }
+  void Reset() { history_.has_prev = false; }
 
  private:
   MotionEstimate EstimateFromPrev(const Image8& cur);
   PhaseMethodConfig config_;
-  bool has_prev_ = false;
-  Image8 prev_;
-  TextureMap prev_tex_, cur_tex_;
+  FrameHistory history_;
   std::vector<Tile> tiles_;
   std::vector<double> xs_, ys_;
   std::vector<cv::Point2f> pts_prev_, pts_cur_;

@@ -1,10 +1,11 @@
+#include "daasim/stabilize/motion.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "daasim/stabilize/motion.h"
 #include "frames.h"
 
 namespace daasim::stabilize {
@@ -13,53 +14,35 @@ namespace {
 using testing::Shifted;
 using testing::Texture;
 
-// Known shifts, integer and sub-pixel, 0..8 px, noise 3.5 DN on both frames.
-const double kShifts[][2] = {{0, 0},       {1, 0},     {0, -2},      {3, 4},      {-5, 2},
-                             {8, 0},       {0, 8},     {-6, -5},     {0.3, 0.7},  {-1.45, 2.2},
-                             {4.5, -3.25}, {7.8, 1.1}, {-2.6, -7.4}, {0.05, -0.5}};
+// Both image-based estimators: known shifts on the analytic texture, and the paper's
+// blue-sky caveat (flat sky + noise, a smooth gradient sky: no estimate, whatever the
+// true shift; never more than 1 px off).
+template <class T>
+class MotionEstimator : public ::testing::Test {};
+struct ImageCase {
+  using Estimator = ImageMotion;
+  using Config = ImageMethodConfig;
+  static constexpr const char* kName = "image method";
+};
+struct PhaseCase {
+  using Estimator = PhaseMotion;
+  using Config = PhaseMethodConfig;
+  static constexpr const char* kName = "phase method";
+};
+using Cases = ::testing::Types<ImageCase, PhaseCase>;
+TYPED_TEST_SUITE(MotionEstimator, Cases);
 
-template <class Estimator>
-double ShiftRms(Estimator* est, uint64_t seed, int* valid_count) {
-  const Texture tex(seed);
-  Rng noise(seed + 100);
-  double sum = 0;
-  *valid_count = 0;
-  for (const auto& s : kShifts) {
-    est->Reset();
-    est->Estimate(Shifted(tex, 0, 0, &noise));
-    const MotionEstimate e = est->Estimate(Shifted(tex, s[0], s[1], &noise));
-    EXPECT_TRUE(e.valid) << s[0] << "," << s[1] << ": " << e.reason;
-    if (!e.valid) continue;
-    ++*valid_count;
-    EXPECT_GT(e.confidence, 0.3);
-    sum += std::pow(e.dx_px - s[0], 2) + std::pow(e.dy_px - s[1], 2);
-  }
-  return std::sqrt(sum / std::max(1, *valid_count));
+TYPED_TEST(MotionEstimator, RecoversKnownShiftsWithinATenthOfAPixelRms) {
+  typename TypeParam::Estimator est{typename TypeParam::Config{}};
+  const Texture tex(1);
+  Rng noise(101);
+  const auto frame = [&](double dx, double dy) { return Shifted(tex, dx, dy, &noise); };
+  EXPECT_LE(testing::ShiftRms(&est, frame, TypeParam::kName), 0.1);
 }
 
-TEST(ImageMotion, RecoversKnownShiftsWithinATenthOfAPixelRms) {
-  ImageMotion est{ImageMethodConfig{}};
-  int n = 0;
-  const double rms = ShiftRms(&est, 1, &n);
-  EXPECT_EQ(n, static_cast<int>(std::size(kShifts)));
-  EXPECT_LE(rms, 0.1);
-  RecordProperty("rms_px", std::to_string(rms));
-  std::printf("image method: RMS error %.4f px over %d shifts\n", rms, n);
-}
-
-TEST(ImageMotion, FirstFrameHasNoEstimate) {
-  ImageMotion est{ImageMethodConfig{}};
-  Rng noise(1);
-  const MotionEstimate e = est.Estimate(Shifted(Texture(2), 0, 0, &noise));
-  EXPECT_FALSE(e.valid);
-  EXPECT_EQ(e.reason, "first frame");
-}
-
-// The paper's blue-sky caveat: flat sky + noise and a smooth gradient sky give no
-// estimate, whatever the true shift.
-TEST(ImageMotion, FeaturelessSkyGivesNoEstimate) {
+TYPED_TEST(MotionEstimator, FeaturelessSkyGivesNoEstimate) {
   for (bool gradient : {false, true}) {
-    ImageMotion est{ImageMethodConfig{}};
+    typename TypeParam::Estimator est{typename TypeParam::Config{}};
     Rng noise(gradient ? 7 : 8);
     est.Estimate(testing::Sky(gradient, &noise));
     for (int k = 0; k < 4; ++k) {
@@ -72,6 +55,14 @@ TEST(ImageMotion, FeaturelessSkyGivesNoEstimate) {
       EXPECT_NE(e.reason.find("featureless"), std::string::npos) << e.reason;
     }
   }
+}
+
+TEST(ImageMotion, FirstFrameHasNoEstimate) {
+  ImageMotion est{ImageMethodConfig{}};
+  Rng noise(1);
+  const MotionEstimate e = est.Estimate(Shifted(Texture(2), 0, 0, &noise));
+  EXPECT_FALSE(e.valid);
+  EXPECT_EQ(e.reason, "first frame");
 }
 
 // Sky in the upper half (no texture), texture in a band at the bottom: the estimate
@@ -112,21 +103,7 @@ TEST(ImageMotion, RecoversKnownShiftsOnARenderedTerrainFrame) {
         im.at(r, c) = testing::ToDn(moved.at<uint8_t>(r, c) + noise.Normal(0, testing::kNoiseDn));
     return im;
   };
-  double sum = 0;
-  int n = 0;
-  for (const auto& s : kShifts) {
-    est.Reset();
-    est.Estimate(frame(0, 0));
-    const MotionEstimate e = est.Estimate(frame(s[0], s[1]));
-    ASSERT_TRUE(e.valid) << s[0] << "," << s[1] << ": " << e.reason;
-    sum += std::pow(e.dx_px - s[0], 2) + std::pow(e.dy_px - s[1], 2);
-    ++n;
-    std::printf("  shift (%.2f, %.2f): error (%+.3f, %+.3f), support %d\n", s[0], s[1],
-                e.dx_px - s[0], e.dy_px - s[1], e.support);
-  }
-  const double rms = std::sqrt(sum / n);
-  std::printf("image method, rendered terrain: RMS error %.4f px over %d shifts\n", rms, n);
-  EXPECT_LE(rms, 0.1);
+  EXPECT_LE(testing::ShiftRms(&est, frame, "image method, rendered terrain"), 0.1);
 }
 
 TEST(CombineVotes, NeedsAgreementAndSupport) {
