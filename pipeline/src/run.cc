@@ -367,7 +367,8 @@ nlohmann::ordered_json RunSummaryJson(const scenarios::ScenarioConfig& config,
   j["frames"] = result.frames;
   j["frame_rate_hz"] = config.sim.frame_rate_hz;
   // What the ΔDSNR figures mean (docs/validation.md, "Which value is P_T").
-  j["eval"] = {{"target_value", eval::TargetValueName(config.eval.target_value)}};
+  j["eval"] = {{"target_value", eval::TargetValueName(config.eval.target_value)},
+               {"hmm_min_value", eval::HmmMinValueName(config.eval.hmm_min_value)}};
   j["stabilization"] = StabilizationJson(result.stabilization);
   j["algorithms"] = nlohmann::ordered_json::object();
   if (result.hmm.enabled) {

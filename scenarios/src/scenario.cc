@@ -210,6 +210,9 @@ Schema<stabilize::StabilizerConfig> StabilizationSchema() {
               Range::Between(1, 4));
   phase.Value("min_response", &Ph::min_response, "", "weaker correlation peak: no estimate",
               Range::Between(0, 1));
+  phase.Value("presmooth_sigma_px", &Ph::presmooth_sigma_px, "px",
+              "Gaussian presmoothing of the patches (0: none)", Range::AtLeast(0));
+  phase.Value("refine", &Ph::refine, "", "refine each patch's peak with one Lucas-Kanade window");
   phase.Value("min_texture", &Ph::min_texture, "DN^2", "as image.min_texture", Range::AtLeast(0));
   phase.Value("agree_px", &Ph::agree_px, "px", "patches must lie within this of their median",
               Range::Positive());

@@ -69,6 +69,20 @@ bool IsOutputFailure(const std::exception& e, const std::string& cases_dir) {
   return false;
 }
 
+StabilizationFigures Figures(const pipeline::StabilizationSummary& s) {
+  auto set = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
+  StabilizationFigures f;
+  f.no_estimate_fraction = set(s.no_estimate_fraction);
+  f.error_rms_px = set(s.estimate_error_px.rms);
+  f.error_p95_px = set(s.estimate_error_px.p95);
+  f.error_max_px = set(s.estimate_error_px.max);
+  f.residual_rms_px = set(s.residual_motion_px.rms);
+  f.residual_p95_px = set(s.residual_motion_px.p95);
+  f.residual_max_px = set(s.residual_motion_px.max);
+  f.raw_rms_px = set(s.raw_motion_px.rms);
+  return f;
+}
+
 }  // namespace
 
 CaseOutcome RunCase(const scenarios::SweepSpec& spec, int index, const CaseSettings& settings) {
@@ -97,6 +111,7 @@ CaseOutcome RunCase(const scenarios::SweepSpec& spec, int index, const CaseSetti
     row.frames = r.frames;
     row.algorithms[0] = Figures(r.hmm);
     row.algorithms[1] = Figures(r.viterbi);
+    row.stabilization = Figures(r.stabilization);
     out.frames = r.frames;
   } catch (const std::exception& e) {
     if (Interrupted()) return out;

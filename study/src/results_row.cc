@@ -20,7 +20,15 @@ size_t FiguresPerAlgorithm() {
   return n;
 }
 
-// The header's tail after the varied keys: "frames" and every algorithm's figures.
+size_t StabilizationFigureCount() {
+  size_t n = 0;
+  StabilizationFigures f;
+  VisitStabilizationFigures(f, [&n](const char*, const auto&) { ++n; });
+  return n;
+}
+
+// The header's tail after the varied keys: "frames", every algorithm's figures and the
+// stabilisation stage's.
 std::vector<std::string> TailColumns() {
   std::vector<std::string> t = {"frames"};
   for (const char* algo : kAlgorithms) {
@@ -28,6 +36,9 @@ std::vector<std::string> TailColumns() {
     VisitFigures(
         f, [&](const char* name, const auto&) { t.push_back(std::string(algo) + "_" + name); });
   }
+  StabilizationFigures f;
+  VisitStabilizationFigures(
+      f, [&](const char* name, const auto&) { t.push_back(std::string("stab_") + name); });
   return t;
 }
 
@@ -93,7 +104,8 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
 
 ResultsSchema::ResultsSchema(std::vector<std::string> varied)
     : varied_(std::move(varied)),
-      columns_(kHead + varied_.size() + 1 + std::size(kAlgorithms) * FiguresPerAlgorithm()) {}
+      columns_(kHead + varied_.size() + 1 + std::size(kAlgorithms) * FiguresPerAlgorithm() +
+               StabilizationFigureCount()) {}
 
 ResultsSchema ResultsSchema::FromHeader(const std::string& line, const std::string& where) {
   const std::vector<std::string> cells = SplitCsvLine(line);
@@ -172,6 +184,14 @@ std::string ResultsSchema::FormatRow(const ResultRow& row) const {
       }
     });
   }
+  if (!row.ok()) {
+    s.append(StabilizationFigureCount(), ',');
+    return s;
+  }
+  VisitStabilizationFigures(row.stabilization, [&s](const char*, const auto& v) {
+    s += ',';
+    if (v) s += Number(*v);
+  });
   return s;
 }
 
@@ -240,6 +260,15 @@ ResultRow ResultsSchema::ParseRow(const std::string& line, const std::string& wh
       ++at;
     });
   }
+  VisitStabilizationFigures(r.stabilization, [&](const char*, std::optional<double>& v) {
+    const std::string& cell = cells[c];
+    if (!cell.empty()) {
+      double x = 0;
+      if (!ParseFinite(cell, &x)) throw bad(c, "expected a finite number or nothing");
+      v = x;
+    }
+    ++c;
+  });
   return r;
 }
 

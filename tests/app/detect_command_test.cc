@@ -117,12 +117,14 @@ TEST(DetectCommandTest, FolderInputRuns) {
 TEST(DetectCommandTest, StabilizedFootageReportsMotionAndInputFramePixels) {
   testing::ScratchDir dir("stab");
   fs::create_directories(dir / "frames");
-  const int w = 320, h = 240, n = 30;
-  cv::Mat texture(h + 64, w + 64, CV_8UC1);
+  const int w = 480, h = 360, n = 30;  // room for tiles inside the search margin
+  // Fields: 16 px blocks of random grey, edges softened (texture at the scale the image
+  // method looks for, like the rendered terrain).
+  cv::Mat blocks((h + 64) / 16, (w + 64) / 16, CV_8UC1), texture;
   cv::RNG rng(5);
-  rng.fill(texture, cv::RNG::UNIFORM, 40, 160);
-  cv::GaussianBlur(texture, texture, cv::Size(0, 0), 4);
-  cv::normalize(texture, texture, 30, 170, cv::NORM_MINMAX);
+  rng.fill(blocks, cv::RNG::UNIFORM, 40, 160);
+  cv::resize(blocks, texture, cv::Size(w + 64, h + 64), 0, 0, cv::INTER_NEAREST);
+  cv::GaussianBlur(texture, texture, cv::Size(0, 0), 1.5);
   std::vector<cv::Point2d> offset(n), target(n);
   double ox = 0, oy = 0;
   for (int i = 0; i < n; ++i) {
@@ -136,7 +138,7 @@ TEST(DetectCommandTest, StabilizedFootageReportsMotionAndInputFramePixels) {
     cv::Mat frame;
     cv::warpAffine(texture, frame, shift, cv::Size(w, h), cv::INTER_LINEAR);
     // A small bright target, still in the world: it shakes with the background.
-    target[i] = {160 + ox, 120 + oy};
+    target[i] = {240 + ox, 180 + oy};
     cv::circle(frame,
                cv::Point(static_cast<int>(std::lround(target[i].x)),
                          static_cast<int>(std::lround(target[i].y))),
@@ -153,14 +155,18 @@ TEST(DetectCommandTest, StabilizedFootageReportsMotionAndInputFramePixels) {
   ASSERT_EQ(motion.size(), 1u + n);
   EXPECT_EQ(motion[0][0], "frame");
   int valid = 0;
+  std::string reasons;
   for (int i = 1; i < n; ++i) {
     const auto& row = motion[static_cast<size_t>(i) + 1];
-    if (row[1] != "1") continue;
+    if (row[1] != "1") {
+      reasons += std::to_string(i) + ": " + (row.size() > 8 ? row[8] : "") + "\n";
+      continue;
+    }
     ++valid;
     EXPECT_NEAR(std::stod(row[2]), offset[i].x - offset[i - 1].x, 0.25) << i;
     EXPECT_NEAR(std::stod(row[3]), offset[i].y - offset[i - 1].y, 0.25) << i;
   }
-  EXPECT_GE(valid, n - 3);
+  EXPECT_GE(valid, n - 3) << reasons;
   // Over the last 10 frames both detectors are on the target in the input frames.
   const auto det = ReadCsv(dir / "out/detections.csv");
   int near = 0, rows = 0;

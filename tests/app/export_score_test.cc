@@ -6,6 +6,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -102,14 +104,37 @@ class ExportScoreTest : public ::testing::Test {
 };
 testing::ScratchDir* ExportScoreTest::dir_ = nullptr;
 
+constexpr size_t kStageColumns = 9;  // stab_applied ... residual_dy_px
+
 std::string FramePng(int f) {
   char b[40];
   std::snprintf(b, sizeof(b), "frames/frame_%06d.png", f);
   return b;
 }
 
+// Export's truth.csv is run's without the stabilisation stage's columns, which run
+// appends to every line (export runs no stage).
+std::string WithoutStageColumns(const std::string& csv) {
+  const size_t cols = std::count(csv.begin(), csv.begin() + csv.find('\n'), ',') + 1;
+  std::istringstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    size_t cut = line.size();
+    for (size_t i = 0, seen = 0; i < line.size(); ++i) {
+      if (line[i] == ',' && ++seen == cols - kStageColumns) {
+        cut = i;
+        break;
+      }
+    }
+    out += line.substr(0, cut) + "\n";
+  }
+  return out;
+}
+
 TEST_F(ExportScoreTest, FramesAndTruthCsvAreRunsBytes) {
-  EXPECT_EQ(testing::ReadFile(D("exp/truth.csv")), testing::ReadFile(D("run/truth.csv")));
+  const std::string run = testing::ReadFile(D("run/truth.csv"));
+  ASSERT_NE(run.find(",stab_applied,"), std::string::npos);
+  EXPECT_EQ(testing::ReadFile(D("exp/truth.csv")), WithoutStageColumns(run));
   for (int f = 0; f < kFrames; ++f) {
     const std::string png = testing::ReadFile(D("exp/" + FramePng(f)));
     ASSERT_GT(png.size(), 1000u) << f;

@@ -30,7 +30,7 @@ struct EvalConfig {
   // prior 1/N (values below it count as 1/N; how far below is set by the posterior floor,
   // an arbitrary constant, not by the data), or the floor itself (no clipping).
   enum class HmmMinValue { kFloor, kUniform };
-  HmmMinValue hmm_min_value = HmmMinValue::kFloor;
+  HmmMinValue hmm_min_value = HmmMinValue::kUniform;
   void Validate() const;
 };
 // The scenario spelling of a TargetValue (eval.target_value: mean | peak).

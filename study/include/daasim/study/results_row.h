@@ -1,7 +1,8 @@
 #pragma once
 // One results.csv row as a typed struct, with its one writer and its one parser. The
 // columns: case, part, seed, status (ok|failed), error, one per varied key of the sweep,
-// frames, then per algorithm (hmm, viterbi) the figures of VisitFigures below.
+// frames, then per algorithm (hmm, viterbi) the figures of VisitFigures below, then the
+// stabilisation stage's figures (VisitStabilizationFigures).
 
 #include <cstdint>
 #include <optional>
@@ -53,6 +54,25 @@ void VisitFigures(Figures& f, Fn&& fn) {
 
 inline constexpr const char* kAlgorithms[] = {"hmm", "viterbi"};
 
+// The stabilisation stage's figures (pipeline::StabilizationSummary); unset where the run
+// had nothing to measure (no estimate at all, one frame). Columns "stab_" + name.
+struct StabilizationFigures {
+  std::optional<double> no_estimate_fraction, error_rms_px, error_p95_px, error_max_px,
+      residual_rms_px, residual_p95_px, residual_max_px, raw_rms_px;
+};
+
+template <class Figures, class Fn>
+void VisitStabilizationFigures(Figures& f, Fn&& fn) {
+  fn("no_estimate_fraction", f.no_estimate_fraction);
+  fn("error_rms_px", f.error_rms_px);
+  fn("error_p95_px", f.error_p95_px);
+  fn("error_max_px", f.error_max_px);
+  fn("residual_rms_px", f.residual_rms_px);
+  fn("residual_p95_px", f.residual_p95_px);
+  fn("residual_max_px", f.residual_max_px);
+  fn("raw_rms_px", f.raw_rms_px);
+}
+
 struct ResultRow {
   int index = 0;
   std::string part;
@@ -63,6 +83,7 @@ struct ResultRow {
   int frames = 0;                   // ok rows (a failed row's cell is empty)
   // Per kAlgorithms entry; empty for an algorithm the case did not run, and in failed rows.
   std::optional<AlgorithmFigures> algorithms[2];
+  StabilizationFigures stabilization;  // ok rows
   bool ok() const { return status == CaseStatus::kOk; }
 };
 
