@@ -152,9 +152,12 @@ void HmmConfig::Validate(std::string_view where) const {
   const auto field = [&](const char* name) { return std::string(where) + "." + name; };
   DAASIM_REQUIRE(patch_radius >= 1 && patch_radius <= kHmmMaxPatchRadius, field("patch_radius"),
                  patch_radius, "must be 1, 2 or 3 (3x3, 5x5 or 7x7 transition patch)");
-  DAASIM_REQUIRE(std::isfinite(patch_bias_px) && std::abs(patch_bias_px) <= patch_radius,
-                 field("patch_bias_px"), patch_bias_px,
-                 "must be finite with |bias| <= patch_radius");
+  // The scenario schema holds the static bound [0, kHmmMaxPatchRadius]; this is the same
+  // range with the radius in use as its top.
+  DAASIM_REQUIRE(
+      std::isfinite(patch_bias_px) && patch_bias_px >= 0 && patch_bias_px <= patch_radius,
+      field("patch_bias_px"), patch_bias_px,
+      "must be in [0, patch_radius] (patch_radius " + std::to_string(patch_radius) + ")");
   DAASIM_REQUIRE(patch_sigma_px == 0 || (std::isfinite(patch_sigma_px) && patch_sigma_px >= 0.05 &&
                                          patch_sigma_px <= 10),
                  field("patch_sigma_px"), patch_sigma_px,

@@ -194,8 +194,8 @@ Schema<stabilize::StabilizerConfig> StabilizationSchema() {
               Range::Between(-1, 1));
   image.Value("max_shift_px", &Im::max_shift_px, "px", "search range; larger: no estimate",
               Range::Positive());
-  image.Value("inlier_px", &Im::inlier_px, "px",
-              "agreement: votes within this of the median agree", Range::Positive());
+  image.Value("inlier_px", &Im::inlier_px, "px", "agreement: votes within this of the median agree",
+              Range::Positive());
   image.Value("average_px", &Im::average_px, "px",
               "the result averages the votes within this of the median (<= inlier_px)",
               Range::Positive());
@@ -339,7 +339,7 @@ Schema<DetectorSettings> DetectorSchema() {
             Range::Between(1, detector::kHmmMaxPatchRadius));
   // The bound the detector enforces with any radius; Validate checks the radius in use.
   hmm.Value("patch_bias_px", &detector::HmmConfig::patch_bias_px, "px/frame",
-            "mean motion of each quadrant's patch",
+            "mean motion of each quadrant's patch, at most patch_radius (checked with it)",
             Range::Between(0, detector::kHmmMaxPatchRadius));
   hmm.Value("patch_sigma_px", &detector::HmmConfig::patch_sigma_px, "px",
             "patch spread (0: radius/2)", Range::AtLeast(0));

@@ -1,6 +1,6 @@
 #include "daasim/sim/gyro.h"
 
-#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "daasim/core/error.h"
@@ -38,17 +38,6 @@ void GyroConfig::Validate(double frame_rate_hz, std::string_view where) const {
   DAASIM_REQUIRE(time_offset_s < 1 / frame_rate_hz, Field(where, "time_offset_s"), time_offset_s,
                  "must be shorter than one frame interval (" + ToText(1 / frame_rate_hz) + " s)");
   internal::RequireNonNegative(where, "quantum_dps", quantum_dps);
-}
-
-Eigen::Vector3d RotationLog(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.axis() * aa.angle();
-}
-
-Eigen::Matrix3d RotationExp(const Eigen::Vector3d& w) {
-  const double angle = w.norm();
-  if (angle < 1e-300) return Eigen::Matrix3d::Identity();
-  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
 }
 
 Gyro::Gyro(const GyroConfig& config, double frame_rate_hz, uint64_t seed)

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "daasim/core/rotation.h"
 #include "daasim/stabilize/rotation.h"
 
 namespace daasim::stabilize {
@@ -32,14 +33,10 @@ Eigen::Vector2d CentreShift(const PinholeIntrinsics& k, const Eigen::Matrix3d& R
   return {k.fx * d.x() / d.z(), k.fy * d.y() / d.z()};
 }
 
-double RollOf(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis().z();
-}
+double RollOf(const Eigen::Matrix3d& R) { return RotationLog(R).z(); }
 
 Eigen::Matrix3d ScaleRotation(const Eigen::Matrix3d& R, double s) {
-  const Eigen::AngleAxisd aa(R);
-  return Eigen::AngleAxisd(aa.angle() * s, aa.axis()).toRotationMatrix();
+  return RotationExp(s * RotationLog(R));
 }
 
 Eigen::Matrix3d WithCentreShift(const PinholeIntrinsics& k, const Eigen::Matrix3d& R_prev_cur,

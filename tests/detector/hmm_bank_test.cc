@@ -105,6 +105,9 @@ TEST(HmmConfigTest, ValidateNamesTheField) {
   c.patch_bias_px = 2.5;
   expect_field(c, "patch_bias_px");
   c = {};
+  c.patch_bias_px = -0.5;  // below the schema's lower bound too: one range
+  expect_field(c, "patch_bias_px");
+  c = {};
   c.patch_sigma_px = -1;
   expect_field(c, "patch_sigma_px");
   c = {};

@@ -94,7 +94,7 @@ TEST(ScenarioTest, HmmValuesTheDetectorRefusesAreRefusedUnderTheirKey) {
             "s.yaml:3:20: detector.hmm.patch_bias_px: expected a value in [0, 3] (got 5)");
   EXPECT_EQ(
       ErrorOf("detector:\n  hmm:\n    patch_radius: 1\n    patch_bias_px: 2\n"),
-      "s.yaml: detector.hmm.patch_bias_px: must be finite with |bias| <= patch_radius (got 2)");
+      "s.yaml: detector.hmm.patch_bias_px: must be in [0, patch_radius] (patch_radius 1) (got 2)");
   EXPECT_EQ(ErrorOf("detector:\n  hmm:\n    patch_sigma_px: 0.01\n"),
             "s.yaml: detector.hmm.patch_sigma_px: must be 0 (means patch_radius / 2) or in "
             "[0.05, 10] (got 0.01)");

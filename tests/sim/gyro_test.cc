@@ -33,6 +33,21 @@ double AngleBetween(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return RotationLog(a.transpose() * b).norm();
 }
 
+TEST(RotationLogTest, InvertsExpFromTinyAnglesToNearlyAHalfTurn) {
+  for (double angle : {0.0, 1e-10, 1e-7, 1e-4, 0.3, 2.0, 3.1, 3.14159}) {
+    for (const Eigen::Vector3d& axis :
+         {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.3, -0.5, 0.8).normalized(),
+          Eigen::Vector3d(-0.6, 0.0, -0.8)}) {
+      const Eigen::Vector3d w = angle * axis;
+      const Eigen::Matrix3d R = RotationExp(w);
+      EXPECT_NEAR((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 0, 1e-12);
+      EXPECT_NEAR((RotationLog(R) - w).norm(), 0, 1e-9) << angle;
+      const Eigen::AngleAxisd reference(angle, axis);
+      EXPECT_NEAR((R - reference.toRotationMatrix()).norm(), 0, 1e-12) << angle;
+    }
+  }
+}
+
 TEST(GyroTest, PerfectGyroAtAMultipleOfTheFrameRateIsExact) {
   GyroConfig c = GyroConfig::Perfect();
   c.sample_rate_hz = 300;  // 20 samples a frame, aligned with the frames

@@ -20,6 +20,7 @@
 #include <string_view>
 
 #include "daasim/core/rng.h"
+#include "daasim/core/rotation.h"
 
 namespace daasim::sim {
 
@@ -67,9 +68,5 @@ class Gyro {
   long next_sample_ = 1;  // index of the next sample to draw
   Eigen::Vector3d last_sample_ = Eigen::Vector3d::Zero();
 };
-
-// Rotation vector (axis · angle) of a rotation matrix, and back.
-Eigen::Vector3d RotationLog(const Eigen::Matrix3d& R);
-Eigen::Matrix3d RotationExp(const Eigen::Vector3d& w);
 
 }  // namespace daasim::sim
