@@ -1,7 +1,16 @@
 // The shipped studies' results.csv, pinned: the jitter study whole and the geometry
 // study's first shard, run by today's binary, against the rows committed in
-// tests/data/studies/ (made by the binary before the pipeline/study split of 0.2.0).
-// A refactor that is meant to change nothing must pass this unchanged. Text and integer
+// tests/data/studies/ (first made by the binary before the pipeline/study split of 0.2.0;
+// tests/data/studies/*_results.csv hold the whole studies: `daasim sweep
+// scenarios/studies/<study>.yaml --workers 2`). A refactor that is meant to change nothing
+// must pass this unchanged.
+// Changed on purpose by issue 13 (both files regenerated): the eight stab_ columns at the
+// end of every row (the stabilisation stage's figures); the jitter study's new part
+// "stabilization" (cases 30-59, and its varied key stabilization.method); and the HMM's
+// TDSNR/FDSNR/ΔDSNR columns (hmm_mean_tdsnr_db, hmm_mean_fdsnr_db, hmm_mean_delta_dsnr_db,
+// hmm_detection_delta_dsnr_db), whose P values now floor at the uniform prior
+// (eval.hmm_min_value uniform, docs/metrics.md). Compared cell by cell, no other cell of
+// the earlier cases changed. Text and integer
 // cells must match exactly; other numbers to 1e-9 relative, so that a host whose
 // vector width differs from the one the rows came from (the HMM promises agreement to
 // a float tolerance, not bits) does not fail on the last digits of a ΔDSNR. On the host

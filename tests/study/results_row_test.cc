@@ -11,6 +11,7 @@
 namespace daasim::study {
 namespace {
 
+using ::testing::EndsWith;
 using ::testing::HasSubstr;
 
 std::string Tail() {
@@ -23,6 +24,9 @@ std::string Tail() {
           "mean_delta_dsnr_db", "frames_in_view"})
       t += std::string(",") + a + "_" + f;
   }
+  for (const char* f : {"no_estimate_fraction", "error_rms_px", "error_p95_px", "error_max_px",
+                        "residual_rms_px", "residual_p95_px", "residual_max_px", "raw_rms_px"})
+    t += std::string(",stab_") + f;
   return t;
 }
 
@@ -54,7 +58,7 @@ const ResultsSchema kSchema({"jitter.level", "a,b"});
 
 TEST(ResultsRowTest, HeaderHasTheFixedColumnsAroundTheVariedOnes) {
   EXPECT_EQ(kSchema.Header(), "case,part,seed,status,error,jitter.level,\"a,b\"" + Tail());
-  EXPECT_EQ(kSchema.NumColumns(), 5u + 2 + 1 + 28);
+  EXPECT_EQ(kSchema.NumColumns(), 5u + 2 + 1 + 28 + 8);
   const ResultsSchema back = ResultsSchema::FromHeader(kSchema.Header(), "f:1");
   EXPECT_EQ(back.varied(), kSchema.varied());
   EXPECT_EQ(ResultsSchema({}).Header(), "case,part,seed,status,error" + Tail());
@@ -65,7 +69,7 @@ TEST(ResultsRowTest, WritesTheBytesOfTheOldWriterAndReadsThemBack) {
   EXPECT_EQ(line,
             "3,levels,18446744073709551615,ok,,moderate,\"[1, 2]\",150,"
             "1,251.5,0.4,19.6,3.25,1,,,2,0.1,-1e-07,12.3,-0.1,150" +
-                std::string(14, ','));
+                std::string(14 + 8, ','));
   const ResultRow back = kSchema.ParseRow(line, "f:2");
   EXPECT_EQ(kSchema.FormatRow(back), line);
   EXPECT_TRUE(back.ok());
@@ -85,14 +89,42 @@ TEST(ResultsRowTest, AFailedRowHasItsErrorAndNoFigures) {
   r.status = CaseStatus::kFailed;
   r.error = "jitter.max_px: must be >= min_px, \"5\"\nnext";
   r.values = {"custom", ""};
+  r.stabilization.residual_rms_px = 1;  // a failed row writes no figures, these neither
   const std::string line = kSchema.FormatRow(r);
   EXPECT_EQ(line, "1,ok,9,failed,\"jitter.max_px: must be >= min_px, \"\"5\"\" next\",custom,," +
-                      std::string(28, ','));
+                      std::string(28 + 8, ','));
   const ResultRow back = kSchema.ParseRow(line, "f:2");
   EXPECT_EQ(back.status, CaseStatus::kFailed);
   EXPECT_EQ(back.part, "ok");
   EXPECT_EQ(back.error, "jitter.max_px: must be >= min_px, \"5\" next");
   EXPECT_FALSE(back.algorithms[0]);
+  EXPECT_FALSE(back.stabilization.residual_rms_px);
+}
+
+// The stabilisation cells after the algorithms': set ones as numbers, unmeasured ones empty.
+TEST(ResultsRowTest, StabilizationCellsRoundTripWithTheUnmeasuredOnesEmpty) {
+  ResultRow r = OkRow();
+  r.stabilization.no_estimate_fraction = 0.25;
+  r.stabilization.error_rms_px = 0.125;
+  r.stabilization.residual_rms_px = 1.5;
+  r.stabilization.residual_max_px = 4e-7;
+  r.stabilization.raw_rms_px = 3;
+  const std::string line = kSchema.FormatRow(r);
+  EXPECT_THAT(line, EndsWith(",150" + std::string(14, ',') + ",0.25,0.125,,,1.5,,4e-07,3"));
+  const ResultRow back = kSchema.ParseRow(line, "f:2");
+  EXPECT_EQ(kSchema.FormatRow(back), line);
+  EXPECT_EQ(back.stabilization.no_estimate_fraction, 0.25);
+  EXPECT_EQ(back.stabilization.error_rms_px, 0.125);
+  EXPECT_FALSE(back.stabilization.error_p95_px);
+  EXPECT_FALSE(back.stabilization.error_max_px);
+  EXPECT_EQ(back.stabilization.residual_rms_px, 1.5);
+  EXPECT_FALSE(back.stabilization.residual_p95_px);
+  EXPECT_EQ(back.stabilization.residual_max_px, 4e-7);
+  EXPECT_EQ(back.stabilization.raw_rms_px, 3);
+  // All unmeasured: the row ends in eight empty cells and reads back unset.
+  const ResultRow none = kSchema.ParseRow(kSchema.FormatRow(OkRow()), "f:3");
+  EXPECT_FALSE(none.stabilization.no_estimate_fraction);
+  EXPECT_FALSE(none.stabilization.raw_rms_px);
 }
 
 void ExpectRefused(const std::string& line, const std::string& what) {
@@ -108,7 +140,7 @@ void ExpectRefused(const std::string& line, const std::string& what) {
 TEST(ResultsRowTest, RefusesDamagedRowsNamingFileAndLine) {
   const std::string good = kSchema.FormatRow(OkRow());
   ExpectRefused(good.substr(0, good.size() - 1), "cells, the header");
-  ExpectRefused(good + ",", "37 cells, the header 36");
+  ExpectRefused(good + ",", "45 cells, the header 44");
   std::string nul = good;
   nul[8] = '\0';
   ExpectRefused(nul, "NUL");
@@ -127,6 +159,17 @@ TEST(ResultsRowTest, RefusesDamagedRowsNamingFileAndLine) {
   ExpectRefused(with(",150,1,", ",150,2,"), "hmm_consistent_detection: expected 0 or 1");
   ExpectRefused(with(",2,0.1,", ",2.5,0.1,"), "hmm_false_alarms");
   ExpectRefused(with(",ok,", ",failed,"), "a failed case has no figures");
+  ResultRow stab = OkRow();
+  stab.stabilization.raw_rms_px = 2;
+  const std::string with_stab = kSchema.FormatRow(stab);
+  ExpectRefused(with_stab.substr(0, with_stab.size() - 1) + "nan", "stab_raw_rms_px");
+  // A failed row whose only figure is a stabilisation cell is refused too.
+  ResultRow failed;
+  failed.status = CaseStatus::kFailed;
+  failed.error = "x";
+  failed.values = {"low", ""};
+  const std::string f = kSchema.FormatRow(failed);
+  ExpectRefused(f + "0.5", "a failed case has no figures");
 }
 
 TEST(ResultsRowTest, RefusesAHeaderThatIsNotOne) {
