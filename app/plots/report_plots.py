@@ -1,8 +1,8 @@
 # daasim report: PNG plots of a sweep's results (embedded in the daasim binary).
 # usage: report_plots.py ROWS.csv OUT_DIR SECTIONS [PAPER.csv]  -- ROWS.csv: the ok rows of
 # results.csv as daasim report read them (torn lines dropped, an empty eval.target_value
-# filled with the default); SECTIONS: the report's sections, "jitter", "geometry" or
-# both, comma-separated; PAPER.csv: the paper's figures to mark (study::PaperMarksCsv:
+# filled with the default); SECTIONS: the report's sections, "jitter", "stabilization",
+# "geometry", comma-separated; PAPER.csv: the paper's figures to mark (study::PaperMarksCsv:
 # target_value, kind, label, algorithm, outcome, figure, value, source). Writes the PNGs
 # and prints one line per file written.
 import csv
@@ -37,9 +37,9 @@ def mean_ci(values):
     return m, 1.96 * sd / math.sqrt(n)
 
 
-def save(fig, out_dir, name):
+def save(fig, out_dir, name, rect=(0, 0, 1, 1)):
     path = os.path.join(out_dir, name)
-    fig.tight_layout()
+    fig.tight_layout(rect=rect)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     print(path)
@@ -67,7 +67,15 @@ def mark_paper(ax, marks, xs_by_label, algo, kind, shown=None):
     return len(shown) > before
 
 
+def method(r):
+    return r.get("stabilization.method") or ""
+
+
 def jitter_plots(rows, out_dir, suffix="", title_note="", marks=()):
+    # The jitter tables' rows: those without a compensation method (report.h: Method).
+    rows = [r for r in rows if not method(r)]
+    if not rows:
+        return
     if "jitter.level" in rows[0]:
         levels = [lv for lv in ["none", "low", "moderate", "extreme"] if any(r.get("jitter.level") == lv for r in rows)]
         if levels:
@@ -129,21 +137,89 @@ def jitter_plots(rows, out_dir, suffix="", title_note="", marks=()):
         save(fig, out_dir, "jitter_magnitude" + suffix + ".png")
 
 
+METHOD_COLOURS = {"none": "tab:grey", "image": "tab:blue", "phase": "tab:purple", "gyro": "tab:green",
+                  "hybrid": "tab:red"}
+LEVEL_MARKERS = {"none": "s", "low": "o", "moderate": "^", "extreme": "v"}
+
+
+def stabilization_plots(rows, out_dir, suffix="", title_note=""):
+    rows = [r for r in rows if method(r) and num(r.get("stab_residual_rms_px")) is not None]
+    if not rows:
+        return
+    methods = []
+    for r in rows:
+        if method(r) not in methods:
+            methods.append(method(r))
+    by_level = any(r.get("jitter.level") for r in rows)
+    key = (lambda r: r.get("jitter.level") or "") if by_level else (lambda r: r["part"])
+    conditions = []
+    for r in rows:
+        if key(r) not in conditions:
+            conditions.append(key(r))
+    markers = {c: LEVEL_MARKERS.get(c, "os^vDP*"[i % 7]) for i, c in enumerate(conditions)}
+    fig, axes = plt.subplots(1, len(ALGOS), figsize=(12, 4.8), sharey=True)
+    for ax, (a, label, _) in zip(axes, ALGOS):
+        for i, m in enumerate(methods):
+            colour = METHOD_COLOURS.get(m, "C%d" % i)
+            sel = [r for r in rows if method(r) == m and num(r.get(a + "_tracking_fraction")) is not None]
+            if not sel:
+                continue
+            ax.scatter([num(r["stab_residual_rms_px"]) for r in sel], [num(r[a + "_tracking_fraction"]) for r in sel],
+                       s=12, color=colour, alpha=0.35, linewidths=0)
+            mx, my = [], []
+            for c in conditions:
+                cs = [r for r in sel if key(r) == c]
+                if not cs:
+                    continue
+                mx.append(sum(num(r["stab_residual_rms_px"]) for r in cs) / len(cs))
+                my.append(sum(num(r[a + "_tracking_fraction"]) for r in cs) / len(cs))
+                ax.plot([mx[-1]], [my[-1]], linestyle="none", marker=markers[c], markersize=8, color=colour,
+                        markeredgecolor="k", markeredgewidth=0.5)
+            ax.plot(mx, my, color=colour, linewidth=1, label=m)
+        ax.axhline(0.5, color="k", linestyle=":", linewidth=1)
+        ax.set_xlabel("residual motion after compensation, RMS [px/frame]")
+        ax.set_ylabel("tracking fraction")
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_title(label + title_note)
+    # Colour: the method (lines join its conditions); marker: the jitter condition (or part).
+    handles, labels = axes[0].get_legend_handles_labels()
+    for c in conditions:
+        handles.append(plt.Line2D([], [], linestyle="none", marker=markers[c], color="w", markeredgecolor="k",
+                                  markersize=8))
+        labels.append(c)
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 9), fontsize="small", numpoints=1)
+    fig.suptitle("Tracking vs residual motion per compensation method")
+    save(fig, out_dir, "tracking_vs_residual" + suffix + ".png", rect=(0, 0.07, 1, 1))
+
+
 def geometry_plots(rows, out_dir, suffix="", title_note="", marks=()):
-    parts = sorted({r["part"] for r in rows})
+    # Per part, and per method where the study varies it (report.h: GeometryLabel).
+    labels_in_order = []
+    for r in rows:
+        lb = r["part"] + (" " + method(r) if method(r) else "")
+        if lb not in labels_in_order:
+            labels_in_order.append(lb)
+    by_method = any(method(r) for r in rows)
+    if not by_method:
+        labels_in_order = sorted(labels_in_order)
+
+    def label_of(r):
+        return r["part"] + (" " + method(r) if method(r) else "")
+
     ranges = {}
-    for p in parts:
+    for p in labels_in_order:
         for a, _, _ in ALGOS:
-            ranges[(p, a)] = [v for v in (num(r.get(a + "_detection_range_m")) for r in rows if r["part"] == p)
+            ranges[(p, a)] = [v for v in (num(r.get(a + "_detection_range_m")) for r in rows if label_of(r) == p)
                               if v is not None]
     if not any(ranges.values()):
         return
-    fig, ax = plt.subplots(figsize=(6.4, 4))
+    boxes = sum(1 for v in ranges.values() if v)
+    fig, ax = plt.subplots(figsize=(max(6.4, 0.6 * boxes + 2), 4.4 if by_method else 4))
     data, labels, xs = [], [], {}
     for (p, a), v in ranges.items():
         if v:
             data.append(v)
-            labels.append(p + "\n" + a)
+            labels.append(p.replace(" ", "\n") + "\n" + a)
             xs.setdefault(a, {})[p] = len(data)
     ax.boxplot(data)
     legend, shown = False, set()
@@ -152,7 +228,7 @@ def geometry_plots(rows, out_dir, suffix="", title_note="", marks=()):
     if legend:
         ax.legend(loc="best", fontsize="small", numpoints=1)
     ax.set_xticks(range(1, len(labels) + 1))
-    ax.set_xticklabels(labels)
+    ax.set_xticklabels(labels, fontsize="small" if by_method else None)
     ax.set_ylabel("detection range [m]")
     ax.set_title("Detection range per geometry and algorithm" + title_note)
     save(fig, out_dir, "detection_range" + suffix + ".png")
@@ -160,7 +236,7 @@ def geometry_plots(rows, out_dir, suffix="", title_note="", marks=()):
     top = max(max(v) for v in ranges.values() if v)
     grid = [top * i / 100 for i in range(101)]
     for (p, a), v in ranges.items():
-        n = sum(1 for r in rows if r["part"] == p)
+        n = sum(1 for r in rows if label_of(r) == p)
         if n == 0:
             continue
         ax.plot(grid, [sum(1 for x in v if x >= g) / n for g in grid], label=f"{p} {a}")
@@ -168,7 +244,7 @@ def geometry_plots(rows, out_dir, suffix="", title_note="", marks=()):
     ax.set_ylabel("P(detected at this range or farther)")
     ax.set_ylim(-0.02, 1.02)
     ax.set_title("Probability of detection vs range" + title_note)
-    ax.legend()
+    ax.legend(fontsize="x-small" if by_method else None, ncol=2 if by_method else 1)
     save(fig, out_dir, "detection_probability" + suffix + ".png")
 
 
@@ -192,6 +268,8 @@ def main():
         group_marks = [m for m in marks if m["target_value"] == tv]
         if "jitter" in sections:
             jitter_plots(group, out_dir, suffix, note, group_marks)
+        if "stabilization" in sections:
+            stabilization_plots(group, out_dir, suffix, note)
         if "geometry" in sections:
             geometry_plots(group, out_dir, suffix, note, group_marks)
 

@@ -22,8 +22,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Runs the embedded plotting script on `rows_csv` for the report's `sections` ("jitter",
-// "geometry", comma-separated); returns the PNGs it wrote (none after one warning line on
-// stderr when python3-matplotlib is missing).
+// "stabilization", "geometry", comma-separated); returns the PNGs it wrote (none after one warning
+// line on stderr when python3-matplotlib is missing).
 std::vector<std::string> MakePlots(const std::string& rows_csv, const std::string& out_dir,
                                    const std::string& sections, const std::string& paper_csv) {
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
@@ -88,6 +88,7 @@ int ReportCommand(const std::vector<std::string>& args) {
     WriteFileAtomically(paper_csv, study::PaperMarksCsv(report));
     pngs = MakePlots(rows_csv, out,
                      std::string(report.jitter_section ? "jitter," : "") +
+                         (report.stabilization_section ? "stabilization," : "") +
                          (report.geometry_section ? "geometry" : ""),
                      paper_csv);
     fs::remove(rows_csv, ec);

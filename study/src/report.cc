@@ -19,6 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kTargetValueKey = "eval.target_value";
+constexpr const char* kMethodKey = "stabilization.method";
 
 std::string Fmt(const char* f, double a, double b = 0) {
   char buf[64];
@@ -109,25 +110,54 @@ std::string Condition(const ResultsSchema& schema, const ResultRow& row) {
   return c;
 }
 
-RuleOfThumbTable RuleOfThumb(const ReportRows& r, int a) {
+std::string Method(const ResultsSchema& schema, const ResultRow& row) {
+  return schema.Value(row, kMethodKey).value_or("");
+}
+
+namespace {
+
+// The rule of thumb with ΔDSNR_0 the mean over `low` (rows), over the rows `other`.
+template <class Low, class Other>
+RuleOfThumbTable RuleOver(const ReportRows& r, int a, Low is_low, Other is_other) {
   RuleOfThumbTable t;
   std::vector<double> low;
   for (const auto& row : r.rows) {
-    if (Condition(r.schema, row) == "low")
-      low.push_back(Figure(row, a, &AlgorithmFigures::mean_delta_dsnr_db));
+    if (is_low(row)) low.push_back(Figure(row, a, &AlgorithmFigures::mean_delta_dsnr_db));
   }
   t.low_runs = static_cast<int>(low.size());
   if (low.empty()) return t;
   t.delta_dsnr_0_db = MeanCi(low).mean;
   for (const auto& row : r.rows) {
-    const std::string c = Condition(r.schema, row);
-    if (c.empty() || c == "low") continue;
+    if (!is_other(row)) continue;
     const bool predicted = eval::RuleOfThumbPredictsSuccess(
         Figure(row, a, &AlgorithmFigures::mean_delta_dsnr_db), t.delta_dsnr_0_db);
     const bool actual = Tracked(row, a);
     ++(predicted ? (actual ? t.tp : t.fp) : (actual ? t.fn : t.tn));
   }
   return t;
+}
+
+// The rows without a compensation method (the jitter tables' rows).
+ReportRows Uncompensated(const ReportRows& r) {
+  ReportRows u{r.schema, {}};
+  for (const auto& row : r.rows) {
+    if (Method(r.schema, row).empty()) u.rows.push_back(row);
+  }
+  return u;
+}
+
+}  // namespace
+
+RuleOfThumbTable RuleOfThumb(const ReportRows& r, int a) {
+  auto condition = [&](const ResultRow& row) {
+    return Method(r.schema, row).empty() ? Condition(r.schema, row) : std::string();
+  };
+  return RuleOver(
+      r, a, [&](const ResultRow& row) { return condition(row) == "low"; },
+      [&](const ResultRow& row) {
+        const std::string c = condition(row);
+        return !c.empty() && c != "low";
+      });
 }
 
 namespace {
@@ -167,8 +197,9 @@ std::optional<PaperFigure> FindPaper(const scenarios::SweepSpec* spec, const Rep
 
 }  // namespace
 
-JitterSection MakeJitterSection(const ReportRows& r, const scenarios::SweepSpec* spec) {
+JitterSection MakeJitterSection(const ReportRows& all, const scenarios::SweepSpec* spec) {
   JitterSection s;
+  const ReportRows r = Uncompensated(all);
   std::vector<std::string> conditions;
   for (const auto& row : r.rows) {
     const std::string c = Condition(r.schema, row);
@@ -249,18 +280,196 @@ std::string JitterText(const JitterSection& js) {
 
 std::string JitterTables(const ReportRows& r) { return JitterText(MakeJitterSection(r, nullptr)); }
 
+StabilizationSection MakeStabilizationSection(const ReportRows& r) {
+  StabilizationSection s;
+  bool any_condition = false;
+  for (const auto& row : r.rows) {
+    any_condition |= !Method(r.schema, row).empty() && !Condition(r.schema, row).empty();
+  }
+  s.by_part = !any_condition;
+  auto condition = [&](const ResultRow& row) {
+    return s.by_part ? row.part : Condition(r.schema, row);
+  };
+  std::vector<std::pair<std::string, std::string>> keys;  // method, condition; in file order
+  std::vector<std::string> methods;
+  for (const auto& row : r.rows) {
+    const std::string m = Method(r.schema, row);
+    if (m.empty()) continue;
+    const std::pair<std::string, std::string> k{m, condition(row)};
+    if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+    if (std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
+  }
+  // Lines by method, then condition (the order the sweep file lists them in).
+  std::stable_sort(keys.begin(), keys.end(), [&](const auto& x, const auto& y) {
+    return std::find(methods.begin(), methods.end(), x.first) <
+           std::find(methods.begin(), methods.end(), y.first);
+  });
+  for (const auto& [m, c] : keys) {
+    StabilizationLine l;
+    l.method = m;
+    l.condition = c;
+    std::vector<double> residual, error, missing, tracking[2], delta[2];
+    for (const auto& row : r.rows) {
+      if (Method(r.schema, row) != m || condition(row) != c) continue;
+      ++l.n;
+      const StabilizationFigures& f = row.stabilization;
+      if (f.residual_rms_px) residual.push_back(*f.residual_rms_px);
+      if (f.error_rms_px) error.push_back(*f.error_rms_px);
+      if (f.no_estimate_fraction) missing.push_back(*f.no_estimate_fraction);
+      for (int a = 0; a < 2; ++a) {
+        if (!Algo(row, a)) continue;
+        tracking[a].push_back(Algo(row, a)->tracking_fraction);
+        delta[a].push_back(Algo(row, a)->mean_delta_dsnr_db);
+        l.tracked[a] += Tracked(row, a);
+      }
+    }
+    l.residual_rms_px = MeanCi(residual);
+    l.error_rms_px = MeanCi(error);
+    l.no_estimate_fraction = MeanCi(missing);
+    for (int a = 0; a < 2; ++a) {
+      l.tracking[a] = MeanCi(tracking[a]);
+      l.delta_dsnr[a] = MeanCi(delta[a]);
+    }
+    s.lines.push_back(std::move(l));
+  }
+  if (s.by_part) return s;
+  for (const auto& m : methods) {
+    for (int a = 0; a < static_cast<int>(std::size(kAlgorithms)); ++a) {
+      auto of_method = [&](const ResultRow& row) {
+        return Method(r.schema, row) == m && Algo(row, a);
+      };
+      auto is_other = [&](const ResultRow& row) {
+        return of_method(row) && Condition(r.schema, row) != "low";
+      };
+      StabilizationRule rule;
+      rule.method = m;
+      rule.algorithm = a;
+      rule.own = RuleOver(
+          r, a,
+          [&](const ResultRow& row) { return of_method(row) && Condition(r.schema, row) == "low"; },
+          is_other);
+      rule.uncompensated = RuleOver(
+          r, a,
+          [&](const ResultRow& row) {
+            const std::string rm = Method(r.schema, row);
+            return (rm.empty() || rm == "none") && Algo(row, a) &&
+                   Condition(r.schema, row) == "low";
+          },
+          is_other);
+      if (rule.own.low_runs == 0 && rule.uncompensated.low_runs == 0) continue;
+      if (rule.own.tp + rule.own.fp + rule.own.fn + rule.own.tn == 0 &&
+          rule.uncompensated.tp + rule.uncompensated.fp + rule.uncompensated.fn +
+                  rule.uncompensated.tn ==
+              0)
+        continue;  // the method ran no algorithm-a runs under other conditions
+      s.rules.push_back(rule);
+    }
+  }
+  return s;
+}
+
+namespace {
+
+std::string Accuracy(const RuleOfThumbTable& t) {
+  const int total = t.tp + t.fp + t.fn + t.tn;
+  if (t.low_runs == 0 || total == 0) return "-";
+  return Fmt("%.1f%%", 100.0 * (t.tp + t.tn) / total);
+}
+
+}  // namespace
+
+std::string StabilizationText(const StabilizationSection& ss) {
+  std::string s;
+  if (ss.lines.empty()) return s;
+  s += std::string("Stabilisation (stabilization.method) per method and ") +
+       (ss.by_part ? "part" : "jitter condition") +
+       ": mean over runs, +- 95% confidence interval; residual: the motion left after "
+       "compensation, error: of the stage's estimate, both RMS px/frame; no est.: fraction "
+       "of frames without an estimate; tracked: runs tracked in >= 50% of in-view frames\n";
+  char buf[400];
+  std::snprintf(buf, sizeof(buf), "  %-8s %-16s %3s %15s %15s %8s", "method",
+                ss.by_part ? "part" : "jitter", "n", "residual [px]", "error [px]", "no est.");
+  s += buf;
+  for (const char* a : kAlgorithms) {
+    std::snprintf(buf, sizeof(buf), " | %-7s %7s %8s %18s", a, "tracked", "fraction", "dDSNR [dB]");
+    s += buf;
+  }
+  s += "\n";
+  auto stat = [](const Stat& st, const char* f) {
+    return st.n ? Fmt(f, st.mean, st.ci) : std::string("-");
+  };
+  for (const StabilizationLine& l : ss.lines) {
+    std::snprintf(buf, sizeof(buf), "  %-8s %-16s %3d %15s %15s %8s", l.method.c_str(),
+                  l.condition.c_str(), l.n, stat(l.residual_rms_px, "%.2f +- %.2f").c_str(),
+                  stat(l.error_rms_px, "%.2f +- %.2f").c_str(),
+                  stat(l.no_estimate_fraction, "%.2f").c_str());
+    s += buf;
+    for (int a = 0; a < 2; ++a) {
+      const std::string tracked =
+          l.tracking[a].n ? std::to_string(l.tracked[a]) + "/" + std::to_string(l.tracking[a].n)
+                          : "-";
+      std::snprintf(buf, sizeof(buf), " | %-7s %7s %8s %18s", "", tracked.c_str(),
+                    stat(l.tracking[a], "%.2f").c_str(),
+                    stat(l.delta_dsnr[a], "%.2f +- %.2f").c_str());
+      s += buf;
+    }
+    s += "\n";
+  }
+  if (ss.rules.empty()) return s;
+  s += "  rule of thumb after compensation, dDSNR_x > 0.5 dDSNR_0, over each method's runs of "
+       "the other jitter conditions; dDSNR_0 = the mean over (own) the method's low-jitter "
+       "runs, (uncomp.) the uncompensated low-jitter runs (no stabilization.method, or none)\n";
+  std::snprintf(buf, sizeof(buf), "    %-8s %-8s %4s | %-34s | %-34s\n", "method", "algo", "runs",
+                "own: dDSNR_0 (low runs) TP FP FN TN acc",
+                "uncomp.: dDSNR_0 (low runs) TP FP FN TN acc");
+  s += buf;
+  for (const StabilizationRule& r : ss.rules) {
+    auto cells = [](const RuleOfThumbTable& t) {
+      if (t.low_runs == 0) return std::string("no low-jitter runs");
+      char b[120];
+      std::snprintf(b, sizeof(b), "%8.2f dB (%2d) %3d %2d %2d %2d %6s", t.delta_dsnr_0_db,
+                    t.low_runs, t.tp, t.fp, t.fn, t.tn, Accuracy(t).c_str());
+      return std::string(b);
+    };
+    const RuleOfThumbTable& any = r.own.low_runs ? r.own : r.uncompensated;
+    std::snprintf(buf, sizeof(buf), "    %-8s %-8s %4d | %-34s | %-34s\n", r.method.c_str(),
+                  kAlgorithms[r.algorithm], any.tp + any.fp + any.fn + any.tn, cells(r.own).c_str(),
+                  cells(r.uncompensated).c_str());
+    s += buf;
+  }
+  return s;
+}
+
+std::string GeometryLabel(const GeometryLine& l) {
+  return l.method.empty() ? l.part : l.part + " " + l.method;
+}
+
 GeometrySection MakeGeometrySection(const ReportRows& r, const scenarios::SweepSpec* spec) {
   GeometrySection s;
-  std::vector<std::string> parts;
+  // Per part, and per method where the sweep varies stabilization.method (the methods
+  // pooled would mix compensated and raw detections).
+  std::vector<std::pair<std::string, std::string>> keys;
   for (const auto& row : r.rows) {
-    if (std::find(parts.begin(), parts.end(), row.part) == parts.end()) parts.push_back(row.part);
+    const std::pair<std::string, std::string> k{row.part, Method(r.schema, row)};
+    if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
   }
-  for (const auto& p : parts) {
+  std::vector<std::string> parts;
+  for (const auto& k : keys) {
+    if (std::find(parts.begin(), parts.end(), k.first) == parts.end()) parts.push_back(k.first);
+  }
+  std::stable_sort(keys.begin(), keys.end(), [&](const auto& x, const auto& y) {
+    return std::find(parts.begin(), parts.end(), x.first) <
+           std::find(parts.begin(), parts.end(), y.first);
+  });
+  for (const auto& [p, method] : keys) {
     for (int a = 0; a < static_cast<int>(std::size(kAlgorithms)); ++a) {
       GeometryLine l;
       l.part = p;
+      l.method = method;
       l.algorithm = a;
-      auto in_line = [&](const ResultRow& row) { return row.part == p && Algo(row, a); };
+      auto in_line = [&](const ResultRow& row) {
+        return row.part == p && Method(r.schema, row) == method && Algo(row, a);
+      };
       for (const auto& row : r.rows) {
         if (!in_line(row)) continue;
         ++l.n;
@@ -281,27 +490,33 @@ GeometrySection MakeGeometrySection(const ReportRows& r, const scenarios::SweepS
 }
 
 std::string GeometryText(const GeometrySection& gs) {
-  std::string s = "Detection (consistent detection in the paper's sense) per part and algorithm\n";
+  bool by_method = false;
+  for (const GeometryLine& l : gs.lines) by_method |= !l.method.empty();
+  std::string s = std::string("Detection (consistent detection in the paper's sense) per part") +
+                  (by_method ? ", stabilization.method" : "") + " and algorithm\n";
   char buf[300];
-  std::snprintf(buf, sizeof(buf), "  %-14s %-8s %4s %9s %8s %8s %8s %8s %8s %12s\n", "part", "algo",
-                "n", "detected", "min [m]", "p25", "median", "p75", "max", ">=12.5 s TTI");
+  std::snprintf(buf, sizeof(buf), "  %-*s %-8s %4s %9s %8s %8s %8s %8s %8s %12s\n",
+                by_method ? 20 : 14, by_method ? "part method" : "part", "algo", "n", "detected",
+                "min [m]", "p25", "median", "p75", "max", ">=12.5 s TTI");
   s += buf;
   std::string prob = "Probability of detection at range R or farther\n";
+  const int w = by_method ? 20 : 14;  // "engagement1 hybrid"
   for (const GeometryLine& l : gs.lines) {
+    const std::string label = GeometryLabel(l);
     const char* name = kAlgorithms[l.algorithm];
     const auto& range = l.ranges;
     if (range.empty()) {
-      std::snprintf(buf, sizeof(buf), "  %-14s %-8s %4d %8.0f%% %8s %8s %8s %8s %8s %11.0f%%\n",
-                    l.part.c_str(), name, l.n, 0.0, "-", "-", "-", "-", "-", 0.0);
+      std::snprintf(buf, sizeof(buf), "  %-*s %-8s %4d %8.0f%% %8s %8s %8s %8s %8s %11.0f%%\n", w,
+                    label.c_str(), name, l.n, 0.0, "-", "-", "-", "-", "-", 0.0);
     } else {
       std::snprintf(buf, sizeof(buf),
-                    "  %-14s %-8s %4d %8.0f%% %8.0f %8.0f %8.0f %8.0f %8.0f %11.0f%%\n",
-                    l.part.c_str(), name, l.n, 100.0 * static_cast<double>(range.size()) / l.n,
+                    "  %-*s %-8s %4d %8.0f%% %8.0f %8.0f %8.0f %8.0f %8.0f %11.0f%%\n", w,
+                    label.c_str(), name, l.n, 100.0 * static_cast<double>(range.size()) / l.n,
                     Quantile(range, 0), Quantile(range, 0.25), Quantile(range, 0.5),
                     Quantile(range, 0.75), Quantile(range, 1), 100.0 * l.meets_12_5s / l.n);
     }
     s += buf;
-    prob += "  " + l.part + " " + name + ":";
+    prob += "  " + label + " " + name + ":";
     for (const auto& [R, p] : l.probability) {
       prob += Fmt(" %.0f m %.2f", R, p);
       prob += ",";
@@ -471,6 +686,10 @@ Report MakeReport(const SweepResults& results) {
     const std::string jitter = JitterText(g.jitter);
     if (!jitter.empty()) rep.text += jitter + "\n";
     rep.jitter_section |= !jitter.empty();
+    g.stabilization = MakeStabilizationSection(rows);
+    const std::string stabilization = StabilizationText(g.stabilization);
+    if (!stabilization.empty()) rep.text += stabilization + "\n";
+    rep.stabilization_section |= !stabilization.empty();
     if (rep.geometry_section || jitter.empty()) {
       g.geometry = MakeGeometrySection(rows, spec);
       rep.text += GeometryText(*g.geometry);
@@ -534,7 +753,8 @@ std::string PaperMarksCsv(const Report& rep) {
     }
     if (!g.geometry) continue;
     for (const GeometryLine& l : g.geometry->lines)
-      add(g.target_value, "geometry", l.part, l.algorithm, "", "detection_range_m", l.paper_range);
+      add(g.target_value, "geometry", GeometryLabel(l), l.algorithm, "", "detection_range_m",
+          l.paper_range);
   }
   return s;
 }
@@ -633,17 +853,95 @@ std::string JitterHtml(const JitterSection& js) {
   return h;
 }
 
+std::string StabilizationHtml(const StabilizationSection& ss) {
+  auto stat = [](const Stat& st, bool ci = true) {
+    return Td(st.n ? (ci ? MeanCiText(st) : Fmt("%.2f", st.mean)) : "-", "num");
+  };
+  std::vector<std::string> head = {"method",
+                                   ss.by_part ? "part" : "jitter",
+                                   "n",
+                                   "residual motion RMS [px]",
+                                   "estimate error RMS [px]",
+                                   "no estimate"};
+  for (const char* a : kAlgorithms) {
+    head.push_back(std::string(a) + " tracked");
+    head.push_back(std::string(a) + " tracking fraction");
+    head.push_back(std::string(a) + " ΔDSNR [dB]");
+  }
+  std::string h =
+      "<table class=\"stabilization\"><caption>" +
+      Html(std::string("The compensation stage (stabilization.method, docs/stabilize.md) per "
+                       "method and ") +
+           (ss.by_part ? "part" : "jitter condition") +
+           ": mean over runs ± 95% confidence interval. Residual motion: the inter-frame motion "
+           "left in the compensated frames (stab_residual_rms_px); estimate error: of the "
+           "stage's motion estimate against the truth (stab_error_rms_px); no estimate: the "
+           "mean fraction of frames it gave none (stab_no_estimate_fraction); tracked: runs "
+           "tracked in ≥ 50% of the in-view frames, of those run") +
+      "</caption>" + Th(head) + "<tbody>";
+  for (const StabilizationLine& l : ss.lines) {
+    h += "<tr>" + Td(l.method, "label") + Td(l.condition, "label") +
+         Td(std::to_string(l.n), "num") + stat(l.residual_rms_px) + stat(l.error_rms_px) +
+         stat(l.no_estimate_fraction, false);
+    for (int a = 0; a < 2; ++a) {
+      h += Td(l.tracking[a].n ? std::to_string(l.tracked[a]) + "/" + std::to_string(l.tracking[a].n)
+                              : "-",
+              "num") +
+           stat(l.tracking[a], false) + stat(l.delta_dsnr[a]);
+    }
+    h += "</tr>";
+  }
+  h += "</tbody></table>\n";
+  if (ss.rules.empty()) return h;
+  h += "<table class=\"rule\"><caption>" +
+       Html(
+           "Rule of thumb after compensation (eq. 14: success predicted when ΔDSNR_x > 0.5 "
+           "ΔDSNR_0), over each method's runs of the moderate and extreme (non-low) "
+           "conditions against their outcome (tracked in ≥ 50% of the in-view frames). "
+           "ΔDSNR_0 two ways: own = the mean over the same method's low-jitter runs; "
+           "uncompensated = the mean over the low-jitter runs without compensation (the "
+           "levels part's low runs, which set no stabilization.method, and method none's "
+           "low runs)") +
+       "</caption>" +
+       Th({"method", "algorithm", "runs", "own ΔDSNR_0 [dB] (low runs)", "TP", "FP", "FN", "TN",
+           "accuracy", "uncompensated ΔDSNR_0 [dB] (low runs)", "TP", "FP", "FN", "TN",
+           "accuracy"}) +
+       "<tbody>";
+  for (const StabilizationRule& r : ss.rules) {
+    const RuleOfThumbTable& any = r.own.low_runs ? r.own : r.uncompensated;
+    h += "<tr>" + Td(r.method, "label") + Td(kAlgorithms[r.algorithm]) +
+         Td(std::to_string(any.tp + any.fp + any.fn + any.tn), "num");
+    for (const RuleOfThumbTable* t : {&r.own, &r.uncompensated}) {
+      if (t->low_runs == 0) {
+        h += Td("no low-jitter runs") + Td("") + Td("") + Td("") + Td("") + Td("");
+        continue;
+      }
+      h += Td(Fmt("%.2f", t->delta_dsnr_0_db) + " (" + std::to_string(t->low_runs) + ")", "num") +
+           Td(std::to_string(t->tp), "num") + Td(std::to_string(t->fp), "num") +
+           Td(std::to_string(t->fn), "num") + Td(std::to_string(t->tn), "num") +
+           Td(Accuracy(*t), "num");
+    }
+    h += "</tr>";
+  }
+  return h + "</tbody></table>\n";
+}
+
 std::string GeometryHtml(const GeometrySection& gs) {
-  bool any_paper = false;
-  for (const auto& l : gs.lines) any_paper |= l.paper_range.has_value();
+  bool any_paper = false, by_method = false;
+  for (const auto& l : gs.lines) {
+    any_paper |= l.paper_range.has_value();
+    by_method |= !l.method.empty();
+  }
+  auto label = [&](const GeometryLine& l, const char* cls) {
+    return Td(l.part, cls) + (by_method ? Td(l.method, cls) : "");
+  };
   Sources src;
   std::string body = "<tbody>";
   for (const GeometryLine& l : gs.lines) {
     const auto& v = l.ranges;
     auto q = [&](double p) { return v.empty() ? std::string("-") : Fmt("%.0f", Quantile(v, p)); };
     body +=
-        "<tr>" + Td(l.part, "label") + Td(kAlgorithms[l.algorithm]) +
-        Td(std::to_string(l.n), "num") +
+        "<tr>" + label(l, "label") + Td(kAlgorithms[l.algorithm]) + Td(std::to_string(l.n), "num") +
         Td(Fmt("%.0f%%", v.empty() ? 0.0 : 100.0 * static_cast<double>(v.size()) / l.n), "num") +
         Td(q(0), "num") + Td(q(0.25), "num") + Td(q(0.5), "num") +
         (any_paper ? src.Cell(l.paper_range, "%.0f") : "") + Td(q(0.75), "num") + Td(q(1), "num") +
@@ -652,22 +950,28 @@ std::string GeometryHtml(const GeometrySection& gs) {
   body += "</tbody>";
   std::vector<std::string> head = {"part",    "algorithm", "n",         "detected",
                                    "min [m]", "p25 [m]",   "median [m]"};
+  if (by_method) head.insert(head.begin() + 1, "stabilization.method");
   if (any_paper) head.push_back("paper");
   head.insert(head.end(), {"p75 [m]", "max [m]", "TTI ≥ 12.5 s"});
   std::string h = "<table class=\"geometry\">" +
                   src.Caption(
                       "Detection range (the first consistent detection: 10 successive "
-                      "frames over the threshold, no false alarm) per part and "
-                      "algorithm, quantiles over the detected runs") +
+                      "frames over the threshold, no false alarm) per part" +
+                      std::string(by_method ? ", compensation method" : "") +
+                      " and algorithm, quantiles over the detected runs" +
+                      (any_paper ? "; paper: its figure beside the median of the runs its "
+                                   "row selects"
+                                 : "")) +
                   Th(head) + body + "</table>\n";
   if (gs.lines.empty()) return h;
   std::vector<std::string> ph = {"part", "algorithm"};
+  if (by_method) ph.insert(ph.begin() + 1, "stabilization.method");
   for (const auto& [R, p] : gs.lines[0].probability) ph.push_back(Fmt("≥ %.0f m", R));
   h += "<table class=\"probability\"><caption>Probability of detection at range R or farther "
        "(over all runs of the part)</caption>" +
        Th(ph) + "<tbody>";
   for (const GeometryLine& l : gs.lines) {
-    h += "<tr>" + Td(l.part) + Td(kAlgorithms[l.algorithm]);
+    h += "<tr>" + label(l, nullptr) + Td(kAlgorithms[l.algorithm]);
     for (const auto& [R, p] : l.probability) h += Td(Fmt("%.2f", p), "num");
     h += "</tr>";
   }
@@ -784,8 +1088,13 @@ std::string PlotCaption(const std::string& stem) {
     c = "Custom jitter of m px/frame: mean ΔDSNR per algorithm with 95% confidence intervals, "
         "and the mean tracking fraction of both algorithms";
   else if (base == "detection_range")
-    c = "Detection range per part and algorithm (box: quartiles, whiskers: 1.5 IQR) over the "
-        "detected runs; black markers: the paper's figures, where the study file gives them";
+    c = "Detection range per part (and stabilization.method, where the study varies it) and "
+        "algorithm (box: quartiles, whiskers: 1.5 IQR) over the detected runs; black markers: "
+        "the paper's figures, where the study file gives them";
+  else if (base == "tracking_vs_residual")
+    c = "Tracking against the motion left after compensation (stab_residual_rms_px), one panel "
+        "per algorithm: small points one run each, large markers the mean per method and "
+        "jitter condition (or part), one colour per stabilization.method";
   else if (base == "detection_probability")
     c = "Probability of a consistent detection at range R or farther, per part and algorithm";
   else
@@ -827,6 +1136,10 @@ std::string ReportHtml(const Report& rep, const std::vector<std::string>& pngs) 
     if (!g.jitter.algorithms.empty()) {
       html += std::string("<") + h + ">Jitter study (the paper's Tables I and II)</" + h + ">\n" +
               JitterHtml(g.jitter);
+    }
+    if (!g.stabilization.lines.empty()) {
+      html += std::string("<") + h + ">Compensation (stabilisation stage)</" + h + ">\n" +
+              StabilizationHtml(g.stabilization);
     }
     if (g.geometry) {
       html += std::string("<") + h + ">Detection range</" + h + ">\n" + GeometryHtml(*g.geometry);

@@ -26,6 +26,8 @@
 namespace daasim {
 namespace {
 
+using ::testing::ContainsRegex;
+using ::testing::EndsWith;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using testing::RunCommand;
@@ -247,6 +249,24 @@ TEST(SweepCommandTest, AFailingCaseIsRecordedAndTheSweepGoesOn) {
   EXPECT_EQ(failed.status, study::CaseStatus::kFailed);
   EXPECT_THAT(failed.error, HasSubstr("must be >= min_px"));
   EXPECT_EQ(r.schema->Value(failed, "jitter.min_px"), "5");
+  // The stabilisation stage's eight cells end every row: the ok case (method none: no
+  // estimate in any frame, the motion left is the raw motion) has them, the failed one not.
+  const std::string text = testing::ReadFile(dir / "out/results.csv");
+  EXPECT_THAT(text.substr(0, text.find('\n')),
+              EndsWith(",viterbi_frames_in_view,stab_no_estimate_fraction,"
+                       "stab_error_rms_px,stab_error_p95_px,stab_error_max_px,"
+                       "stab_residual_rms_px,stab_residual_p95_px,stab_residual_max_px,"
+                       "stab_raw_rms_px"));
+  EXPECT_EQ(ok.stabilization.no_estimate_fraction, 1.0);
+  EXPECT_FALSE(ok.stabilization.error_rms_px);
+  ASSERT_TRUE(ok.stabilization.raw_rms_px);
+  EXPECT_GT(*ok.stabilization.raw_rms_px, 1.0) << "custom jitter of 2 px/frame";
+  EXPECT_EQ(ok.stabilization.residual_rms_px, ok.stabilization.raw_rms_px);
+  EXPECT_FALSE(failed.stabilization.no_estimate_fraction);
+  EXPECT_FALSE(failed.stabilization.raw_rms_px);
+  EXPECT_THAT(text, HasSubstr(",failed,")) << text;
+  const std::string failed_line = text.substr(text.find(",failed,") - 2);
+  EXPECT_THAT(failed_line.substr(0, failed_line.find('\n')), EndsWith(std::string(8 + 28, ',')));
 }
 
 TEST(SweepCommandTest, BadSweepFilesGiveFileLineErrors) {
@@ -507,6 +527,82 @@ TEST(SweepCommandTest, ReportDrawsOnlyItsSectionsAndReplacesOldPlots) {
   EXPECT_TRUE(fs::exists(dir / "out/report/delta_dsnr_by_level.png")) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out/report/detection_range.png"));
   EXPECT_FALSE(fs::exists(dir / "out/report/detection_probability.png"));
+}
+
+// A jitter study with a compensated part: the jitter tables keep the uncompensated rows
+// only; the stabilisation table gives each method x level its stage figures and outcome,
+// the rule of thumb after compensation both ways, and the tracking-vs-residual plot.
+TEST(SweepCommandTest, ReportGivesTheStabilizationPartItsOwnTables) {
+  testing::ScratchDir dir("sweep-report-stab");
+  const std::string sweep = dir / "stab.yaml";
+  testing::WriteFile(sweep, "name: stab\nbase: " + kLibrary +
+                                "jitter_study_low.yaml\nseed: 7\nrepetitions: 1\n"
+                                "set:\n  max_frames: 12\n  camera.width: 320\n"
+                                "  camera.height: 240\n"
+                                "grid:\n  jitter.level: [low, extreme]\nparts:\n"
+                                "  - name: levels\n"
+                                "  - name: stabilization\n    grid:\n"
+                                "      stabilization.method: [none, gyro]\n");
+  Sweep(sweep + " --out " + (dir / "out"));
+  const auto r = RunCommand(kExe + " report " + (dir / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("6 of 6 cases (6 ok, 0 failed)"));
+  // The jitter tables: one run per level (the levels part), not three.
+  EXPECT_THAT(r.output, ContainsRegex("\n    low +(success|failure) +1 "));
+  EXPECT_THAT(r.output, HasSubstr("(dDSNR_0 = "));
+  EXPECT_THAT(r.output, HasSubstr("1 low-jitter runs), 1 other runs"));
+  EXPECT_THAT(r.output, HasSubstr("Stabilisation (stabilization.method) per method and jitter"));
+  EXPECT_THAT(r.output, ContainsRegex("\n  none +low +1 +[0-9.]+ \\+- 0.00 +- +1.00 "))
+      << "method none: no estimate, the residual is the raw motion";
+  EXPECT_THAT(r.output, ContainsRegex("\n  gyro +extreme +1 +[0-9.]+ \\+- 0.00 +"
+                                      "[0-9.]+ \\+- 0.00 +0.00 "));
+  // Rule of thumb after compensation, per method and algorithm: own ΔDSNR_0 from its one
+  // low run, uncompensated ΔDSNR_0 from the levels part's and method none's low runs.
+  EXPECT_THAT(r.output, ContainsRegex("\n    gyro +hmm +1 \\| +-?[0-9.]+ dB \\( 1\\)"
+                                      ".*\\| +-?[0-9.]+ dB \\( 2\\)"));
+  EXPECT_TRUE(fs::exists(dir / "out/report/tracking_vs_residual.png")) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "out/report/delta_dsnr_by_level.png"));
+  const std::string html = testing::ReadFile(dir / "out/report/index.html");
+  EXPECT_THAT(html, HasSubstr("<table class=\"stabilization\">"));
+  EXPECT_THAT(html, HasSubstr("uncompensated = the mean over the low-jitter runs without"));
+  EXPECT_THAT(html, HasSubstr("alt=\"Tracking against the motion left after compensation"));
+}
+
+// Engagements x compensation methods (the flight study's shape): the detection table has
+// a line per part and method, and the paper's figure stands beside the method its row
+// selects only.
+TEST(SweepCommandTest, ReportSplitsTheDetectionTableByPartAndMethod) {
+  testing::ScratchDir dir("sweep-report-flight");
+  const std::string sweep = dir / "flight.yaml";
+  testing::WriteFile(sweep, "name: flight\nbase: " + kLibrary +
+                                "jitter_study_low.yaml\nseed: 7\nrepetitions: 1\n"
+                                "set:\n  max_frames: 30\n"
+                                "grid:\n  stabilization.method: [none, gyro]\nparts:\n"
+                                "  - name: e1\n    paper:\n      - source: Table III\n"
+                                "        rows:\n          - {stabilization.method: gyro, "
+                                "hmm_detection_range_m: 412}\n"
+                                "  - name: e2\n");
+  Sweep(sweep + " --out " + (dir / "out"));
+  const auto r = RunCommand(kExe + " report " + (dir / "out"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("per part, stabilization.method and algorithm"));
+  for (const char* line : {"e1 none", "e1 gyro", "e2 none", "e2 gyro"}) {
+    EXPECT_THAT(r.output, ContainsRegex(std::string("\n  ") + line + " +hmm +1 ")) << line << "\n"
+                                                                                   << r.output;
+  }
+  EXPECT_THAT(r.output, HasSubstr("per method and part")) << "the stage's table, by part";
+  const std::string html = testing::ReadFile(dir / "out/report/index.html");
+  EXPECT_THAT(html, HasSubstr("<th>part</th><th>stabilization.method</th><th>algorithm</th>"));
+  size_t papers = 0;
+  for (size_t p = html.find("412 <sup>[1]</sup>"); p != std::string::npos;
+       p = html.find("412 <sup>[1]</sup>", p + 1))
+    ++papers;
+  EXPECT_EQ(papers, 1u) << "beside e1 gyro hmm only";
+  const size_t gyro = html.find(
+      "<td class=\"label\">e1</td><td class=\"label\">gyro</td>"
+      "<td>hmm</td>");
+  ASSERT_NE(gyro, std::string::npos);
+  EXPECT_LT(html.find("412 <sup>[1]</sup>", gyro), html.find("</tr>", gyro));
 }
 
 // A part that does not set eval.target_value ran with the default (peak): its rows are

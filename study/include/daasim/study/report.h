@@ -1,7 +1,8 @@
 #pragma once
 // The statistics and tables of `daasim report`: the paper's Table I/II shape by jitter
-// condition and outcome, the rule of thumb as a confusion matrix, detection-range
-// distributions per part, each split by the P_T definition when the sweep varies it.
+// condition and outcome, the rule of thumb as a confusion matrix, the stabilisation stage
+// per method and jitter condition, detection-range distributions per part (and method),
+// each split by the P_T definition when the sweep varies it.
 
 #include <optional>
 #include <string>
@@ -31,9 +32,14 @@ struct ReportRows {
 // empty when the sweep does not vary the level.
 std::string Condition(const ResultsSchema& schema, const ResultRow& row);
 
+// The compensation method of a row (stabilization.method); empty when its part does not
+// vary it. The jitter tables and their rule of thumb take the rows without one only, so
+// that a study's compensated runs are not pooled with its uncompensated levels.
+std::string Method(const ResultsSchema& schema, const ResultRow& row);
+
 // The rule of thumb (eq. 14) over the rows of one algorithm: success predicted when
 // ΔDSNR_x > 0.5 ΔDSNR_0, ΔDSNR_0 the low-jitter mean, against "tracked in >= 50% of the
-// in-view frames", over the rows of the other conditions.
+// in-view frames", over the rows of the other conditions (rows without a method only).
 struct RuleOfThumbTable {
   int low_runs = 0;  // 0: no ΔDSNR_0, no table
   double delta_dsnr_0_db = 0;
@@ -66,9 +72,36 @@ struct JitterSection {
 JitterSection MakeJitterSection(const ReportRows& r, const scenarios::SweepSpec* spec);
 std::string JitterText(const JitterSection& s);
 
-// The detection tables: per part and algorithm, detection ranges and P(detected at >= R).
+// The stabilisation tables, for rows with a method: per method and jitter condition (the
+// part where the rows have no jitter condition), the stage's figures and both algorithms'
+// outcome; per method and algorithm the rule of thumb on the compensated runs.
+struct StabilizationLine {
+  std::string method, condition;
+  int n = 0;
+  Stat residual_rms_px, error_rms_px, no_estimate_fraction;  // over the runs that measured it
+  Stat tracking[2], delta_dsnr[2];                           // per kAlgorithms entry
+  int tracked[2] = {0, 0};                                   // runs tracked (>= 50%)
+};
+struct StabilizationRule {
+  std::string method;
+  int algorithm = 0;
+  // ΔDSNR_0 from the method's own low-jitter runs, and from the uncompensated low-jitter
+  // runs (no method, or method none); both over the method's runs of the other conditions.
+  RuleOfThumbTable own, uncompensated;
+};
+struct StabilizationSection {
+  bool by_part = false;  // the rows have no jitter condition: lines per part
+  std::vector<StabilizationLine> lines;
+  std::vector<StabilizationRule> rules;  // empty when no condition is "low"
+};
+StabilizationSection MakeStabilizationSection(const ReportRows& r);
+std::string StabilizationText(const StabilizationSection& s);  // empty without lines
+
+// The detection tables: per part (and method, where the sweep varies it) and algorithm,
+// detection ranges and P(detected at >= R).
 struct GeometryLine {
   std::string part;
+  std::string method;  // stabilization.method; empty when not varied
   int algorithm = 0, n = 0, meets_12_5s = 0;
   std::vector<double> ranges;                          // of the detected runs
   std::vector<std::pair<double, double>> probability;  // R [m], P(detected at >= R)
@@ -77,6 +110,8 @@ struct GeometryLine {
 struct GeometrySection {
   std::vector<GeometryLine> lines;
 };
+// "part" or "part method": the line's label in the tables and the plots.
+std::string GeometryLabel(const GeometryLine& l);
 GeometrySection MakeGeometrySection(const ReportRows& r, const scenarios::SweepSpec* spec);
 std::string GeometryText(const GeometrySection& s);
 
@@ -110,6 +145,7 @@ StudyDefinition LoadStudyDefinition(const SweepResults& results);
 struct ReportGroup {
   std::string target_value;
   JitterSection jitter;
+  StabilizationSection stabilization;
   std::optional<GeometrySection> geometry;
 };
 
@@ -119,7 +155,7 @@ struct Report {
   ReportRows ok;               // unset eval.target_value filled with the default
   std::vector<ResultRow> all;  // every row read, failed ones included, by case index
   int cases = 0;
-  bool jitter_section = false, geometry_section = false;
+  bool jitter_section = false, stabilization_section = false, geometry_section = false;
   StudyDefinition study;
   std::vector<ReportGroup> groups;
 };
@@ -130,7 +166,8 @@ Report MakeReport(const SweepResults& results);
 // The ok rows as a results.csv for the plotting script.
 std::string RowsCsv(const ReportRows& r);
 // The paper's figures that the plots mark, as CSV: target_value (the group's, empty when
-// not split), kind (jitter|geometry), label (the condition or the part), algorithm,
+// not split), kind (jitter|geometry), label (the condition; the part, "part method" where
+// the sweep varies stabilization.method), algorithm,
 // outcome, figure, value, source.
 std::string PaperMarksCsv(const Report& report);
 // The self-contained HTML page: the study's definition, the tables (the paper's figures
