@@ -13,6 +13,7 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
 ALGOS = [("hmm", "HMM filter bank", "tab:blue"), ("viterbi", "Viterbi", "tab:orange")]
@@ -193,33 +194,23 @@ def stabilization_plots(rows, out_dir, suffix="", title_note=""):
 
 
 def geometry_plots(rows, out_dir, suffix="", title_note="", marks=()):
-    # Per part, and per method where the study varies it (report.h: GeometryLabel).
-    labels_in_order = []
-    for r in rows:
-        lb = r["part"] + (" " + method(r) if method(r) else "")
-        if lb not in labels_in_order:
-            labels_in_order.append(lb)
-    by_method = any(method(r) for r in rows)
-    if not by_method:
-        labels_in_order = sorted(labels_in_order)
-
-    def label_of(r):
-        return r["part"] + (" " + method(r) if method(r) else "")
-
+    if any(method(r) for r in rows):
+        geometry_by_method_plots(rows, out_dir, suffix, title_note, marks)
+        return
+    parts = sorted({r["part"] for r in rows})
     ranges = {}
-    for p in labels_in_order:
+    for p in parts:
         for a, _, _ in ALGOS:
-            ranges[(p, a)] = [v for v in (num(r.get(a + "_detection_range_m")) for r in rows if label_of(r) == p)
+            ranges[(p, a)] = [v for v in (num(r.get(a + "_detection_range_m")) for r in rows if r["part"] == p)
                               if v is not None]
     if not any(ranges.values()):
         return
-    boxes = sum(1 for v in ranges.values() if v)
-    fig, ax = plt.subplots(figsize=(max(6.4, 0.6 * boxes + 2), 4.4 if by_method else 4))
+    fig, ax = plt.subplots(figsize=(6.4, 4))
     data, labels, xs = [], [], {}
     for (p, a), v in ranges.items():
         if v:
             data.append(v)
-            labels.append(p.replace(" ", "\n") + "\n" + a)
+            labels.append(p + "\n" + a)
             xs.setdefault(a, {})[p] = len(data)
     ax.boxplot(data)
     legend, shown = False, set()
@@ -228,7 +219,7 @@ def geometry_plots(rows, out_dir, suffix="", title_note="", marks=()):
     if legend:
         ax.legend(loc="best", fontsize="small", numpoints=1)
     ax.set_xticks(range(1, len(labels) + 1))
-    ax.set_xticklabels(labels, fontsize="small" if by_method else None)
+    ax.set_xticklabels(labels)
     ax.set_ylabel("detection range [m]")
     ax.set_title("Detection range per geometry and algorithm" + title_note)
     save(fig, out_dir, "detection_range" + suffix + ".png")
@@ -236,7 +227,7 @@ def geometry_plots(rows, out_dir, suffix="", title_note="", marks=()):
     top = max(max(v) for v in ranges.values() if v)
     grid = [top * i / 100 for i in range(101)]
     for (p, a), v in ranges.items():
-        n = sum(1 for r in rows if label_of(r) == p)
+        n = sum(1 for r in rows if r["part"] == p)
         if n == 0:
             continue
         ax.plot(grid, [sum(1 for x in v if x >= g) / n for g in grid], label=f"{p} {a}")
@@ -244,7 +235,82 @@ def geometry_plots(rows, out_dir, suffix="", title_note="", marks=()):
     ax.set_ylabel("P(detected at this range or farther)")
     ax.set_ylim(-0.02, 1.02)
     ax.set_title("Probability of detection vs range" + title_note)
-    ax.legend(fontsize="x-small" if by_method else None, ncol=2 if by_method else 1)
+    ax.legend()
+    save(fig, out_dir, "detection_probability" + suffix + ".png")
+
+
+def ordered(values):
+    out = []
+    for v in values:
+        if v not in out:
+            out.append(v)
+    return out
+
+
+def geometry_by_method_plots(rows, out_dir, suffix="", title_note="", marks=()):
+    """Parts (engagements) x stabilization.method: one panel per part, the methods along x,
+    both algorithms side by side; the paper's marks keyed "part method" (report.h:
+    GeometryLabel)."""
+    parts = ordered(r["part"] for r in rows)
+    methods = ordered(method(r) for r in rows)
+    ranges, runs = {}, {}
+    for p in parts:
+        for m in methods:
+            sel = [r for r in rows if r["part"] == p and method(r) == m]
+            for a, _, _ in ALGOS:
+                runs[(p, m, a)] = sum(1 for r in sel if r.get(a + "_frames_in_view"))
+                ranges[(p, m, a)] = [v for v in (num(r.get(a + "_detection_range_m")) for r in sel) if v is not None]
+    if not any(ranges.values()):
+        return
+    fig, axes = plt.subplots(1, len(parts), figsize=(max(6.4, 3.6 * len(parts)), 4.6), sharey=True,
+                             squeeze=False)
+    shown = set()
+    for ax, p in zip(axes[0], parts):
+        for k, (a, _, colour) in enumerate(ALGOS):
+            offset = (k - (len(ALGOS) - 1) / 2) * 0.36
+            xs = {p + " " + m: i + offset for i, m in enumerate(methods)}
+            data = [(i + offset, ranges[(p, m, a)]) for i, m in enumerate(methods) if ranges[(p, m, a)]]
+            if data:
+                bp = ax.boxplot([v for _, v in data], positions=[x for x, _ in data], widths=0.3,
+                                patch_artist=True, manage_ticks=False,
+                                medianprops=dict(color=colour, linewidth=2))
+                for b in bp["boxes"]:
+                    b.set_facecolor(colour)
+                    b.set_alpha(0.35)
+            mark_paper(ax, marks, xs, a, "geometry", shown)
+        ax.set_xticks(range(len(methods)))
+        ax.set_xticklabels(methods)
+        ax.set_xlim(-0.6, len(methods) - 0.4)
+        ax.set_xlabel("stabilization.method")
+        ax.set_title(p + title_note)
+    axes[0][0].set_ylabel("detection range [m]")
+    handles = [matplotlib.patches.Patch(facecolor=c, alpha=0.6, label=lb) for _, lb, c in ALGOS]
+    for ax in axes[0]:
+        for h, lb in zip(*ax.get_legend_handles_labels()):
+            if lb not in [x.get_label() for x in handles]:
+                handles.append(h)
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize="small", numpoints=1)
+    fig.suptitle("Detection range per engagement, compensation method and algorithm")
+    save(fig, out_dir, "detection_range" + suffix + ".png", rect=(0, 0.07, 1, 1))
+    fig, axes = plt.subplots(1, len(parts), figsize=(max(6.4, 3.6 * len(parts)), 4.4), sharey=True,
+                             squeeze=False)
+    top = max(max(v) for v in ranges.values() if v)
+    grid = [top * i / 100 for i in range(101)]
+    for ax, p in zip(axes[0], parts):
+        for i, m in enumerate(methods):
+            for (a, label, _), style in zip(ALGOS, ["-", "--"]):
+                n = runs[(p, m, a)]
+                if n == 0:
+                    continue
+                v = ranges[(p, m, a)]
+                ax.plot(grid, [sum(1 for x in v if x >= g) / n for g in grid], linestyle=style,
+                        color=METHOD_COLOURS.get(m, "C%d" % i), label=f"{m} {a}")
+        ax.set_xlabel("range [m]")
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_title(p + title_note)
+    axes[0][0].set_ylabel("P(detected at this range or farther)")
+    axes[0][-1].legend(fontsize="x-small", ncol=2)
+    fig.suptitle("Probability of detection vs range per engagement and compensation method")
     save(fig, out_dir, "detection_probability" + suffix + ".png")
 
 

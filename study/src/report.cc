@@ -968,8 +968,8 @@ std::string GeometryHtml(const GeometrySection& gs) {
   if (by_method) ph.insert(ph.begin() + 1, "stabilization.method");
   for (const auto& [R, p] : gs.lines[0].probability) ph.push_back(Fmt("≥ %.0f m", R));
   h += "<table class=\"probability\"><caption>Probability of detection at range R or farther "
-       "(over all runs of the part)</caption>" +
-       Th(ph) + "<tbody>";
+       "(over all runs of the part" +
+       std::string(by_method ? " and method" : "") + ")</caption>" + Th(ph) + "<tbody>";
   for (const GeometryLine& l : gs.lines) {
     h += "<tr>" + label(l, nullptr) + Td(kAlgorithms[l.algorithm]);
     for (const auto& [R, p] : l.probability) h += Td(Fmt("%.2f", p), "num");
@@ -1096,7 +1096,8 @@ std::string PlotCaption(const std::string& stem) {
         "per algorithm: small points one run each, large markers the mean per method and "
         "jitter condition (or part), one colour per stabilization.method";
   else if (base == "detection_probability")
-    c = "Probability of a consistent detection at range R or farther, per part and algorithm";
+    c = "Probability of a consistent detection at range R or farther, per part (and "
+        "stabilization.method, where the study varies it) and algorithm";
   else
     c = stem;
   return c + note;
