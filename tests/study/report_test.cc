@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "daasim/core/error.h"
 #include "daasim/scenarios/sweep.h"
@@ -183,6 +184,79 @@ TEST(ReportTest, PaperFiguresStandBesideTheLinesTheySelect) {
   for (auto& row : other.rows) row.part = "q";
   EXPECT_FALSE(MakeJitterSection(other, &spec).algorithms[0].lines[0].paper_delta_dsnr);
   EXPECT_FALSE(MakeGeometrySection(other, &spec).lines[0].paper_range);
+}
+
+// A jitter study with a compensated part: the rows with a stabilization.method leave the
+// jitter tables and get their own, with the rule of thumb's ΔDSNR_0 taken two ways.
+TEST(ReportTest, CompensatedRowsGetTheStabilizationTablesAndTheirOwnRule) {
+  const ResultsSchema schema({"jitter.level", "stabilization.method"});
+  auto row = [](const std::string& level, const std::string& method, double delta, double tracking,
+                std::optional<double> residual) {
+    ResultRow r = Row(level, "", delta, tracking);
+    r.part = method.empty() ? "levels" : "stabilization";
+    r.values = {level, method};
+    r.stabilization.residual_rms_px = residual;
+    r.stabilization.no_estimate_fraction = method == "none" ? 1 : 0;
+    return r;
+  };
+  const ReportRows r{
+      schema,
+      {row("low", "", 10, 1, 0.5), row("extreme", "", -5, 0, 6), row("low", "none", 12, 1, 0.5),
+       row("low", "image", 8, 1, 0.25), row("extreme", "image", 5, 1, 1),
+       row("extreme", "image", 1, 0, 3), row("extreme", "image", 2, 1, std::nullopt)}};
+  // The jitter tables: the levels part's two rows only.
+  const JitterSection js = MakeJitterSection(r, nullptr);
+  ASSERT_EQ(js.algorithms.size(), 1u);
+  ASSERT_EQ(js.algorithms[0].lines.size(), 2u);
+  EXPECT_EQ(js.algorithms[0].lines[0].tdsnr.n, 1);
+  EXPECT_EQ(js.algorithms[0].rule.low_runs, 1);
+  EXPECT_DOUBLE_EQ(js.algorithms[0].rule.delta_dsnr_0_db, 10);
+  EXPECT_EQ(js.algorithms[0].rule.tn, 1);
+  EXPECT_EQ(RuleOfThumb(r, 0).tp + RuleOfThumb(r, 0).fp + RuleOfThumb(r, 0).fn, 0);
+
+  const StabilizationSection ss = MakeStabilizationSection(r);
+  EXPECT_FALSE(ss.by_part);
+  ASSERT_EQ(ss.lines.size(), 3u);  // none low, image low, image extreme
+  const StabilizationLine& ie = ss.lines[2];
+  EXPECT_EQ(ie.method, "image");
+  EXPECT_EQ(ie.condition, "extreme");
+  EXPECT_EQ(ie.n, 3);
+  EXPECT_EQ(ie.residual_rms_px.n, 2) << "the unmeasured run is left out";
+  EXPECT_DOUBLE_EQ(ie.residual_rms_px.mean, 2);
+  EXPECT_DOUBLE_EQ(ie.no_estimate_fraction.mean, 0);
+  EXPECT_EQ(ie.tracked[0], 2);
+  EXPECT_NEAR(ie.tracking[0].mean, 2.0 / 3, 1e-12);
+  EXPECT_EQ(ie.tracking[1].n, 0) << "the Viterbi filter did not run";
+  EXPECT_DOUBLE_EQ(ss.lines[0].no_estimate_fraction.mean, 1);
+  // image: own ΔDSNR_0 = 8 (threshold 4): 5 tracked TP, 2 tracked FN, 1 not tracked TN;
+  // uncompensated ΔDSNR_0 = (10 + 12) / 2 = 11 (threshold 5.5): all three predicted failure.
+  ASSERT_EQ(ss.rules.size(), 1u) << "method none has no other-condition runs";
+  const StabilizationRule& rule = ss.rules[0];
+  EXPECT_EQ(rule.method, "image");
+  EXPECT_EQ(rule.own.low_runs, 1);
+  EXPECT_DOUBLE_EQ(rule.own.delta_dsnr_0_db, 8);
+  EXPECT_EQ(rule.own.tp, 1);
+  EXPECT_EQ(rule.own.fn, 1);
+  EXPECT_EQ(rule.own.tn, 1);
+  EXPECT_EQ(rule.own.fp, 0);
+  EXPECT_EQ(rule.uncompensated.low_runs, 2);
+  EXPECT_DOUBLE_EQ(rule.uncompensated.delta_dsnr_0_db, 11);
+  EXPECT_EQ(rule.uncompensated.fn, 2);
+  EXPECT_EQ(rule.uncompensated.tn, 1);
+  EXPECT_EQ(rule.uncompensated.tp, 0);
+  const std::string text = StabilizationText(ss);
+  EXPECT_THAT(text, HasSubstr("66.7%"));
+  EXPECT_THAT(text, HasSubstr("33.3%"));
+  EXPECT_EQ(
+      StabilizationText(MakeStabilizationSection(ReportRows{kSchema, {Row("low", "", 1, 1)}})), "")
+      << "no method varied: no table";
+
+  // The detection table: one line per part and method.
+  const GeometrySection gs = MakeGeometrySection(r, nullptr);
+  std::vector<std::string> labels;
+  for (const auto& l : gs.lines) labels.push_back(GeometryLabel(l));
+  EXPECT_EQ(labels,
+            (std::vector<std::string>{"levels", "stabilization none", "stabilization image"}));
 }
 
 TEST(ReportTest, ThePaperFiguresNameResultsColumns) {
