@@ -80,6 +80,17 @@ void Sweep(const std::string& args) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
 }
 
+// `daasim sweep` of a one-repetition study of the jitter-study scene, `name` and `body` (its
+// set, grid and parts), into DIR/out, then `daasim report DIR/out`: the report's result.
+testing::CommandResult SweepAndReport(const testing::ScratchDir& dir, const std::string& name,
+                                      const std::string& body) {
+  testing::WriteFile(dir / "study.yaml", "name: " + name + "\nbase: " + kLibrary +
+                                             "jitter_study_low.yaml\nseed: 7\nrepetitions: 1\n" +
+                                             body);
+  Sweep((dir / "study.yaml") + " --out " + (dir / "out"));
+  return RunCommand(kExe + " report " + (dir / "out"));
+}
+
 size_t Lines(const std::string& s) {
   return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
 }
@@ -534,17 +545,13 @@ TEST(SweepCommandTest, ReportDrawsOnlyItsSectionsAndReplacesOldPlots) {
 // the rule of thumb after compensation both ways, and the tracking-vs-residual plot.
 TEST(SweepCommandTest, ReportGivesTheStabilizationPartItsOwnTables) {
   testing::ScratchDir dir("sweep-report-stab");
-  const std::string sweep = dir / "stab.yaml";
-  testing::WriteFile(sweep, "name: stab\nbase: " + kLibrary +
-                                "jitter_study_low.yaml\nseed: 7\nrepetitions: 1\n"
+  const auto r = SweepAndReport(dir, "stab",
                                 "set:\n  max_frames: 12\n  camera.width: 320\n"
                                 "  camera.height: 240\n"
                                 "grid:\n  jitter.level: [low, extreme]\nparts:\n"
                                 "  - name: levels\n"
                                 "  - name: stabilization\n    grid:\n"
                                 "      stabilization.method: [none, gyro]\n");
-  Sweep(sweep + " --out " + (dir / "out"));
-  const auto r = RunCommand(kExe + " report " + (dir / "out"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("6 of 6 cases (6 ok, 0 failed)"));
   // The jitter tables: one run per level (the levels part), not three.
@@ -573,17 +580,14 @@ TEST(SweepCommandTest, ReportGivesTheStabilizationPartItsOwnTables) {
 // selects only.
 TEST(SweepCommandTest, ReportSplitsTheDetectionTableByPartAndMethod) {
   testing::ScratchDir dir("sweep-report-flight");
-  const std::string sweep = dir / "flight.yaml";
-  testing::WriteFile(sweep, "name: flight\nbase: " + kLibrary +
-                                "jitter_study_low.yaml\nseed: 7\nrepetitions: 1\n"
+  // The parts' paper row keyed by the method, as flight.yaml's Table III rows are.
+  const auto r = SweepAndReport(dir, "flight",
                                 "set:\n  max_frames: 30\n"
                                 "grid:\n  stabilization.method: [none, gyro]\nparts:\n"
                                 "  - name: e1\n    paper:\n      - source: Table III\n"
                                 "        rows:\n          - {stabilization.method: gyro, "
                                 "hmm_detection_range_m: 412}\n"
                                 "  - name: e2\n");
-  Sweep(sweep + " --out " + (dir / "out"));
-  const auto r = RunCommand(kExe + " report " + (dir / "out"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("per part, stabilization.method and algorithm"));
   for (const char* line : {"e1 none", "e1 gyro", "e2 none", "e2 gyro"}) {
