@@ -1,8 +1,8 @@
 # daasim report: PNG plots of a sweep's results (embedded in the daasim binary).
 # usage: report_plots.py ROWS.csv OUT_DIR SECTIONS [PAPER.csv]  -- ROWS.csv: the ok rows of
 # results.csv as daasim report read them (torn lines dropped, an empty eval.target_value
-# filled with the default); SECTIONS: the report's sections, "jitter", "geometry" or
-# both, comma-separated; PAPER.csv: the paper's figures to mark (study::PaperMarksCsv:
+# filled with the default); SECTIONS: the report's sections, "jitter", "stabilization",
+# "geometry", comma-separated; PAPER.csv: the paper's figures to mark (study::PaperMarksCsv:
 # target_value, kind, label, algorithm, outcome, figure, value, source). Writes the PNGs
 # and prints one line per file written.
 import csv
@@ -13,6 +13,7 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.patches  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
 ALGOS = [("hmm", "HMM filter bank", "tab:blue"), ("viterbi", "Viterbi", "tab:orange")]
@@ -37,9 +38,9 @@ def mean_ci(values):
     return m, 1.96 * sd / math.sqrt(n)
 
 
-def save(fig, out_dir, name):
+def save(fig, out_dir, name, rect=(0, 0, 1, 1)):
     path = os.path.join(out_dir, name)
-    fig.tight_layout()
+    fig.tight_layout(rect=rect)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     print(path)
@@ -67,7 +68,15 @@ def mark_paper(ax, marks, xs_by_label, algo, kind, shown=None):
     return len(shown) > before
 
 
+def method(r):
+    return r.get("stabilization.method") or ""
+
+
 def jitter_plots(rows, out_dir, suffix="", title_note="", marks=()):
+    # The jitter tables' rows: those without a compensation method (report.h: Method).
+    rows = [r for r in rows if not method(r)]
+    if not rows:
+        return
     if "jitter.level" in rows[0]:
         levels = [lv for lv in ["none", "low", "moderate", "extreme"] if any(r.get("jitter.level") == lv for r in rows)]
         if levels:
@@ -129,7 +138,65 @@ def jitter_plots(rows, out_dir, suffix="", title_note="", marks=()):
         save(fig, out_dir, "jitter_magnitude" + suffix + ".png")
 
 
+METHOD_COLOURS = {"none": "tab:grey", "image": "tab:blue", "phase": "tab:purple", "gyro": "tab:green",
+                  "hybrid": "tab:red"}
+LEVEL_MARKERS = {"none": "s", "low": "o", "moderate": "^", "extreme": "v"}
+
+
+def stabilization_plots(rows, out_dir, suffix="", title_note=""):
+    rows = [r for r in rows if method(r) and num(r.get("stab_residual_rms_px")) is not None]
+    if not rows:
+        return
+    methods = []
+    for r in rows:
+        if method(r) not in methods:
+            methods.append(method(r))
+    by_level = any(r.get("jitter.level") for r in rows)
+    key = (lambda r: r.get("jitter.level") or "") if by_level else (lambda r: r["part"])
+    conditions = []
+    for r in rows:
+        if key(r) not in conditions:
+            conditions.append(key(r))
+    markers = {c: LEVEL_MARKERS.get(c, "os^vDP*"[i % 7]) for i, c in enumerate(conditions)}
+    fig, axes = plt.subplots(1, len(ALGOS), figsize=(12, 4.8), sharey=True)
+    for ax, (a, label, _) in zip(axes, ALGOS):
+        for i, m in enumerate(methods):
+            colour = METHOD_COLOURS.get(m, "C%d" % i)
+            sel = [r for r in rows if method(r) == m and num(r.get(a + "_tracking_fraction")) is not None]
+            if not sel:
+                continue
+            ax.scatter([num(r["stab_residual_rms_px"]) for r in sel], [num(r[a + "_tracking_fraction"]) for r in sel],
+                       s=12, color=colour, alpha=0.35, linewidths=0)
+            mx, my = [], []
+            for c in conditions:
+                cs = [r for r in sel if key(r) == c]
+                if not cs:
+                    continue
+                mx.append(sum(num(r["stab_residual_rms_px"]) for r in cs) / len(cs))
+                my.append(sum(num(r[a + "_tracking_fraction"]) for r in cs) / len(cs))
+                ax.plot([mx[-1]], [my[-1]], linestyle="none", marker=markers[c], markersize=8, color=colour,
+                        markeredgecolor="k", markeredgewidth=0.5)
+            ax.plot(mx, my, color=colour, linewidth=1, label=m)
+        ax.axhline(0.5, color="k", linestyle=":", linewidth=1)
+        ax.set_xlabel("residual motion after compensation, RMS [px/frame]")
+        ax.set_ylabel("tracking fraction")
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_title(label + title_note)
+    # Colour: the method (lines join its conditions); marker: the jitter condition (or part).
+    handles, labels = axes[0].get_legend_handles_labels()
+    for c in conditions:
+        handles.append(plt.Line2D([], [], linestyle="none", marker=markers[c], color="w", markeredgecolor="k",
+                                  markersize=8))
+        labels.append(c)
+    fig.legend(handles, labels, loc="lower center", ncol=min(len(labels), 9), fontsize="small", numpoints=1)
+    fig.suptitle("Tracking vs residual motion per compensation method")
+    save(fig, out_dir, "tracking_vs_residual" + suffix + ".png", rect=(0, 0.07, 1, 1))
+
+
 def geometry_plots(rows, out_dir, suffix="", title_note="", marks=()):
+    if any(method(r) for r in rows):
+        geometry_by_method_plots(rows, out_dir, suffix, title_note, marks)
+        return
     parts = sorted({r["part"] for r in rows})
     ranges = {}
     for p in parts:
@@ -172,6 +239,81 @@ def geometry_plots(rows, out_dir, suffix="", title_note="", marks=()):
     save(fig, out_dir, "detection_probability" + suffix + ".png")
 
 
+def ordered(values):
+    out = []
+    for v in values:
+        if v not in out:
+            out.append(v)
+    return out
+
+
+def geometry_by_method_plots(rows, out_dir, suffix="", title_note="", marks=()):
+    """Parts (engagements) x stabilization.method: one panel per part, the methods along x,
+    both algorithms side by side; the paper's marks keyed "part method" (report.h:
+    GeometryLabel)."""
+    parts = ordered(r["part"] for r in rows)
+    methods = ordered(method(r) for r in rows)
+    ranges, runs = {}, {}
+    for p in parts:
+        for m in methods:
+            sel = [r for r in rows if r["part"] == p and method(r) == m]
+            for a, _, _ in ALGOS:
+                runs[(p, m, a)] = sum(1 for r in sel if r.get(a + "_frames_in_view"))
+                ranges[(p, m, a)] = [v for v in (num(r.get(a + "_detection_range_m")) for r in sel) if v is not None]
+    if not any(ranges.values()):
+        return
+    fig, axes = plt.subplots(1, len(parts), figsize=(max(6.4, 3.6 * len(parts)), 4.6), sharey=True,
+                             squeeze=False)
+    shown = set()
+    for ax, p in zip(axes[0], parts):
+        for k, (a, _, colour) in enumerate(ALGOS):
+            offset = (k - (len(ALGOS) - 1) / 2) * 0.36
+            xs = {p + " " + m: i + offset for i, m in enumerate(methods)}
+            data = [(i + offset, ranges[(p, m, a)]) for i, m in enumerate(methods) if ranges[(p, m, a)]]
+            if data:
+                bp = ax.boxplot([v for _, v in data], positions=[x for x, _ in data], widths=0.3,
+                                patch_artist=True, manage_ticks=False,
+                                medianprops=dict(color=colour, linewidth=2))
+                for b in bp["boxes"]:
+                    b.set_facecolor(colour)
+                    b.set_alpha(0.35)
+            mark_paper(ax, marks, xs, a, "geometry", shown)
+        ax.set_xticks(range(len(methods)))
+        ax.set_xticklabels(methods)
+        ax.set_xlim(-0.6, len(methods) - 0.4)
+        ax.set_xlabel("stabilization.method")
+        ax.set_title(p + title_note)
+    axes[0][0].set_ylabel("detection range [m]")
+    handles = [matplotlib.patches.Patch(facecolor=c, alpha=0.6, label=lb) for _, lb, c in ALGOS]
+    for ax in axes[0]:
+        for h, lb in zip(*ax.get_legend_handles_labels()):
+            if lb not in [x.get_label() for x in handles]:
+                handles.append(h)
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize="small", numpoints=1)
+    fig.suptitle("Detection range per engagement, compensation method and algorithm")
+    save(fig, out_dir, "detection_range" + suffix + ".png", rect=(0, 0.07, 1, 1))
+    fig, axes = plt.subplots(1, len(parts), figsize=(max(6.4, 3.6 * len(parts)), 4.4), sharey=True,
+                             squeeze=False)
+    top = max(max(v) for v in ranges.values() if v)
+    grid = [top * i / 100 for i in range(101)]
+    for ax, p in zip(axes[0], parts):
+        for i, m in enumerate(methods):
+            for (a, label, _), style in zip(ALGOS, ["-", "--"]):
+                n = runs[(p, m, a)]
+                if n == 0:
+                    continue
+                v = ranges[(p, m, a)]
+                ax.plot(grid, [sum(1 for x in v if x >= g) / n for g in grid], linestyle=style,
+                        color=METHOD_COLOURS.get(m, "C%d" % i), label=f"{m} {a}")
+        ax.set_xlabel("range [m]")
+        ax.set_ylim(-0.02, 1.02)
+        ax.set_title(p + title_note)
+    axes[0][0].set_ylabel("P(detected at this range or farther)")
+    axes[0][-1].legend(fontsize="x-small", ncol=2)
+    fig.suptitle("Probability of detection vs range per engagement and compensation method")
+    save(fig, out_dir, "detection_probability" + suffix + ".png")
+
+
 def main():
     path, out_dir, sections = sys.argv[1], sys.argv[2], sys.argv[3].split(",")
     with open(path, newline="") as f:
@@ -192,6 +334,8 @@ def main():
         group_marks = [m for m in marks if m["target_value"] == tv]
         if "jitter" in sections:
             jitter_plots(group, out_dir, suffix, note, group_marks)
+        if "stabilization" in sections:
+            stabilization_plots(group, out_dir, suffix, note)
         if "geometry" in sections:
             geometry_plots(group, out_dir, suffix, note, group_marks)
 
