@@ -10,7 +10,10 @@
 // TDSNR/FDSNR/ΔDSNR columns (hmm_mean_tdsnr_db, hmm_mean_fdsnr_db, hmm_mean_delta_dsnr_db,
 // hmm_detection_delta_dsnr_db), whose P values now floor at the uniform prior
 // (eval.hmm_min_value uniform, docs/metrics.md). Compared cell by cell, no other cell of
-// the earlier cases changed. Text and integer
+// the earlier cases changed. Then regenerated once more for the likelihood table
+// retrained on scenes no reported comparison uses (docs/validation.md): only hmm_*
+// columns moved (ranges, tracking, false alarms, ΔDSNR), no viterbi_* or stab_* cell.
+// Text and integer
 // cells must match exactly; other numbers to 1e-9 relative, so that a host whose
 // vector width differs from the one the rows came from (the HMM promises agreement to
 // a float tolerance, not bits) does not fail on the last digits of a ΔDSNR. On the host
