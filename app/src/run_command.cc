@@ -175,18 +175,17 @@ int RunCommand(const std::vector<std::string>& args) {
           "eval.target_value " + baseline_pt, *path);
     }
     // Recorded since issue 13; a summary without it used the posterior floor.
-    const std::string baseline_min =
-        j.contains("eval") && j["eval"].contains("hmm_min_value") &&
-                j["eval"]["hmm_min_value"].is_string()
-            ? j["eval"]["hmm_min_value"].get<std::string>()
-            : "floor";
+    const std::string baseline_min = j.contains("eval") && j["eval"].contains("hmm_min_value") &&
+                                             j["eval"]["hmm_min_value"].is_string()
+                                         ? j["eval"]["hmm_min_value"].get<std::string>()
+                                         : "floor";
     const std::string run_min = eval::HmmMinValueName(config.eval.hmm_min_value);
     if (baseline_min != run_min) {
-      throw Error("the baseline's HMM ΔDSNR clips the posterior at the " + baseline_min +
-                      ", this run's at the " + run_min +
-                      "; rerun the baseline with this daasim or set eval.hmm_min_value: " +
-                      baseline_min,
-                  "eval.hmm_min_value " + baseline_min, *path);
+      throw Error(
+          "the baseline's HMM ΔDSNR clips the posterior at the " + baseline_min +
+              ", this run's at the " + run_min +
+              "; rerun the baseline with this daasim or set eval.hmm_min_value: " + baseline_min,
+          "eval.hmm_min_value " + baseline_min, *path);
     }
     options.baseline_delta_dsnr_hmm_db = BaselineDelta(j, "hmm", *path);
     options.baseline_delta_dsnr_viterbi_db = BaselineDelta(j, "viterbi", *path);

@@ -1,7 +1,9 @@
 // gcc 12 flags AVX-512 intrinsics' internal "undefined" operands inside Eigen as
-// maybe-uninitialized once inlined at -O3 (a false positive located in the header).
+// maybe-uninitialized once inlined at -O3, and as uninitialized at the ASan build's -O1
+// (false positives located in the header).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <Eigen/LU>

@@ -64,7 +64,7 @@ struct ImageMethodConfig {
   // The result is the mean of the votes within this of the median (Lucas-Kanade ones when
   // there are 3 or more): tighter than inlier_px, so parallax tails do not pull it.
   double average_px = 0.5;
-  int min_support = 6;        // fewer agreeing features + templates: no estimate
+  int min_support = 6;               // fewer agreeing features + templates: no estimate
   double min_inlier_fraction = 0.4;  // fewer agreeing: "estimates disagree", no estimate
   void Validate(std::string_view where = "stabilization.image") const;
 };
