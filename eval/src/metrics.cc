@@ -29,6 +29,10 @@ const char* TargetValueName(EvalConfig::TargetValue value) {
   return value == EvalConfig::TargetValue::kPeak ? "peak" : "mean";
 }
 
+const char* ViterbiMapName(EvalConfig::ViterbiMap value) {
+  return value == EvalConfig::ViterbiMap::kNms ? "nms" : "dmax";
+}
+
 const char* HmmMinValueName(EvalConfig::HmmMinValue value) {
   return value == EvalConfig::HmmMinValue::kUniform ? "uniform" : "floor";
 }

@@ -42,6 +42,9 @@ eval::Estimate ViterbiDetector::estimate() const {
 
 eval::FrameScore ViterbiDetector::Score(const eval::TruthSample& truth,
                                         const eval::EvalConfig& config) const {
+  if (config.viterbi_map == eval::EvalConfig::ViterbiMap::kNms) {
+    return eval::ScoreFrame(filter_.suppressed(), truth, estimate(), threshold_, config);
+  }
   return eval::ScoreFrame(
       eval::ScoredMap<uint16_t>{filter_.dmax_state(), detector::kViterbiStateScale,
                                 filter_.dmax_row_sums(), filter_.dmax_row_maxima()},

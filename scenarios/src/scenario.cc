@@ -386,6 +386,10 @@ Schema<eval::EvalConfig> EvalSchema() {
           {eval::HmmMinValueName(E::HmmMinValue::kUniform), E::HmmMinValue::kUniform}},
          "lowest HMM posterior value P_T/P_N/P_F see: the posterior floor, or the uniform prior "
          "1/N (below it counts as 1/N)");
+  s.Enum("viterbi_map", &E::viterbi_map,
+         {{eval::ViterbiMapName(E::ViterbiMap::kDmax), E::ViterbiMap::kDmax},
+          {eval::ViterbiMapName(E::ViterbiMap::kNms), E::ViterbiMap::kNms}},
+         "Viterbi map scored: D_max, or D_max after non-maximum suppression");
   return s;
 }
 

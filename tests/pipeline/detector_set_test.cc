@@ -41,6 +41,39 @@ TEST(DetectorSetTest, ConcurrentSteppingMatchesSerialBitForBit) {
   EXPECT_GT(tracked, 15);
 }
 
+// eval.viterbi_map nms scores D_max after non-maximum suppression: the target's peak
+// survives it (it is a local maximum), the non-target mean can only fall, and the
+// highest non-target value cannot rise.
+TEST(DetectorSetTest, ViterbiNmsMapKeepsTheTargetPeakAndLowersTheBackground) {
+  DetectorSetConfig config;
+  config.hmm = false;
+  DetectorSet set(config, detector::LikelihoodTable::Default());
+  SyntheticSequenceConfig sc;
+  sc.frames = 30;
+  SyntheticSequence seq(sc);
+  Image8 frame, cmo;
+  eval::EvalConfig dmax, nms;
+  nms.viterbi_map = eval::EvalConfig::ViterbiMap::kNms;
+  int compared = 0;
+  for (int k = 0; seq.Next(&frame); ++k) {
+    detector::Cmo(frame, &cmo, detector::CmoConfig{});
+    set.Step(cmo);
+    if (k < 10) continue;
+    eval::TruthSample truth;
+    truth.frame = k;
+    truth.centre = seq.TargetAt(k);
+    truth.in_view = true;
+    const eval::FrameScore a = set.at(0).Score(truth, dmax), b = set.at(0).Score(truth, nms);
+    EXPECT_LT(b.p_n, a.p_n) << k;
+    EXPECT_LE(b.p_f, a.p_f) << k;
+    if (a.tracked) {
+      EXPECT_EQ(b.target_peak, a.target_peak) << k;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 10);
+}
+
 TEST(DetectorSetTest, HoldsOnlyTheDetectorsAskedForWithTheirThresholds) {
   DetectorSetConfig c;
   c.hmm = false;

@@ -31,8 +31,14 @@ struct EvalConfig {
   // an arbitrary constant, not by the data), or the floor itself (no clipping).
   enum class HmmMinValue { kFloor, kUniform };
   HmmMinValue hmm_min_value = HmmMinValue::kUniform;
+  // The Viterbi map scored: D_max, the filter's output (the default), or D_max after the
+  // non-maximum suppression the paper applies "to the output" (docs/metrics.md, item 4.3).
+  enum class ViterbiMap { kDmax, kNms };
+  ViterbiMap viterbi_map = ViterbiMap::kDmax;
   void Validate() const;
 };
+// The scenario spelling of a ViterbiMap (eval.viterbi_map: dmax | nms).
+const char* ViterbiMapName(EvalConfig::ViterbiMap value);
 // The scenario spelling of a TargetValue (eval.target_value: mean | peak).
 const char* TargetValueName(EvalConfig::TargetValue value);
 // The scenario spelling of an HmmMinValue (eval.hmm_min_value: floor | uniform).
