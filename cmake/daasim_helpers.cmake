@@ -15,6 +15,12 @@ if(DAASIM_SANITIZE)
   # scenarios/src/scenario.cc (hundreds of Schema<T> lambdas in std::function) at -O2 -g,
   # ~104 s with these. Reports keep full file:line stacks; Debug builds keep -O0.
   target_compile_options(daasim_options INTERFACE $<$<NOT:$<CONFIG:Debug>>:-O1>)
+  # At -O1 GCC 12 reports Eigen's AVX-512 packet code (rotations, 3x3 inverses) as
+  # (maybe-)uninitialised: false positives inside the headers. The release build keeps
+  # both warnings as errors for our own code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(daasim_options INTERFACE -Wno-maybe-uninitialized -Wno-uninitialized)
+  endif()
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(daasim_options INTERFACE -fno-var-tracking-assignments)
   endif()
