@@ -79,6 +79,7 @@ class FrameReader {
     if (!source_->Next(&d->frame)) return false;
     const auto t1 = Clock::now();
     d->stage.applied = false;
+    d->stage.seconds = 0;
     if (stabilization_.method != stabilize::Method::kNone) {
       if (!stabilizer_) {
         // Translation methods need only the image centre; footage has no focal length.
@@ -88,14 +89,10 @@ class FrameReader {
         k.cy = 0.5 * (d->frame.height() - 1);
         stabilizer_ = std::make_unique<stabilize::Stabilizer>(stabilization_, k);
       }
-      d->stage.result = stabilizer_->Process(d->frame, nullptr, &d->stage.frame, &d->stage.valid);
-      stabilize::ErodeValid(d->stage.valid, cmo_.length - 1, &d->stage.detect_mask);
-      d->stage.applied = true;
+      Stabilize(*stabilizer_, d->frame, nullptr, cmo_, &d->stage);
     }
     const auto t2 = Clock::now();
-    d->stage.seconds = Seconds(t1, t2);
-    detector::Cmo(d->stage.applied ? d->stage.frame : d->frame, &d->cmo, cmo_);
-    if (d->stage.applied) MaskCmo(d->stage.detect_mask, &d->cmo);
+    CmoOfStage(d->frame, d->stage, cmo_, &d->cmo);
     d->decode_s = Seconds(t0, t1);
     d->cmo_s = Seconds(t2, Clock::now());
     return true;

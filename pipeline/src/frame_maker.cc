@@ -46,6 +46,22 @@ void MaskCmo(const Image8& detect_mask, Image8* cmo) {
   for (size_t i = 0; i < n; ++i) c[i] = m[i] ? c[i] : 0;
 }
 
+void Stabilize(stabilize::Stabilizer& stabilizer, const Image8& frame, const Eigen::Matrix3d* gyro,
+               const detector::CmoConfig& cmo_config, StabilizedStage* stage) {
+  const auto t0 = Clock::now();
+  stage->result = stabilizer.Process(frame, gyro, &stage->frame, &stage->valid);
+  // CMO reads length - 1 pixels around each output pixel (close, then open).
+  stabilize::ErodeValid(stage->valid, cmo_config.length - 1, &stage->detect_mask);
+  stage->applied = true;
+  stage->seconds = Seconds(t0, Clock::now());
+}
+
+void CmoOfStage(const Image8& frame, const StabilizedStage& stage,
+                const detector::CmoConfig& cmo_config, Image8* cmo) {
+  detector::Cmo(stage.applied ? stage.frame : frame, cmo, cmo_config);
+  if (stage.applied) MaskCmo(stage.detect_mask, cmo);
+}
+
 FrameMaker::~FrameMaker() = default;
 
 void FrameMaker::Make(int k, sim::FrameTruth* truth, Image8* image, Image8* cmo, double* sim_s,
@@ -73,17 +89,10 @@ void FrameMaker::Make(int k, sim::FrameTruth* truth, Image8* image, Image8* cmo,
     if (k != last_stabilized_ + 1) stabilizer_->Reset();
     last_stabilized_ = k;
     const Eigen::Matrix3d* gyro = t.motion.valid ? &t.motion.gyro_R_prev_cur : nullptr;
-    stage.result = stabilizer_->Process(*image, gyro, &stage.frame, &stage.valid);
-    // CMO reads length - 1 pixels around each output pixel (close, then open).
-    stabilize::ErodeValid(stage.valid, config_.detector.cmo.length - 1, &stage.detect_mask);
-    stage.applied = true;
+    Stabilize(*stabilizer_, *image, gyro, config_.detector.cmo, &stage);
   }
   auto t2s = Clock::now();
-  stage.seconds = Seconds(t2, t2s);
-  if (cmo && image) {
-    detector::Cmo(stage.applied ? stage.frame : *image, cmo, config_.detector.cmo);
-    if (stage.applied) MaskCmo(stage.detect_mask, cmo);
-  }
+  if (cmo && image) CmoOfStage(*image, stage, config_.detector.cmo, cmo);
   auto t3 = Clock::now();
   if (truth) *truth = t;
   if (sim_s) *sim_s = Seconds(t0, t1);

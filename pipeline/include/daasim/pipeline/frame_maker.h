@@ -8,6 +8,7 @@
 #include <string>
 
 #include "daasim/core/image.h"
+#include "daasim/detector/cmo.h"
 #include "daasim/render/renderer.h"
 #include "daasim/scenarios/scenario.h"
 #include "daasim/sim/simulation.h"
@@ -72,5 +73,14 @@ class FrameMaker {
 stabilize::PinholeIntrinsics ToPinhole(const sim::CameraIntrinsics& k);
 // Zeroes the CMO output wherever detect_mask is 0.
 void MaskCmo(const Image8& detect_mask, Image8* cmo);
+// The stage between a frame and the detectors, for `run` (FrameMaker) and `detect` alike:
+// stabilise `frame` (gyro may be null) into `stage`, with the valid mask eroded by CMO's
+// footprint as the detectors' mask; stage->seconds is its time.
+void Stabilize(stabilize::Stabilizer& stabilizer, const Image8& frame, const Eigen::Matrix3d* gyro,
+               const detector::CmoConfig& cmo_config, StabilizedStage* stage);
+// CMO of the frame the detectors see: the stabilised one, zeroed off its valid area, when
+// the stage was applied; `frame` otherwise.
+void CmoOfStage(const Image8& frame, const StabilizedStage& stage,
+                const detector::CmoConfig& cmo_config, Image8* cmo);
 
 }  // namespace daasim::pipeline
