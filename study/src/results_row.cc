@@ -1,5 +1,6 @@
 #include "daasim/study/results_row.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <type_traits>
@@ -27,6 +28,21 @@ size_t StabilizationFigureCount() {
   return n;
 }
 
+size_t DaaFigureCount() {
+  size_t n = 0;
+  DaaFigures f;
+  VisitDaaFigures(f, [&n](const char*, const auto&) { ++n; });
+  return n;
+}
+
+std::vector<std::string> DaaColumns() {
+  std::vector<std::string> t;
+  DaaFigures f;
+  VisitDaaFigures(f,
+                  [&](const char* name, const auto&) { t.push_back(std::string("daa_") + name); });
+  return t;
+}
+
 // The header's tail after the varied keys: "frames", every algorithm's figures and the
 // stabilisation stage's.
 std::vector<std::string> TailColumns() {
@@ -44,6 +60,21 @@ std::vector<std::string> TailColumns() {
 
 std::string Number(double v) { return scenarios::FormatDouble(v); }
 
+// One figure's cell: bools as 0/1, optionals empty when unset.
+template <class T>
+void AppendCell(const T& v, std::string* s) {
+  *s += ',';
+  if constexpr (std::is_same_v<T, bool>) {
+    *s += v ? "1" : "0";
+  } else if constexpr (std::is_same_v<T, int>) {
+    *s += std::to_string(v);
+  } else if constexpr (std::is_same_v<T, double>) {
+    *s += Number(v);
+  } else {
+    if (v) *s += Number(*v);
+  }
+}
+
 // Strict parses: the whole cell, no spaces or signs that the writer never writes.
 template <class Int>
 bool ParseInt(const std::string& s, Int* out) {
@@ -54,6 +85,26 @@ bool ParseInt(const std::string& s, Int* out) {
 bool ParseFinite(const std::string& s, double* out) {
   const auto r = std::from_chars(s.data(), s.data() + s.size(), *out);
   return !s.empty() && r.ec == std::errc() && r.ptr == s.data() + s.size() && std::isfinite(*out);
+}
+
+// Parses one figure's cell; the message on failure, or empty.
+template <class T>
+std::string ParseCell(const std::string& cell, T* v) {
+  if constexpr (std::is_same_v<T, bool>) {
+    if (cell != "0" && cell != "1") return "expected 0 or 1";
+    *v = cell == "1";
+  } else if constexpr (std::is_same_v<T, int>) {
+    if (!ParseInt(cell, v)) return "expected a whole number";
+  } else if constexpr (std::is_same_v<T, double>) {
+    if (!ParseFinite(cell, v)) return "expected a finite number";
+  } else {
+    if (!cell.empty()) {
+      double x = 0;
+      if (!ParseFinite(cell, &x)) return "expected a finite number or nothing";
+      *v = x;
+    }
+  }
+  return "";
 }
 
 }  // namespace
@@ -102,13 +153,19 @@ std::vector<std::string> SplitCsvLine(const std::string& line) {
   return cells;
 }
 
-ResultsSchema::ResultsSchema(std::vector<std::string> varied)
+ResultsSchema::ResultsSchema(std::vector<std::string> varied, bool daa)
     : varied_(std::move(varied)),
+      daa_(daa),
       columns_(kHead + varied_.size() + 1 + std::size(kAlgorithms) * FiguresPerAlgorithm() +
-               StabilizationFigureCount()) {}
+               StabilizationFigureCount() + (daa ? DaaFigureCount() : 0)) {}
 
 ResultsSchema ResultsSchema::FromHeader(const std::string& line, const std::string& where) {
-  const std::vector<std::string> cells = SplitCsvLine(line);
+  std::vector<std::string> cells = SplitCsvLine(line);
+  const std::vector<std::string> daa_tail = DaaColumns();
+  const bool daa = cells.size() >= daa_tail.size() &&
+                   std::equal(daa_tail.begin(), daa_tail.end(),
+                              cells.end() - static_cast<long>(daa_tail.size()));
+  if (daa) cells.resize(cells.size() - daa_tail.size());
   const std::vector<std::string> tail = TailColumns();
   bool ok = cells.size() >= kHead + tail.size();
   for (size_t i = 0; ok && i < kHead; ++i) ok = cells[i] == kFixedHead[i];
@@ -118,8 +175,9 @@ ResultsSchema ResultsSchema::FromHeader(const std::string& line, const std::stri
     throw Error("not a results.csv header (expected case,part,seed,status,error,...,frames,...)",
                 line.substr(0, 40), where);
   }
-  return ResultsSchema(std::vector<std::string>(cells.begin() + kHead,
-                                                cells.end() - static_cast<long>(tail.size())));
+  return ResultsSchema(
+      std::vector<std::string>(cells.begin() + kHead, cells.end() - static_cast<long>(tail.size())),
+      daa);
 }
 
 int ResultsSchema::VariedIndex(const std::string& key) const {
@@ -145,6 +203,9 @@ std::string ResultsSchema::Header() const {
   for (const char* c : kFixedHead) cell(c);
   for (const auto& c : varied_) cell(CsvCell(c));
   for (const auto& c : TailColumns()) cell(c);
+  if (daa_) {
+    for (const auto& c : DaaColumns()) cell(c);
+  }
   return h;
 }
 
@@ -170,28 +231,18 @@ std::string ResultsSchema::FormatRow(const ResultRow& row) const {
       s.append(FiguresPerAlgorithm(), ',');
       continue;
     }
-    VisitFigures(*algo, [&s](const char*, const auto& v) {
-      using T = std::decay_t<decltype(v)>;
-      s += ',';
-      if constexpr (std::is_same_v<T, bool>) {
-        s += v ? "1" : "0";
-      } else if constexpr (std::is_same_v<T, int>) {
-        s += std::to_string(v);
-      } else if constexpr (std::is_same_v<T, double>) {
-        s += Number(v);
-      } else {
-        if (v) s += Number(*v);
-      }
-    });
+    VisitFigures(*algo, [&s](const char*, const auto& v) { AppendCell(v, &s); });
   }
   if (!row.ok()) {
-    s.append(StabilizationFigureCount(), ',');
+    s.append(StabilizationFigureCount() + (daa_ ? DaaFigureCount() : 0), ',');
     return s;
   }
-  VisitStabilizationFigures(row.stabilization, [&s](const char*, const auto& v) {
-    s += ',';
-    if (v) s += Number(*v);
-  });
+  VisitStabilizationFigures(row.stabilization,
+                            [&s](const char*, const auto& v) { AppendCell(v, &s); });
+  if (daa_) {
+    if (!row.daa) throw std::logic_error("a closed-loop sweep's ok row has no daa figures");
+    VisitDaaFigures(*row.daa, [&s](const char*, const auto& v) { AppendCell(v, &s); });
+  }
   return s;
 }
 
@@ -204,10 +255,13 @@ ResultRow ResultsSchema::ParseRow(const std::string& line, const std::string& wh
                 line.substr(0, 40), where);
   }
   auto bad = [&](size_t c, const std::string& what) {
-    const std::string name = c < kHead ? kFixedHead[c]
-                             : c < kHead + varied_.size()
-                                 ? varied_[c - kHead]
-                                 : TailColumns()[c - kHead - varied_.size()];
+    std::vector<std::string> tail = TailColumns();
+    if (daa_) {
+      for (auto& d : DaaColumns()) tail.push_back(std::move(d));
+    }
+    const std::string name = c < kHead                    ? kFixedHead[c]
+                             : c < kHead + varied_.size() ? varied_[c - kHead]
+                                                          : tail[c - kHead - varied_.size()];
     return Error("results column " + name + ": " + what, cells[c].substr(0, 40), where);
   };
   ResultRow r;
@@ -241,34 +295,25 @@ ResultRow ResultsSchema::ParseRow(const std::string& line, const std::string& wh
     algo.emplace();
     size_t at = first;
     VisitFigures(*algo, [&](const char*, auto& v) {
-      using T = std::decay_t<decltype(v)>;
-      const std::string& cell = cells[at];
-      if constexpr (std::is_same_v<T, bool>) {
-        if (cell != "0" && cell != "1") throw bad(at, "expected 0 or 1");
-        v = cell == "1";
-      } else if constexpr (std::is_same_v<T, int>) {
-        if (!ParseInt(cell, &v)) throw bad(at, "expected a whole number");
-      } else if constexpr (std::is_same_v<T, double>) {
-        if (!ParseFinite(cell, &v)) throw bad(at, "expected a finite number");
-      } else {
-        if (!cell.empty()) {
-          double x = 0;
-          if (!ParseFinite(cell, &x)) throw bad(at, "expected a finite number or nothing");
-          v = x;
-        }
-      }
+      const std::string why = ParseCell(cells[at], &v);
+      if (!why.empty()) throw bad(at, why);
       ++at;
     });
   }
   VisitStabilizationFigures(r.stabilization, [&](const char*, std::optional<double>& v) {
-    const std::string& cell = cells[c];
-    if (!cell.empty()) {
-      double x = 0;
-      if (!ParseFinite(cell, &x)) throw bad(c, "expected a finite number or nothing");
-      v = x;
-    }
+    const std::string why = ParseCell(cells[c], &v);
+    if (!why.empty()) throw bad(c, why);
     ++c;
   });
+  if (daa_) {
+    r.daa.emplace();
+    VisitDaaFigures(*r.daa, [&](const char*, auto& v) {
+      const std::string why = ParseCell(cells[c], &v);
+      if (!why.empty()) throw bad(c, why);
+      ++c;
+    });
+    if (!(r.daa->weight > 0)) throw bad(c - DaaFigureCount(), "a weight must be > 0");
+  }
   return r;
 }
 

@@ -137,6 +137,49 @@ void ExpectRefused(const std::string& line, const std::string& what) {
   }
 }
 
+TEST(ResultsRowTest, ClosedLoopColumnsRoundTripAndAreFoundFromTheHeader) {
+  const ResultsSchema schema({"encounter_model.sample"}, /*daa=*/true);
+  EXPECT_TRUE(schema.daa());
+  EXPECT_THAT(schema.Header(), EndsWith(",daa_bearing_rms_mrad,daa_bearing_rate_rms_mradps"));
+  const ResultsSchema read = ResultsSchema::FromHeader(schema.Header(), "results.csv:1");
+  EXPECT_TRUE(read.daa());
+  EXPECT_EQ(read.varied(), std::vector<std::string>{"encounter_model.sample"});
+  EXPECT_FALSE(ResultsSchema::FromHeader(kSchema.Header(), "results.csv:1").daa());
+
+  ResultRow r = OkRow();
+  r.values = {"17"};
+  DaaFigures d;
+  d.weight = 0.125;
+  d.nmac_unequipped = true;
+  d.lowc_do365_equipped = true;
+  d.min_hsep_equipped_m = 812.5;
+  d.alert_time_s = 31.2;
+  d.alert_lead_nmac_s = 8.8;
+  d.confirmed_tracks = 2;
+  r.daa = d;
+  const std::string line = schema.FormatRow(r);
+  const ResultRow back = read.ParseRow(line, "results.csv:2");
+  ASSERT_TRUE(back.daa);
+  EXPECT_EQ(back.daa->weight, 0.125);
+  EXPECT_TRUE(back.daa->nmac_unequipped);
+  EXPECT_FALSE(back.daa->nmac_equipped);
+  EXPECT_TRUE(back.daa->lowc_do365_equipped);
+  EXPECT_EQ(back.daa->alert_lead_nmac_s, 8.8);
+  EXPECT_FALSE(back.daa->alert_lead_cpa_s);
+  EXPECT_EQ(back.daa->confirmed_tracks, 2);
+  EXPECT_EQ(schema.FormatRow(back), line);
+
+  // A weight of zero would drop the encounter from every estimate without a word.
+  r.daa->weight = 0;
+  try {
+    read.ParseRow(schema.FormatRow(r), "results.csv:3");
+    FAIL() << "a zero weight was read";
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("results.csv:3"));
+    EXPECT_THAT(e.what(), HasSubstr("daa_weight"));
+  }
+}
+
 TEST(ResultsRowTest, RefusesDamagedRowsNamingFileAndLine) {
   const std::string good = kSchema.FormatRow(OkRow());
   ExpectRefused(good.substr(0, good.size() - 1), "cells, the header");

@@ -73,6 +73,53 @@ void VisitStabilizationFigures(Figures& f, Fn&& fn) {
   fn("raw_rms_px", f.raw_rms_px);
 }
 
+// The closed loop's figures (docs/daa.md) for sweeps whose cases fly it (daa.enabled):
+// the paired outcome of the encounter flown equipped (the detector, tracker, alerting
+// and avoidance in the loop) and unequipped (the same encounter and seed, no manoeuvre).
+// Lead times are from the first corrective alert to the event of the *unequipped* run
+// it was meant to prevent (positive: the alert came first). Columns "daa_" + name.
+struct DaaFigures {
+  double weight = 1;  // importance-sampling weight of the encounter (1 without)
+  bool nmac_unequipped = false, nmac_equipped = false;
+  bool lowc_astm_unequipped = false, lowc_astm_equipped = false;
+  bool lowc_do365_unequipped = false, lowc_do365_equipped = false;
+  double min_hsep_unequipped_m = 0, min_vsep_unequipped_m = 0;
+  double min_hsep_equipped_m = 0, min_vsep_equipped_m = 0;
+  std::optional<double> alert_time_s, alert_lead_cpa_s, alert_lead_nmac_s, alert_lead_lowc_astm_s,
+      alert_lead_lowc_do365_s, manoeuvre_start_s;
+  int confirmed_tracks = 0, false_tracks = 0;
+  std::optional<double> first_declaration_range_m, confirm_range_m, time_to_confirm_s,
+      bearing_rms_mrad, bearing_rate_rms_mradps;
+};
+
+template <class Figures, class Fn>
+void VisitDaaFigures(Figures& f, Fn&& fn) {
+  fn("weight", f.weight);
+  fn("nmac_unequipped", f.nmac_unequipped);
+  fn("nmac_equipped", f.nmac_equipped);
+  fn("lowc_astm_unequipped", f.lowc_astm_unequipped);
+  fn("lowc_astm_equipped", f.lowc_astm_equipped);
+  fn("lowc_do365_unequipped", f.lowc_do365_unequipped);
+  fn("lowc_do365_equipped", f.lowc_do365_equipped);
+  fn("min_hsep_unequipped_m", f.min_hsep_unequipped_m);
+  fn("min_vsep_unequipped_m", f.min_vsep_unequipped_m);
+  fn("min_hsep_equipped_m", f.min_hsep_equipped_m);
+  fn("min_vsep_equipped_m", f.min_vsep_equipped_m);
+  fn("alert_time_s", f.alert_time_s);
+  fn("alert_lead_cpa_s", f.alert_lead_cpa_s);
+  fn("alert_lead_nmac_s", f.alert_lead_nmac_s);
+  fn("alert_lead_lowc_astm_s", f.alert_lead_lowc_astm_s);
+  fn("alert_lead_lowc_do365_s", f.alert_lead_lowc_do365_s);
+  fn("manoeuvre_start_s", f.manoeuvre_start_s);
+  fn("confirmed_tracks", f.confirmed_tracks);
+  fn("false_tracks", f.false_tracks);
+  fn("first_declaration_range_m", f.first_declaration_range_m);
+  fn("confirm_range_m", f.confirm_range_m);
+  fn("time_to_confirm_s", f.time_to_confirm_s);
+  fn("bearing_rms_mrad", f.bearing_rms_mrad);
+  fn("bearing_rate_rms_mradps", f.bearing_rate_rms_mradps);
+}
+
 struct ResultRow {
   int index = 0;
   std::string part;
@@ -84,18 +131,21 @@ struct ResultRow {
   // Per kAlgorithms entry; empty for an algorithm the case did not run, and in failed rows.
   std::optional<AlgorithmFigures> algorithms[2];
   StabilizationFigures stabilization;  // ok rows
+  std::optional<DaaFigures> daa;       // ok rows of a closed-loop sweep (ResultsSchema::daa)
   bool ok() const { return status == CaseStatus::kOk; }
 };
 
-// The columns of one sweep's results.csv: the fixed ones around its varied keys.
+// The columns of one sweep's results.csv: the fixed ones around its varied keys, and the
+// closed loop's "daa_" columns at the end when its cases fly it.
 class ResultsSchema {
  public:
-  explicit ResultsSchema(std::vector<std::string> varied);
+  explicit ResultsSchema(std::vector<std::string> varied, bool daa = false);
   // Reads results.csv's first line; throws daasim::Error naming `where` (file:line) when it
   // is not a results header.
   static ResultsSchema FromHeader(const std::string& line, const std::string& where);
 
   const std::vector<std::string>& varied() const { return varied_; }
+  bool daa() const { return daa_; }
   // Index into ResultRow::values of a varied key, or -1.
   int VariedIndex(const std::string& key) const;
   // The row's value of a varied key; nullopt when the sweep does not vary it.
@@ -112,6 +162,7 @@ class ResultsSchema {
 
  private:
   std::vector<std::string> varied_;
+  bool daa_ = false;
   size_t columns_ = 0;
 };
 
