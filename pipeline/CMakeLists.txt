@@ -4,7 +4,7 @@ daasim_embed_script(plots/run_plots.py kRunPlotsScript run_plots_script.h)
 
 daasim_add_module(pipeline
   SOURCES src/engagement_view.cc src/frame_maker.cc src/frame_source.cc
-          src/synthetic_sequence.cc src/detector_set.cc src/run.cc src/run_outputs.cc
+          src/synthetic_sequence.cc src/detector_set.cc src/external_detector.cc src/run.cc src/run_outputs.cc
           src/detect.cc src/plots.cc src/groundtruth.cc src/json_file.cc src/float_map.cc
           src/stabilization_stats.cc
   DEPS daasim::core daasim::sim daasim::render daasim::detector daasim::eval

@@ -146,6 +146,7 @@ int CalibrateCommand(const std::vector<std::string>& args) {
   // Both thresholds, whichever algorithms the scenario runs.
   pipeline::DetectorSetConfig detectors_config = pipeline::DetectorSetConfigOf(config);
   detectors_config.hmm = detectors_config.viterbi = true;
+  detectors_config.external.reset();  // calibrates the built-in two only
   pipeline::DetectorSet detectors(detectors_config, pipeline::LoadLikelihoodTable(config));
   pipeline::FrameMaker maker(config, false);
   DAASIM_REQUIRE(maker.frames() > settle, "--settle", settle,

@@ -184,7 +184,10 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
     prof.stabilize_s += d->stage.seconds;
     prof.cmo_s += d->cmo_s;
     const auto t0 = Clock::now();
-    detectors.Step(d->cmo, d->stage.applied ? &d->stage.detect_mask : nullptr);
+    DetectorInput in{d->cmo, d->stage.applied ? &d->stage.detect_mask : nullptr};
+    in.frame = d->stage.applied ? &d->stage.frame : &d->frame;
+    in.index = k;  // footage has no clock: t_s stays 0
+    detectors.Step(in);
     const auto t1 = Clock::now();
     prof.filters_s += Seconds(t0, t1);
     for (int i = 0; i < detectors.size(); ++i) {

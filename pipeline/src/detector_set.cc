@@ -1,8 +1,10 @@
 #include "daasim/pipeline/detector_set.h"
 
 #include <chrono>
+#include <exception>
 #include <filesystem>
 
+#include "daasim/pipeline/external_detector.h"
 #include "daasim/scenarios/scenario.h"
 
 namespace daasim::pipeline {
@@ -60,10 +62,38 @@ detector::LikelihoodTable LoadLikelihoodTable(const scenarios::ScenarioConfig& c
   return detector::LikelihoodTable::Load(p.string());
 }
 
+std::vector<std::string> ResolveCommand(const std::vector<std::string>& command,
+                                        const std::string& dir) {
+  std::vector<std::string> out = command;
+  for (size_t i = 0; i < out.size(); ++i) {
+    const std::filesystem::path p(out[i]);
+    if (out[i].empty() || p.is_absolute()) continue;
+    const std::filesystem::path there = std::filesystem::path(dir) / p;
+    std::error_code ec;
+    const bool resolve = i == 0 ? out[i].find('/') != std::string::npos
+                                : std::filesystem::is_regular_file(there, ec);
+    if (resolve) out[i] = there.string();
+  }
+  return out;
+}
+
 DetectorSetConfig DetectorSetConfigOf(const scenarios::ScenarioConfig& config) {
   DetectorSetConfig c;
-  c.hmm = config.detector.algorithms != scenarios::Algorithms::kViterbi;
-  c.viterbi = config.detector.algorithms != scenarios::Algorithms::kHmm;
+  c.hmm = scenarios::RunsHmm(config.detector.algorithms);
+  c.viterbi = scenarios::RunsViterbi(config.detector.algorithms);
+  if (scenarios::RunsExternal(config.detector.algorithms)) {
+    const scenarios::ExternalDetectorSettings& x = config.detector.external;
+    ExternalDetectorConfig e;
+    e.command = ResolveCommand(x.command, config.source_dir);
+    e.input = x.input == scenarios::ExternalDetectorSettings::Input::kCmo
+                  ? ExternalDetectorConfig::Input::kCmo
+                  : ExternalDetectorConfig::Input::kFrame;
+    e.timeout_s = x.timeout_s;
+    e.startup_timeout_s = x.startup_timeout_s;
+    e.threshold = x.threshold;
+    e.name = x.name;
+    c.external = e;
+  }
   c.hmm_config = config.detector.hmm;
   c.viterbi_config = config.detector.viterbi;
   c.hmm_threshold = config.detector.hmm_threshold;
@@ -82,6 +112,7 @@ DetectorSet::DetectorSet(const DetectorSetConfig& config, const detector::Likeli
     c.num_threads = config.threads_per_detector;
     detectors_.push_back(std::make_unique<ViterbiDetector>(c, config.viterbi_threshold));
   }
+  if (config.external) detectors_.push_back(std::make_unique<ExternalDetector>(*config.external));
   last_step_s_.assign(detectors_.size(), 0.0);
   if (config.concurrent && detectors_.size() > 1) {
     pool_ = std::make_unique<WorkerPool>(static_cast<int>(detectors_.size()));
@@ -96,14 +127,32 @@ const Detector* DetectorSet::Find(const std::string& name) const {
 }
 
 void DetectorSet::Step(const Image8& cmo, const Image8* valid) {
+  DetectorInput in{cmo, valid};
+  in.index = steps_;
+  Step(in);
+}
+
+void DetectorSet::Step(const DetectorInput& in) {
+  ++steps_;
   auto step_one = [&](int i) {
     const auto t0 = std::chrono::steady_clock::now();
-    detectors_[static_cast<size_t>(i)]->Step(cmo, valid);
+    detectors_[static_cast<size_t>(i)]->Step(in);
     last_step_s_[static_cast<size_t>(i)] =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
   if (pool_) {
-    pool_->ParallelForEach(size(), step_one);
+    // A detector's error (the external one's) ends the frame on the calling thread.
+    std::vector<std::exception_ptr> errors(detectors_.size());
+    pool_->ParallelForEach(size(), [&](int i) {
+      try {
+        step_one(i);
+      } catch (...) {
+        errors[static_cast<size_t>(i)] = std::current_exception();
+      }
+    });
+    for (const std::exception_ptr& e : errors) {
+      if (e) std::rethrow_exception(e);
+    }
   } else {
     for (int i = 0; i < size(); ++i) step_one(i);
   }

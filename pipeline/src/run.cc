@@ -184,6 +184,11 @@ struct EngagementRun::Impl {
     result.hmm.threshold = config.detector.hmm_threshold;
     result.viterbi.enabled = detectors.Find("viterbi") != nullptr;
     result.viterbi.threshold = config.detector.viterbi_threshold;
+    for (int i = 0; i < detectors.size(); ++i) {
+      const Detector& d = detectors.at(i);
+      if (d.name() == "hmm" || d.name() == "viterbi") continue;
+      result.others.push_back({d.name(), {true, d.threshold(), {}}});
+    }
     InstallInterruptHandler();
     // Inputs are open; now the outputs.
     if (!options.out_dir.empty()) {
@@ -240,11 +245,30 @@ struct EngagementRun::Impl {
   }
 
   void Detect(const FramePacket& p) {
-    detectors.Step(p.cmo, p.stage.applied ? &p.stage.detect_mask : nullptr);
+    DetectorInput in{p.cmo, p.stage.applied ? &p.stage.detect_mask : nullptr};
+    in.frame = p.stage.applied ? &p.stage.frame : &p.image;
+    in.index = p.truth.frame;
+    in.t_s = p.truth.t_s;
+    detectors.Step(in);
     for (int i = 0; i < detectors.size(); ++i) {
-      const double s = detectors.last_step_s(i);
-      (detectors.at(i).name() == "hmm" ? result.times.hmm_s : result.times.viterbi_s) += s;
+      const std::string& name = detectors.at(i).name();
+      StageTimes& t = result.times;
+      (name == "hmm"       ? t.hmm_s
+       : name == "viterbi" ? t.viterbi_s
+                           : t.external_s) += detectors.last_step_s(i);
     }
+  }
+
+  // The result slot of detector i.
+  AlgorithmResult& ResultOf(int i) {
+    const std::string& name = detectors.at(i).name();
+    if (name == "hmm") return result.hmm;
+    if (name == "viterbi") return result.viterbi;
+    for (auto& [n, a] : result.others) {
+      if (n == name) return a;
+    }
+    DAASIM_CHECK(false);
+    return result.viterbi;
   }
 
   void Score(const FramePacket& p) {
@@ -323,8 +347,7 @@ struct EngagementRun::Impl {
     result.frames = done;
     result.stabilization = stabilization_scorer.summary();
     for (int i = 0; i < detectors.size(); ++i) {
-      AlgorithmResult& a = detectors.at(i).name() == "hmm" ? result.hmm : result.viterbi;
-      a.summary = scorers[static_cast<size_t>(i)].summary();
+      ResultOf(i).summary = scorers[static_cast<size_t>(i)].summary();
     }
     if (outputs) {
       result.out_dir = outputs->Commit(RunSummaryJson(config, result, options));
@@ -378,6 +401,9 @@ nlohmann::ordered_json RunSummaryJson(const scenarios::ScenarioConfig& config,
   if (result.viterbi.enabled) {
     j["algorithms"]["viterbi"] = AlgorithmJson(
         result.viterbi, options.baseline_delta_dsnr_viterbi_db, config.sim.frame_rate_hz);
+  }
+  for (const auto& [name, a] : result.others) {
+    j["algorithms"][name] = AlgorithmJson(a, std::nullopt, config.sim.frame_rate_hz);
   }
   const StageTimes& times = result.times;
   j["timing"] = {{"wall_s", times.wall_s},

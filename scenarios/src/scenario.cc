@@ -352,10 +352,15 @@ Schema<DetectorSettings> DetectorSchema() {
   viterbi.Value("nms_radius", &detector::ViterbiConfig::nms_radius, "px",
                 "non-maximal suppression radius", Range::Between(0, 32));
   Schema<DetectorSettings> s("The detector (detector/)");
-  s.Enum(
-      "algorithms", &DetectorSettings::algorithms,
-      {{"both", Algorithms::kBoth}, {"hmm", Algorithms::kHmm}, {"viterbi", Algorithms::kViterbi}},
-      "which detectors run");
+  s.Enum("algorithms", &DetectorSettings::algorithms,
+         {{"both", Algorithms::kBoth},
+          {"hmm", Algorithms::kHmm},
+          {"viterbi", Algorithms::kViterbi},
+          {"external", Algorithms::kExternal},
+          {"hmm+external", Algorithms::kHmmExternal},
+          {"viterbi+external", Algorithms::kViterbiExternal},
+          {"all", Algorithms::kAll}},
+         "which detectors run (both: hmm and viterbi; all: both and external)");
   s.Struct("cmo", &DetectorSettings::cmo, cmo);
   s.Struct("hmm", &DetectorSettings::hmm, hmm);
   s.Value("likelihood_file", &DetectorSettings::likelihood_file, "",
@@ -365,6 +370,18 @@ Schema<DetectorSettings> DetectorSchema() {
   s.Struct("viterbi", &DetectorSettings::viterbi, viterbi);
   s.Value("viterbi_threshold", &DetectorSettings::viterbi_threshold, "",
           "operational threshold on lambda", Range::AtLeast(0));
+  using X = ExternalDetectorSettings;
+  Schema<X> ext("A user's detector program (docs/external_detector.md)");
+  ext.Strings("command", &X::command,
+              "program and arguments, no shell; relative paths: the scenario's folder");
+  ext.Enum("input", &X::input, {{"frame", X::Input::kFrame}, {"cmo", X::Input::kCmo}},
+           "what it is sent: the grey frame the CMO is taken of, or the CMO output");
+  ext.Value("timeout_s", &X::timeout_s, "s", "per-frame limit for its answer", Range::Positive());
+  ext.Value("startup_timeout_s", &X::startup_timeout_s, "s",
+            "added to the first frame's limit (program start)", Range::AtLeast(0));
+  ext.Value("threshold", &X::threshold, "", "declare when the best score exceeds this");
+  ext.Value("name", &X::name, "", "algorithm name in the outputs (not hmm or viterbi)");
+  s.Struct("external", &DetectorSettings::external, ext);
   return s;
 }
 
@@ -479,6 +496,19 @@ ScenarioConfig LoadNode(const YAML::Node& root, const std::string& name,
 
 }  // namespace
 
+bool RunsHmm(Algorithms a) {
+  return a == Algorithms::kBoth || a == Algorithms::kHmm || a == Algorithms::kHmmExternal ||
+         a == Algorithms::kAll;
+}
+bool RunsViterbi(Algorithms a) {
+  return a == Algorithms::kBoth || a == Algorithms::kViterbi || a == Algorithms::kViterbiExternal ||
+         a == Algorithms::kAll;
+}
+bool RunsExternal(Algorithms a) {
+  return a == Algorithms::kExternal || a == Algorithms::kHmmExternal ||
+         a == Algorithms::kViterbiExternal || a == Algorithms::kAll;
+}
+
 void ScenarioConfig::Validate() const {
   DAASIM_REQUIRE(!name.empty() && name.find('/') == std::string::npos, "name", name,
                  "must be a non-empty name without '/'");
@@ -490,6 +520,15 @@ void ScenarioConfig::Validate() const {
   detector.cmo.Validate();
   detector.hmm.Validate("detector.hmm");
   detector.viterbi.Validate();
+  if (RunsExternal(detector.algorithms)) {
+    DAASIM_REQUIRE(!detector.external.command.empty(), "detector.external.command", "",
+                   "detector.algorithms runs the external detector: give its command");
+    const std::string& n = detector.external.name;
+    DAASIM_REQUIRE(!n.empty() && n != "hmm" && n != "viterbi" && n != "cmo" &&
+                       n.find_first_of("/,\"\n") == std::string::npos,
+                   "detector.external.name", n,
+                   "must be a non-empty name, not hmm, viterbi or cmo, without '/', ',', '\"'");
+  }
   eval.Validate();
   DAASIM_REQUIRE(sim.camera.k1 == 0 && sim.camera.k2 == 0, "camera.k1/k2", sim.camera.k1,
                  "the renderer draws no lens distortion; keep k1 = k2 = 0 for rendered runs");

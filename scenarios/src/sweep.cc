@@ -102,6 +102,7 @@ void CheckValue(const DocRow& row, const YAML::Node& v, const std::string& where
       if (!v.IsScalar()) throw Error(what + "expected a string", NodeText(v), where);
       break;
     case ValueKind::kNumbers:
+    case ValueKind::kStrings:
     case ValueKind::kListOfMaps:
       if (!v.IsSequence()) throw Error(what + "expected a list", NodeText(v), where);
       break;

@@ -6,3 +6,8 @@ target_include_directories(pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/app
 daasim_add_test(engagement_run_test
   SOURCES engagement_run_test.cc
   DEPS daasim::pipeline LABELS e2e)
+# The external-detector protocol: fake detectors and the Python example (python3-opencv).
+daasim_add_test(external_detector_test
+  SOURCES external_detector_test.cc
+  DEPS daasim::pipeline)
+target_include_directories(external_detector_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/app)

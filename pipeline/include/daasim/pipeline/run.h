@@ -40,6 +40,7 @@ struct RunOptions {
 struct StageTimes {
   double sim_s = 0, render_s = 0, stabilize_s = 0, cmo_s = 0, hmm_s = 0, viterbi_s = 0, eval_s = 0,
          write_s = 0;
+  double external_s = 0;  // the external detector: its frames' round trips
   double wall_s = 0;
   int frames = 0;
 };
@@ -52,6 +53,8 @@ struct AlgorithmResult {
 
 struct RunResult {
   AlgorithmResult hmm, viterbi;
+  // Detectors besides these two (the external one), by name, in DetectorSet order.
+  std::vector<std::pair<std::string, AlgorithmResult>> others;
   StabilizationSummary stabilization;
   StageTimes times;
   int frames = 0;
@@ -64,7 +67,7 @@ struct RunResult {
 // saw (the stabilised one, with the truth carried through the same warp).
 struct FrameRecord {
   struct Detection {
-    std::string algorithm;  // "hmm", "viterbi"
+    std::string algorithm;  // "hmm", "viterbi", the external detector's name
     eval::Estimate estimate;
     eval::FrameScore score;
   };

@@ -17,13 +17,28 @@
 
 namespace daasim::scenarios {
 
-enum class Algorithms { kBoth, kHmm, kViterbi };
+// Which detectors run; "external" is the user's program (detector.external).
+enum class Algorithms { kBoth, kHmm, kViterbi, kExternal, kHmmExternal, kViterbiExternal, kAll };
+bool RunsHmm(Algorithms a);
+bool RunsViterbi(Algorithms a);
+bool RunsExternal(Algorithms a);
 
 struct AircraftSetup {
   std::string airframe;  // sim preset: dimensions (sim::PresetAirframeNames())
   // Shipped model name (assets/models/<name>.glb) or a .glb/.gltf path; empty: the
   // shipped model of the airframe (boomerang → uav_boomerang, cessna172, quadcopter).
   std::string model;
+};
+
+// A user's detector program in the loop (docs/external_detector.md).
+struct ExternalDetectorSettings {
+  enum class Input { kFrame, kCmo };
+  std::vector<std::string> command;  // argv, no shell; relative paths: the scenario folder
+  Input input = Input::kFrame;
+  double timeout_s = 5;           // per frame
+  double startup_timeout_s = 30;  // added to the first frame's
+  double threshold = 0.5;
+  std::string name = "external";
 };
 
 struct DetectorSettings {
@@ -37,6 +52,7 @@ struct DetectorSettings {
   double hmm_threshold = 2.0;  // operational threshold on η
   detector::ViterbiConfig viterbi;
   double viterbi_threshold = 10.0;  // operational threshold on λ
+  ExternalDetectorSettings external;
 };
 
 struct OutputSettings {

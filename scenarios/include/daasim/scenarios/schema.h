@@ -47,7 +47,17 @@ struct Range {
 
 // What a key takes; code that checks values (the sweep loader) goes by this and the typed
 // fields of DocRow, never by its display text.
-enum class ValueKind { kNumber, kInteger, kBool, kString, kEnum, kNumbers, kMap, kListOfMaps };
+enum class ValueKind {
+  kNumber,
+  kInteger,
+  kBool,
+  kString,
+  kEnum,
+  kNumbers,
+  kStrings,
+  kMap,
+  kListOfMaps
+};
 
 struct DocRow {
   std::string key, type, unit, default_value, doc;  // type: display text ("integer", "a|b")
@@ -144,6 +154,40 @@ class Schema {
                                          const std::string& path) {
       std::string s = "[";
       for (double x : Access(member, d)) s += (s.size() > 1 ? ", " : "") + FormatDouble(x);
+      rows.push_back(fp->Row(path, s + "]"));
+    };
+    fields_.push_back(f);
+    return *this;
+  }
+
+  // A list of strings (a command's arguments).
+  template <class M>
+  Schema& Strings(std::string key, M member, std::string doc) {
+    auto f = std::make_shared<Field>();
+    f->key = key;
+    f->doc = doc;
+    f->type = "list of strings";
+    f->kind = ValueKind::kStrings;
+    f->load = [member](const YAML::Node& n, T& obj, const LoadContext& ctx,
+                       const std::string& path) {
+      if (!n.IsSequence())
+        throw Error("expected a list of strings", Dump(n), Where(ctx.file, n) + ": " + path);
+      std::vector<std::string> v(n.size());
+      for (size_t i = 0; i < n.size(); ++i) {
+        v[i] =
+            ParseScalar<std::string>(n[i], ctx, path + "[" + std::to_string(i) + "]", Range::Any());
+      }
+      Access(member, obj) = std::move(v);
+    };
+    f->emit = [member](YAML::Emitter& out, const T& obj) {
+      out << YAML::Flow << YAML::BeginSeq;
+      for (const std::string& x : Access(member, obj)) out << YAML::DoubleQuoted << x;
+      out << YAML::EndSeq;
+    };
+    f->document = [member, fp = f.get()](std::vector<DocRow>& rows, const T& d,
+                                         const std::string& path) {
+      std::string s = "[";
+      for (const std::string& x : Access(member, d)) s += (s.size() > 1 ? ", " : "") + x;
       rows.push_back(fp->Row(path, s + "]"));
     };
     fields_.push_back(f);
