@@ -252,11 +252,20 @@ bool DetectorProcess::WriteAll(const char* data, size_t size, double deadline_s)
     if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK) {
       Fail("cannot write to external detector: " + std::string(std::strerror(errno)), "");
     }
-    pollfd p{to_child_, POLLOUT, 0};
-    const int r = ::poll(&p, 1, MsLeft(deadline_s));
-    if (r < 0 && errno != EINTR) Fail("poll failed: " + std::string(std::strerror(errno)), "");
+    // Also take what it says meanwhile: an answer line before it has read the frame
+    // (garbage, typically) ends the write.
+    pollfd p[2] = {{to_child_, POLLOUT, 0}, {from_child_, POLLIN, 0}};
+    const int r = ::poll(p, 2, MsLeft(deadline_s));
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) Fail("poll failed: " + std::string(std::strerror(errno)), "");
     if (r == 0) return true;  // out of time: ReadLine reports the timeout
-    if (p.revents & (POLLERR | POLLHUP)) return false;
+    if (p[1].revents & (POLLIN | POLLHUP | POLLERR)) {
+      char buf[4096];
+      const ssize_t got = ::read(from_child_, buf, sizeof(buf));
+      if (got > 0) buffer_.append(buf, static_cast<size_t>(got));
+      if (got == 0 || buffer_.find('\n') != std::string::npos) return false;
+    }
+    if (p[0].revents & (POLLERR | POLLHUP)) return false;
   }
   return true;
 }
@@ -323,10 +332,18 @@ std::vector<ExternalDetection> DetectorProcess::Exchange(int index, double t_s,
   const char* pixels = reinterpret_cast<const char*>(image.data());
   const size_t bytes = static_cast<size_t>(width_) * static_cast<size_t>(height_);
   if (!WriteAll(head.data(), head.size(), deadline) || !WriteAll(pixels, bytes, deadline)) {
-    // Refused: read what it said before it went (its stdout's end names the exit).
-    const double drain = Now() + 1.0;
-    ReadLine(drain, index);
-    FailEnded(index);
+    // Refused: what it said before it went names the problem (garbage, another frame);
+    // else its stdout's end names the exit.
+    const std::string said = ReadLine(Now() + 1.0, index);
+    try {
+      ParseExternalAnswer(said, index, width_, height_, command_[0]);
+    } catch (const Error&) {
+      failed_ = true;
+      Stop(true);
+      throw;
+    }
+    Fail("external detector answered frame " + std::to_string(index) + " before reading all of it",
+         said);
   }
   const std::string line = ReadLine(deadline, index);
   try {

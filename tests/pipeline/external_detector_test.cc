@@ -115,24 +115,51 @@ TEST(ParseExternalAnswerTest, ReadsDetectionsAndRejectsEverythingElse) {
   }
 }
 
-TEST(DetectorProcessTest, GarbageIsAnErrorQuotingTheLine) {
-  DetectorProcess p(Sh("echo 'hello, detector'; exec sleep 10"), 5, 0);
-  const Failure f = ExchangeFailure(&p, 0, Dot(16, 8, 2, 3));
-  EXPECT_NE(f.what.find("answer for frame 0"), std::string::npos) << f.what;
-  EXPECT_NE(f.what.find("(got hello, detector)"), std::string::npos) << f.what;
-  EXPECT_LT(f.seconds, 2.0);
-  ExpectReaped(p.pid() > 0 ? p.pid() : 0);
-}
-
-TEST(DetectorProcessTest, AnEarlyExitIsAnErrorNamingTheStatus) {
-  DetectorProcess p(Sh("exit 3"), 5, 0);
+// Frame 0 sent to the fake `script` fails with a message holding `expected`, and the
+// process is reaped.
+Failure FirstFrameFailure(const std::string& script, double timeout_s,
+                          const std::string& expected) {
+  DetectorProcess p(Sh(script), timeout_s, 0);
   const long long pid = p.pid();
   const Failure f = ExchangeFailure(&p, 0, Dot(16, 8, 2, 3));
-  EXPECT_NE(f.what.find("exited with status 3 before answering frame 0"), std::string::npos)
-      << f.what;
+  EXPECT_NE(f.what.find(expected), std::string::npos) << f.what;
   ExpectReaped(pid);
   // Later frames fail at once, naming the earlier failure.
   EXPECT_THROW(p.Exchange(1, 0.0, Dot(16, 8, 2, 3)), Error);
+  return f;
+}
+
+TEST(DetectorProcessTest, GarbageIsAnErrorQuotingTheLine) {
+  const Failure f =
+      FirstFrameFailure("echo 'hello, detector'; exec sleep 10", 5, "answer for frame 0");
+  EXPECT_NE(f.what.find("(got hello, detector)"), std::string::npos) << f.what;
+  EXPECT_LT(f.seconds, 2.0);
+}
+
+TEST(DetectorProcessTest, GarbageBeforeReadingALargeFrameIsStillAGarbageError) {
+  // It never reads: the write of 640x480 bytes stalls until the line arrives.
+  DetectorProcess p(Sh("echo 'garbage here'; exec sleep 10"), 5, 0);
+  const Failure f = ExchangeFailure(&p, 0, Dot(640, 480, 2, 3));
+  EXPECT_NE(f.what.find("(got garbage here)"), std::string::npos) << f.what;
+  EXPECT_LT(f.seconds, 2.0);
+}
+
+TEST(DetectorProcessTest, AnEarlyExitIsAnErrorNamingTheStatus) {
+  FirstFrameFailure("exit 3", 5, "exited with status 3 before answering frame 0");
+}
+
+TEST(DetectorProcessTest, ASignalIsAnErrorNamingIt) {
+  FirstFrameFailure("kill -9 $$", 5, "killed by signal 9");
+}
+
+TEST(DetectorProcessTest, AHangIsATimeoutWithinItsLimit) {
+  const Failure f = FirstFrameFailure("exec sleep 30", 0.3, "did not answer frame 0 within 0.3 s");
+  EXPECT_GE(f.seconds, 0.3);
+  EXPECT_LT(f.seconds, 1.3);
+}
+
+TEST(DetectorProcessTest, AnAnswerForAnotherFrameIsAnError) {
+  FirstFrameFailure("echo '7 0'; exec sleep 10", 5, "answered for frame 7 when sent frame 0");
 }
 
 TEST(DetectorProcessTest, ExitingAfterSomeFramesWithoutReadingALargeFrameDoesNotKillDaasim) {
@@ -145,30 +172,6 @@ TEST(DetectorProcessTest, ExitingAfterSomeFramesWithoutReadingALargeFrameDoesNot
   EXPECT_NE(f.what.find("exited with status 0 before answering frame 1"), std::string::npos)
       << f.what;
   ExpectReaped(pid);
-}
-
-TEST(DetectorProcessTest, ASignalIsAnErrorNamingIt) {
-  DetectorProcess p(Sh("kill -9 $$"), 5, 0);
-  const long long pid = p.pid();
-  const Failure f = ExchangeFailure(&p, 0, Dot(16, 8, 2, 3));
-  EXPECT_NE(f.what.find("killed by signal 9"), std::string::npos) << f.what;
-  ExpectReaped(pid);
-}
-
-TEST(DetectorProcessTest, AHangIsATimeoutWithinItsLimit) {
-  DetectorProcess p(Sh("exec sleep 30"), 0.3, 0);
-  const long long pid = p.pid();
-  const Failure f = ExchangeFailure(&p, 0, Dot(16, 8, 2, 3));
-  EXPECT_NE(f.what.find("did not answer frame 0 within 0.3 s"), std::string::npos) << f.what;
-  EXPECT_GE(f.seconds, 0.3);
-  EXPECT_LT(f.seconds, 1.3);
-  ExpectReaped(pid);
-}
-
-TEST(DetectorProcessTest, AnAnswerForAnotherFrameIsAnError) {
-  DetectorProcess p(Sh("echo '7 0'; exec sleep 10"), 5, 0);
-  const Failure f = ExchangeFailure(&p, 0, Dot(16, 8, 2, 3));
-  EXPECT_NE(f.what.find("answered for frame 7 when sent frame 0"), std::string::npos) << f.what;
 }
 
 TEST(DetectorProcessTest, AMissingProgramIsAnError) {
