@@ -61,6 +61,42 @@ BENCHMARK(BM_BareFrame)->Unit(benchmark::kMillisecond);
 void BM_FullFrame(benchmark::State& state) { Run(state, FullView()); }
 BENCHMARK(BM_FullFrame)->Unit(benchmark::kMillisecond);
 
+// The opt-in scene models on the same frame (ratio to BM_FullFrame in the same run):
+// land cover; the analytic sky with the sun (and its disc and glare) in view; cumulus;
+// all three with the aircraft's specular term (scenarios/library/farmland_sunlit.yaml).
+void BM_FullFrameLandcover(benchmark::State& state) {
+  View v = FullView();
+  v.terrain.style = TerrainStyle::kLandcover;
+  Run(state, v);
+}
+BENCHMARK(BM_FullFrameLandcover)->Unit(benchmark::kMillisecond);
+
+View SunInView(View v) {
+  v.sky.model = SkyModel::kAnalytic;
+  v.sun.azimuth_deg = 10;
+  v.sun.elevation_deg = 8;
+  return v;
+}
+
+void BM_FullFrameAnalyticSky(benchmark::State& state) { Run(state, SunInView(FullView())); }
+BENCHMARK(BM_FullFrameAnalyticSky)->Unit(benchmark::kMillisecond);
+
+void BM_FullFrameCumulus(benchmark::State& state) {
+  View v = FullView();
+  v.clouds[0].style = CloudStyle::kCumulus;
+  Run(state, v);
+}
+BENCHMARK(BM_FullFrameCumulus)->Unit(benchmark::kMillisecond);
+
+void BM_FullFrameNewScene(benchmark::State& state) {
+  View v = SunInView(FullView());
+  v.terrain.style = TerrainStyle::kLandcover;
+  v.clouds[0].style = CloudStyle::kCumulus;
+  v.aircraft.specular = 0.6;
+  Run(state, v);
+}
+BENCHMARK(BM_FullFrameNewScene)->Unit(benchmark::kMillisecond);
+
 // The same frame with its rows shared by two threads (RendererOptions::threads). Wall
 // time is the figure (UseRealTime); it only drops when the second core is free.
 void BM_FullFrameTwoThreads(benchmark::State& state) {

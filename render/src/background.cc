@@ -12,14 +12,7 @@ namespace daasim::render::internal {
 namespace {
 
 // Integer finaliser shared by the terrain's field hash and the sensor noise.
-inline uint32_t Mix(uint32_t h) {
-  h ^= h >> 16;
-  h *= 0x7FEB352Du;
-  h ^= h >> 15;
-  h *= 0x846CA68Bu;
-  h ^= h >> 16;
-  return h;
-}
+inline uint32_t Mix(uint32_t h) { return Mix32(h); }
 
 // Uniform in [0, 1) from two lattice indices.
 inline float Hash(int i, int j, uint32_t salt, uint32_t seed) {
@@ -31,6 +24,22 @@ inline float Clamp01(float x) { return std::min(std::max(x, 0.0f), 1.0f); }
 inline float Mixf(float a, float b, float t) { return a + (b - a) * t; }
 // Keeps a coordinate inside int range before floor → int (far hits are faded anyway).
 inline float Bounded(float x) { return std::min(std::max(x, -1.0e9f), 1.0e9f); }
+
+// Bilinear tap of the packed periodic RG8 cloud texture at texel coordinates (s, t)
+// (texel centres at i + 0.5 … already subtracted): noise values in [0, 1].
+inline void CloudTap(const uint32_t* tex, float s, float t, float* nr, float* ng) {
+  constexpr int N = kCloudTexSize;
+  const float fs = std::floor(s), ft = std::floor(t);
+  const int i0 = int(fs) & (N - 1), j0 = int(ft) & (N - 1), j1 = (j0 + 1) & (N - 1);
+  const float ws = s - fs, wt = t - ft;
+  const uint32_t a = tex[j0 * N + i0], b = tex[j1 * N + i0];
+  const float r00 = float(int(a & 0xFF)), g00 = float(int((a >> 8) & 0xFF));
+  const float r10 = float(int((a >> 16) & 0xFF)), g10 = float(int(a >> 24));
+  const float r01 = float(int(b & 0xFF)), g01 = float(int((b >> 8) & 0xFF));
+  const float r11 = float(int((b >> 16) & 0xFF)), g11 = float(int(b >> 24));
+  *nr = Mixf(Mixf(r00, r10, ws), Mixf(r01, r11, ws), wt) * (1.0f / 255.0f);
+  *ng = Mixf(Mixf(g00, g10, ws), Mixf(g01, g11, ws), wt) * (1.0f / 255.0f);
+}
 
 // Approximately normal: the sum of four uniform bytes (exact mean and variance, tails cut
 // at ±3.46σ) of a counter-based hash of (pixel index, key).
@@ -80,6 +89,8 @@ void BackgroundSample::Prepare(const View& view, const glm::dmat3& R_WC,
   inv_glow_ = float(1.0 / (1.0 - std::cos(DegToRad(s.sun_glow_width_deg))));
   side_ = float(s.sun_side);
   beta_ = view.atmosphere.ExtinctionPerM();
+  analytic_ = s.model == SkyModel::kAnalytic;
+  if (analytic_) perez_.Set(s, sun);
 
   const Terrain& t = view.terrain;
   terrain_ = t.enabled ? (t.curved_earth ? 2 : 1) : 0;
@@ -93,6 +104,9 @@ void BackgroundSample::Prepare(const View& view, const glm::dmat3& R_WC,
   const double f = std::sqrt(k.fx * k.fy);
   pix_angle_ = float(1.0 / f);
   seed_ = uint32_t(Rng::DeriveSeed(view.scene_seed, 7));
+  landcover_ = t.style == TerrainStyle::kLandcover;
+  lc_gain_ = float(2.0 * t.field_contrast);
+  if (landcover_ && (lc_.seed != seed_ || lc_.field_s != field_)) lc_.Set(field_, seed_);
   const double h = std::max(view.p_WC.z - t.ground_z_m, 1e-3);
   double sin_h = 0, dist_h = 1e12;
   if (t.curved_earth) {
@@ -127,6 +141,9 @@ void BackgroundSample::Prepare(const View& view, const glm::dmat3& R_WC,
     l.inv_2soft = float(1.0 / (2.0 * c.softness));
     l.contrast = float(c.contrast);
     l.fade_scale = float(1.0 / c.feature_size_m);
+    l.cumulus = c.style == CloudStyle::kCumulus;
+    l.base = float(1.0 - c.base_darkening);
+    l.edge = float(c.edge_brightness);
   }
   tex_ = cloud_tex.data();
 
@@ -149,6 +166,33 @@ void BackgroundSample::Prepare(const View& view, const glm::dmat3& R_WC,
       corner_z[vi] = d.z;
     }
   const bool ground = terrain_ > 0 && above_ground_;
+  // Sun disc and glare (analytic sky): the cells within their reach of the sun's image.
+  sun_cell_.assign(static_cast<size_t>(gx_) * gy_, 0);
+  if (analytic_) {
+    disc_r_ = float(0.5 * DegToRad(s.sun_disc_deg));
+    disc_L_ = float(s.sun_disc_radiance);
+    disc_ramp_ = ramp_inv_;
+    glare_ = float(s.glare);
+    inv_glare_w_ = float(1.0 / DegToRad(s.glare_width_deg));
+    // Reach: where the glare has fallen below 1e-4 (or the disc's edge ramp ends).
+    const double reach =
+        std::max(double(disc_r_) + 2.0 * ramp / f,
+                 glare_ > 1e-4f ? std::log(double(glare_) / 1e-4) / inv_glare_w_ : 0.0);
+    const glm::dvec3 sc = glm::transpose(R_WC) * sun;
+    if (sc.z > std::cos(std::min(reach + 0.9, 1.5))) {
+      for (int j = 0; j < gy_; ++j)
+        for (int i = 0; i < gx_; ++i) {
+          // Smallest angle from the sun to the cell: its centre's angle less the half
+          // diagonal's (the cell is small against a radian).
+          const double u = (i + 0.5) * kCellPx - 0.5, v = (j + 0.5) * kCellPx - 0.5;
+          const glm::dvec3 d =
+              glm::normalize(glm::dvec3((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0));
+          const double ang = std::acos(std::clamp(glm::dot(d, sc), -1.0, 1.0));
+          const double half_diag = 0.75 * kCellPx / std::min(k.fx, k.fy);
+          sun_cell_[static_cast<size_t>(j) * gx_ + i] = ang - half_diag < reach ? 1 : 0;
+        }
+    }
+  }
   const double margin = 2.0 / f, half_ramp = 0.5 * ramp / f;
   const double up = std::max(0.0, sin_h + half_ramp) + margin, down = sin_h - half_ramp - margin;
   region_.resize(static_cast<size_t>(gx_) * gy_);
@@ -172,11 +216,15 @@ void BackgroundSample::Prepare(const View& view, const glm::dmat3& R_WC,
 void BackgroundSample::Terms(const glm::dvec3& d, float* out) const {
   const glm::dvec3 sun(sun_);
   const double cg = glm::dot(d, sun);
-  const double sky = sky_z_ + (sky_h_ - sky_z_) * std::exp(-std::max(d.z, 0.0) * sky_inv_e0_) +
-                     glow_ * std::exp(-(1.0 - cg) * inv_glow_) + side_ * 0.5 * (1.0 + cg);
+  double sky = sky_z_ + (sky_h_ - sky_z_) * std::exp(-std::max(d.z, 0.0) * sky_inv_e0_) +
+               glow_ * std::exp(-(1.0 - cg) * inv_glow_) + side_ * 0.5 * (1.0 + cg);
   const double l2 = d.x * d.x + d.y * d.y;
   const double ca = l2 > 1e-12 ? (d.x * sun.x + d.y * sun.y) / std::sqrt(l2) : 0.0;
-  const double air = sky_h_ + glow_ * std::exp(-(1.0 - ca) * inv_glow_) + side_ * 0.5 * (1.0 + ca);
+  double air = sky_h_ + glow_ * std::exp(-(1.0 - ca) * inv_glow_) + side_ * 0.5 * (1.0 + ca);
+  if (analytic_) {
+    sky = perez_.Radiance(d);
+    air = perez_.Horizon(ca);
+  }
   auto transmit = [&](double dist) { return beta_ > 0 ? std::exp(-beta_ * dist) : 1.0; };
   out[0] = float(sky);
   out[1] = float(air);
@@ -222,11 +270,78 @@ void BackgroundSample::Terms(const glm::dvec3& d, float* out) const {
   }
 }
 
+// The analytic sky's sun disc (radiance disc_L_, edge a ramp as wide as the horizon's)
+// and glare glare_·exp(−γ/γw), added per pixel to the sky of a span near the sun; γ from
+// sin γ = |r × s|/|r|, exact where it matters (the reach is well under 90°).
+void BackgroundSample::SunRow(const float* r0, const float* dr, int n, float* Ls) const {
+  const float sx = sun_.x, sy = sun_.y, sz = sun_.z;
+  const float rx0 = r0[0], ry0 = r0[1], rz0 = r0[2], drx = dr[0], dry = dr[1], drz = dr[2];
+  const float disc_r = disc_r_, disc_L = disc_L_, ramp = disc_ramp_, glare = glare_;
+  const float inv_w = inv_glare_w_;
+#pragma omp simd
+  for (int k = 0; k < n; ++k) {
+    const float fk = float(k);
+    const float rx = rx0 + fk * drx, ry = ry0 + fk * dry, rz = rz0 + fk * drz;
+    const float inv = 1.0f / std::sqrt(rx * rx + ry * ry + rz * rz);
+    const float cg = (rx * sx + ry * sy + rz * sz) * inv;
+    const float cx = ry * sz - rz * sy, cy = rz * sx - rx * sz, cz = rx * sy - ry * sx;
+    const float sin_g = std::sqrt(cx * cx + cy * cy + cz * cz) * inv;
+    const float g = cg > 0.0f ? std::asin(std::min(sin_g, 1.0f)) : 3.0f;
+    const float disc = Clamp01(0.5f - (g - disc_r) * ramp);
+    Ls[k] += disc_L * disc + glare * std::exp(-g * inv_w);
+  }
+}
+
+// A cumulus layer (CloudStyle::kCumulus). q: depth into the cloud from its edge (the
+// coverage threshold) in noise units over 0.12, smoothstepped. From below: the edge is
+// the sky's radiance times 1 + edge·phase (phase 0.35 + 0.65·((1 + cos γ)/2)⁴, brightest
+// looking towards the sun: the silver lining), the core the sky's times base (a dark
+// base); from above: sunlit tops 0.9·(ambient + irradiance·sun_z), a little darker at the
+// edges. Density, fade and haze as for flat layers.
+void BackgroundSample::CumulusLayer(const Layer& l, const float* r0, const float* dr,
+                                    const float* sg, const float* sky, const float* tl,
+                                    const float* dl, int n, bool terrain, float* dst) const {
+  const float t_0 = tl[0], dtr = dl[0], a_0 = tl[1], da = dl[1], f_0 = tl[2], df = dl[2];
+  const float hc = l.hc, inv_tile = l.inv_tile, off_x = l.off_x, off_y = l.off_y;
+  const float thr = l.threshold, inv_2soft = l.inv_2soft, base = l.base, edge = l.edge;
+  const float camx = cam_.x, camy = cam_.y, sx = sun_.x, sy = sun_.y, sz = sun_.z;
+  const float top = 0.9f * irr_;
+  const bool from_below = hc > 0.0f;
+  const float rx0 = r0[0], ry0 = r0[1], rz0 = r0[2], drx = dr[0], dry = dr[1], drz = dr[2];
+  const uint32_t* tex = tex_;
+  constexpr int N = kCloudTexSize;
+#pragma omp simd
+  for (int k = 0; k < n; ++k) {
+    const float fk = float(k);
+    const float rx = rx0 + fk * drx, ry = ry0 + fk * dry, rz = rz0 + fk * drz;
+    bool hit = hc * rz > 0.0f;
+    const float sc = hc / (hit ? rz : 1.0f);
+    hit = hit & !(terrain & (sg[k] > 0.0f) & (sc > sg[k]));
+    const float s = Bounded(((camx + sc * rx) * inv_tile + off_x) * N - 0.5f);
+    const float t = Bounded(((camy + sc * ry) * inv_tile + off_y) * N - 0.5f);
+    float nr, ng;
+    CloudTap(tex, s, t, &nr, &ng);
+    const float fade = f_0 + fk * df;
+    float dens = Clamp01(0.5f + (nr - thr) * inv_2soft);
+    dens = Mixf(dens, 1.0f - thr, fade);
+    float q = Clamp01((nr - thr) * (1.0f / 0.12f));
+    q = Mixf(q * q * (3.0f - 2.0f * q), 0.7f, fade);
+    const float g = Mixf(ng, 0.5f, fade);
+    const float cg = (rx * sx + ry * sy + rz * sz) / std::sqrt(rx * rx + ry * ry + rz * rz);
+    const float c2 = 0.25f * (1.0f + cg) * (1.0f + cg);
+    const float phase = 0.35f + 0.65f * c2 * c2;
+    const float below = Mixf(sky[k] * (1.0f + edge * phase), sky[k] * base * (0.8f + 0.4f * g), q);
+    const float above = top * (0.85f + 0.3f * g) * (0.8f + 0.2f * q);
+    const float lc = (from_below ? below : above) * (t_0 + fk * dtr) + (a_0 + fk * da);
+    dst[k] = Mixf(dst[k], lc, hit ? dens : 0.0f);
+  }
+}
+
 // n ≤ kCellPx pixels whose camera ray (any length) is r0 + k·dr and whose smooth terms
 // are t0 + k·dt (k = 0 .. n−1).
 template <int kRegion, bool kCurved, int kN>
 void BackgroundSample::Span(const float* r0, const float* dr, const float* t0, const float* dt,
-                            int n_any, float* L) const {
+                            int n_any, bool sun, float* L) const {
   const int n = kN > 0 ? kN : n_any;  // a constant trip count for whole cells
   alignas(64) float Ls[kCellPx], Lg[kCellPx], sg[kCellPx], cov[kCellPx], sky[kCellPx];
   constexpr bool kTerrain = kRegion != kSky;
@@ -251,6 +366,7 @@ void BackgroundSample::Span(const float* r0, const float* dr, const float* t0, c
     sky[k] = sky0 + fk * dsky;
     Ls[k] = sky[k];
   }
+  if (sun) SunRow(r0, dr, n, Ls);  // the disc and glare: on the sky, under clouds and land
   if constexpr (kTerrain) {
     alignas(64) float gxs[kCellPx], gys[kCellPx];
 #pragma omp simd
@@ -282,10 +398,22 @@ void BackgroundSample::Span(const float* r0, const float* dr, const float* t0, c
     const float far_end = far0 + float(n - 1) * dfar;
     if (far0 >= 1.0f && far_end >= 1.0f) {
       const float tone = Mixf(0.54f, 0.02f, 5.0f * inv_s);
-      const float modulated = albedo0 * (1.0f + contrast * (2.0f * tone - 1.0f));
+      const float modulated = landcover_ ? albedo0 * std::max(0.04f, 1.0f + lc_gain_ * lc_.mean)
+                                         : albedo0 * (1.0f + contrast * (2.0f * tone - 1.0f));
 #pragma omp simd
       for (int k = 0; k < n; ++k) {
         const float fk = float(k);
+        const float albedo = sg[k] > 0.0f ? modulated : albedo0;
+        Lg[k] = albedo * irr * (tt0 + fk * dtt) + (ta0 + fk * dta);
+      }
+    } else if (landcover_) {
+      const LandcoverParams& lp = lc_;
+      const float gain = lc_gain_;
+#pragma omp simd
+      for (int k = 0; k < n; ++k) {
+        const float fk = float(k);
+        const float tone = LandcoverTone(gxs[k], gys[k] * S, fp0 + fk * dfp, far0 + fk * dfar, lp);
+        const float modulated = albedo0 * std::max(0.04f, 1.0f + gain * tone);
         const float albedo = sg[k] > 0.0f ? modulated : albedo0;
         Lg[k] = albedo * irr * (tt0 + fk * dtt) + (ta0 + fk * dta);
       }
@@ -329,6 +457,10 @@ void BackgroundSample::Span(const float* r0, const float* dr, const float* t0, c
     float* dst = to_ground ? Lg : Ls;
     const float* tl = t0 + kLayerTerms0 + kPerLayer * li;
     const float* dl = dt + kLayerTerms0 + kPerLayer * li;
+    if (l.cumulus) {
+      CumulusLayer(l, r0, dr, sg, sky, tl, dl, n, kTerrain, dst);
+      continue;
+    }
     const float t_0 = tl[0], dtr = dl[0], a_0 = tl[1], da = dl[1], f_0 = tl[2], df = dl[2];
     const float hc = l.hc, inv_tile = l.inv_tile, off_x = l.off_x, off_y = l.off_y;
     const float thr = l.threshold, inv_2soft = l.inv_2soft, contrast_c = l.contrast;
@@ -344,16 +476,8 @@ void BackgroundSample::Span(const float* r0, const float* dr, const float* t0, c
       // Bilinear tap of the periodic RG8 texture (texel centres at (i + 0.5)/N).
       const float s = Bounded(((camx + sc * rx) * inv_tile + off_x) * N - 0.5f);
       const float t = Bounded(((camy + sc * ry) * inv_tile + off_y) * N - 0.5f);
-      const float fs = std::floor(s), ft = std::floor(t);
-      const int i0 = int(fs) & (N - 1), j0 = int(ft) & (N - 1), j1 = (j0 + 1) & (N - 1);
-      const float ws = s - fs, wt = t - ft;
-      const uint32_t a = tex[j0 * N + i0], b = tex[j1 * N + i0];
-      const float r00 = float(int(a & 0xFF)), g00 = float(int((a >> 8) & 0xFF));
-      const float r10 = float(int((a >> 16) & 0xFF)), g10 = float(int(a >> 24));
-      const float r01 = float(int(b & 0xFF)), g01 = float(int((b >> 8) & 0xFF));
-      const float r11 = float(int((b >> 16) & 0xFF)), g11 = float(int(b >> 24));
-      const float nr = Mixf(Mixf(r00, r10, ws), Mixf(r01, r11, ws), wt) * (1.0f / 255.0f);
-      const float ng = Mixf(Mixf(g00, g10, ws), Mixf(g01, g11, ws), wt) * (1.0f / 255.0f);
+      float nr, ng;
+      CloudTap(tex, s, t, &nr, &ng);
       // Where the pattern gets finer than a pixel it fades to its mean cover (no sparkle).
       const float fade = f_0 + fk * df;
       float dens = Clamp01(0.5f + (nr - thr) * inv_2soft);
@@ -371,11 +495,11 @@ void BackgroundSample::Span(const float* r0, const float* dr, const float* t0, c
 
 template <int kRegion, bool kCurved>
 void BackgroundSample::SpanAny(const float* r0, const float* dr, const float* t0, const float* dt,
-                               int n, float* L) const {
+                               int n, bool sun, float* L) const {
   if (n == kCellPx)
-    Span<kRegion, kCurved, kCellPx>(r0, dr, t0, dt, n, L);
+    Span<kRegion, kCurved, kCellPx>(r0, dr, t0, dt, n, sun, L);
   else
-    Span<kRegion, kCurved, 0>(r0, dr, t0, dt, n, L);
+    Span<kRegion, kCurved, 0>(r0, dr, t0, dt, n, sun, L);
 }
 
 void BackgroundSample::Row(int y, float* L) const {
@@ -408,21 +532,22 @@ void BackgroundSample::Row(int y, float* L) const {
     const glm::vec3 r0 = rrow + float(x0) * dr;
     const float r0v[3] = {r0.x, r0.y, r0.z};
     float* out = L + x0;
+    const bool sun = sun_cell_[static_cast<size_t>(j) * gx_ + i] != 0;
     switch (region_[static_cast<size_t>(j) * gx_ + i]) {
       case kSky:
-        SpanAny<kSky, false>(r0v, drv, t0, dt, n, out);
+        SpanAny<kSky, false>(r0v, drv, t0, dt, n, sun, out);
         break;
       case kGround:
         if (terrain_ == 2)
-          SpanAny<kGround, true>(r0v, drv, t0, dt, n, out);
+          SpanAny<kGround, true>(r0v, drv, t0, dt, n, sun, out);
         else
-          SpanAny<kGround, false>(r0v, drv, t0, dt, n, out);
+          SpanAny<kGround, false>(r0v, drv, t0, dt, n, sun, out);
         break;
       default:
         if (terrain_ == 2)
-          SpanAny<kMixed, true>(r0v, drv, t0, dt, n, out);
+          SpanAny<kMixed, true>(r0v, drv, t0, dt, n, sun, out);
         else
-          SpanAny<kMixed, false>(r0v, drv, t0, dt, n, out);
+          SpanAny<kMixed, false>(r0v, drv, t0, dt, n, sun, out);
         break;
     }
   }
@@ -436,11 +561,11 @@ float BackgroundSample::At(double u, double v) const {
   const float r0[3] = {float(r.x), float(r.y), float(r.z)}, dr[3] = {0, 0, 0};
   float L = 0;
   if (terrain_ == 2 && above_ground_)
-    Span<kMixed, true, 0>(r0, dr, t0, dt, 1, &L);
+    Span<kMixed, true, 0>(r0, dr, t0, dt, 1, analytic_, &L);
   else if (terrain_ == 1 && above_ground_)
-    Span<kMixed, false, 0>(r0, dr, t0, dt, 1, &L);
+    Span<kMixed, false, 0>(r0, dr, t0, dt, 1, analytic_, &L);
   else
-    Span<kSky, false, 0>(r0, dr, t0, dt, 1, &L);
+    Span<kSky, false, 0>(r0, dr, t0, dt, 1, analytic_, &L);
   return L;
 }
 

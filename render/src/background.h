@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "daasim/render/view.h"
+#include "landcover.h"
+#include "sky_model.h"
 
 namespace daasim::render::internal {
 
@@ -37,6 +39,8 @@ class BackgroundSample {
   struct Layer {  // a cloud layer, in far-to-near order
     float hc;     // altitude − camera z
     float inv_tile, off_x, off_y, threshold, inv_2soft, contrast, fade_scale;
+    bool cumulus;
+    float base, edge;  // cumulus: 1 − base_darkening, edge_brightness
   };
   // Term indices per vertex: sky, airlight, terrain (t, air·(1 − t), footprint fp, far
   // fade, 1/(2·fp)), then per layer (t, air·(1 − t), sub-pixel fade).
@@ -44,12 +48,17 @@ class BackgroundSample {
   static constexpr int kMaxTerms = kLayerTerms0 + kPerLayer * View::kMaxCloudLayers;
   int NumTerms() const { return kLayerTerms0 + kPerLayer * num_layers_; }
   void Terms(const glm::dvec3& d_unit, float* out) const;
+  // `sun`: the span is near enough to the sun for its disc and glare (analytic sky).
   template <int kRegion, bool kCurved, int kN>
-  void Span(const float* r0, const float* dr, const float* t0, const float* dt, int n,
+  void Span(const float* r0, const float* dr, const float* t0, const float* dt, int n, bool sun,
             float* L) const;
   template <int kRegion, bool kCurved>
-  void SpanAny(const float* r0, const float* dr, const float* t0, const float* dt, int n,
+  void SpanAny(const float* r0, const float* dr, const float* t0, const float* dt, int n, bool sun,
                float* L) const;
+  void SunRow(const float* r0, const float* dr, int n, float* Ls) const;
+  void CumulusLayer(const Layer& l, const float* r0, const float* dr, const float* sg,
+                    const float* sky, const float* tl, const float* dl, int n, bool terrain,
+                    float* dst) const;
 
   // Camera and scene constants.
   int width_ = 0, height_ = 0;
@@ -64,6 +73,13 @@ class BackgroundSample {
   float ground_z_ = 0, earth_r_ = 0, field_ = 250, albedo_ = 0, contrast_ = 0, irr_ = 0;
   float sin_h_ = 0, dist_h_ = 0, ramp_inv_ = 0, pix_angle_ = 0;
   uint32_t seed_ = 0;
+  bool landcover_ = false;
+  LandcoverParams lc_;
+  float lc_gain_ = 0;  // 2·field_contrast
+  // Analytic sky: the model, its sun disc (radius, radiance, edge ramp) and glare.
+  bool analytic_ = false;
+  PerezSky perez_;
+  float disc_r_ = 0, disc_L_ = 0, disc_ramp_ = 0, glare_ = 0, inv_glare_w_ = 0;
   std::array<Layer, View::kMaxCloudLayers> layers_{};
   int num_layers_ = 0;
   const uint32_t* tex_ = nullptr;
@@ -71,7 +87,8 @@ class BackgroundSample {
   int gx_ = 0, gy_ = 0;
   std::vector<float> grid_;
   std::vector<uint8_t> region_;
-  std::vector<double> corner_z_;  // set-up scratch (kept: no allocation per frame)
+  std::vector<uint8_t> sun_cell_;  // per cell: within reach of the disc or glare
+  std::vector<double> corner_z_;   // set-up scratch (kept: no allocation per frame)
 };
 
 // Unit vector towards the sun in the world frame.

@@ -288,6 +288,14 @@ struct Renderer::Impl {
     glUniform4f(kLocSkyB, float(1.0 / (1.0 - std::cos(DegToRad(k.sun_glow_width_deg)))),
                 float(k.sun_side), 0.f, 0.f);
     glUniform1f(kLocBeta, float(view.atmosphere.ExtinctionPerM()));
+    if (k.model == SkyModel::kAnalytic) {
+      PerezSky p;
+      p.Set(k, SunDirection(view.sun));
+      glUniform4f(kLocSkyP, float(p.C), float(p.D), float(p.E),
+                  float(p.scale * (1.0 + p.A * std::exp(p.B / 0.01))));
+    } else {
+      glUniform4f(kLocSkyP, 0.f, 0.f, 0.f, 0.f);
+    }
   }
 
   // Pixel homographies H_k = K·ΔR_k·K⁻¹ over the exposure (camera rotation ω in C).
@@ -458,6 +466,7 @@ struct Renderer::Impl {
     const glm::mat3 R(view.R_WC);
     glUniformMatrix3fv(kMeshR, 1, GL_FALSE, &R[0][0]);
     glUniform2f(kMeshLight, float(view.sun.ambient), float(view.sun.irradiance));
+    glUniform2f(kMeshSpec, float(view.aircraft.specular), float(view.aircraft.shininess));
     glEnable(GL_DEPTH_TEST);
     glDepthFunc(GL_LESS);
     glClearColor(0, 0, 0, 0);

@@ -8,19 +8,25 @@
 namespace daasim::render::internal {
 
 // Uniform locations of the sky + haze code the mesh program uses for its airlight.
-enum CommonLoc { kLocSunW = 0, kLocSkyA = 1, kLocSkyB = 2, kLocBeta = 3 };
+enum CommonLoc { kLocSunW = 0, kLocSkyA = 1, kLocSkyB = 2, kLocBeta = 3, kLocSkyP = 4 };
 
 inline constexpr const char* kCommonGlsl = R"(
 layout(location = 0) uniform vec3 uSunW;   // unit vector towards the sun, world
 layout(location = 1) uniform vec4 uSkyA;   // horizon L, (unused), (unused), glow
 layout(location = 2) uniform vec4 uSkyB;   // 1/(1 − cos γ0), sun-side brightening
 layout(location = 3) uniform float uBeta;  // haze extinction 3.912/V per metre
+// Analytic sky (sky_model.h) at the horizon: C, D, E, scale·(1 + A·e^(B/0.01)); scale 0:
+// the gradient sky.
+layout(location = 4) uniform vec4 uSkyP;
 
 // In-scattered airlight limit: the horizon sky in the ray's azimuth.
 float Airlight(vec3 d) {
   float l2 = dot(d.xy, d.xy);
   float cg = l2 > 1e-12 ? dot(d.xy, uSunW.xy) * inversesqrt(l2) : 0.0;
-  return uSkyA.x + uSkyA.w * exp(-(1.0 - cg) * uSkyB.x) + uSkyB.y * 0.5 * (1.0 + cg);
+  float gradient = uSkyA.x + uSkyA.w * exp(-(1.0 - cg) * uSkyB.x) + uSkyB.y * 0.5 * (1.0 + cg);
+  float perez = uSkyP.w * (1.0 + uSkyP.x * exp(uSkyP.y * acos(clamp(cg, -1.0, 1.0))) +
+                           uSkyP.z * cg * cg);
+  return uSkyP.w > 0.0 ? perez : gradient;
 }
 float HazeA(float L, float dist, float air) {
 #if HAZE
@@ -48,7 +54,8 @@ enum MeshLoc {
   kMeshScale = 13,
   kMeshSunC = 14,
   kMeshR = 15,
-  kMeshLight = 16
+  kMeshLight = 16,
+  kMeshSpec = 17
 };
 
 inline constexpr const char* kMeshVs = R"(
@@ -74,6 +81,7 @@ inline constexpr const char* kMeshFs = R"(
 layout(location = 14) uniform vec3 uSunC;   // sun direction in camera frame
 layout(location = 15) uniform mat3 uRwc;    // R_WC, for the airlight direction
 layout(location = 16) uniform vec2 uLight;  // ambient, sun irradiance
+layout(location = 17) uniform vec2 uSpec;   // Blinn-Phong strength (0: matte), shininess
 in vec3 vPosC;
 in vec3 vNrmC;
 in float vAlb;
@@ -83,6 +91,10 @@ void main() {
   vec3 v = normalize(vPosC);
   if (dot(n, v) > 0.0) n = -n;  // two-sided: thin wings are seen from both sides
   float L = vAlb * (uLight.x + uLight.y * max(dot(n, uSunC), 0.0));
+  // Sun glint: the half vector between the sun and the eye (−v); only on the lit side.
+  vec3 h = normalize(uSunC - v);
+  float spec = uLight.y * uSpec.x * pow(max(dot(n, h), 0.0), uSpec.y);
+  if (uSpec.x > 0.0 && dot(n, uSunC) > 0.0) L += spec;
   oColor = vec4(Haze(L, length(vPosC), uRwc * v), 1.0, 0.0, 1.0);  // (premultiplied L, coverage)
 }
 )";

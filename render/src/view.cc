@@ -75,6 +75,11 @@ void Sky::Validate(const std::string& where) const {
   RequireNonNegative(sun_glow, where + ".sun_glow");
   RequirePositive(sun_glow_width_deg, where + ".sun_glow_width_deg");
   RequireNonNegative(sun_side, where + ".sun_side");
+  RequireRange(turbidity, 1.7, 10, where + ".turbidity");  // Preetham's fit range
+  RequireNonNegative(sun_disc_radiance, where + ".sun_disc_radiance");
+  RequireRange(sun_disc_deg, 0.01, 10, where + ".sun_disc_deg");
+  RequireNonNegative(glare, where + ".glare");
+  RequireRange(glare_width_deg, 0.05, 20, where + ".glare_width_deg");
 }
 
 void CloudLayer::Validate(const std::string& where) const {
@@ -83,6 +88,8 @@ void CloudLayer::Validate(const std::string& where) const {
   RequireRange(contrast, -1, 1, where + ".contrast");
   RequireRange(feature_size_m, 10, 1e5, where + ".feature_size_m");
   RequireRange(softness, 0.001, 1, where + ".softness");
+  RequireRange(base_darkening, 0, 1, where + ".base_darkening");
+  RequireRange(edge_brightness, 0, 10, where + ".edge_brightness");
 }
 
 void Terrain::Validate(const std::string& where) const {
@@ -91,6 +98,11 @@ void Terrain::Validate(const std::string& where) const {
   RequireRange(field_size_m, 10, 1e4, where + ".field_size_m");
   RequireRange(mean_albedo, 0, 1, where + ".mean_albedo");
   RequireRange(field_contrast, 0, 1, where + ".field_contrast");
+}
+
+void AircraftShading::Validate(const std::string& where) const {
+  RequireRange(specular, 0, 100, where + ".specular");
+  RequireRange(shininess, 1, 10000, where + ".shininess");
 }
 
 void Atmosphere::Validate(const std::string& where) const {
@@ -141,6 +153,7 @@ void View::Validate(const std::string& where) const {
   atmosphere.Validate(where + ".atmosphere");
   sensor.Validate(where + ".sensor");
   target_model.Validate(where + ".target_model");
+  aircraft.Validate(where + ".aircraft");
 }
 
 glm::dmat3 LookRotation(const glm::dvec3& forward, const glm::dvec3& up_W) {

@@ -261,6 +261,21 @@ Schema<render::View> SceneSchema() {
             "angular width of the glow", Range::Positive());
   sky.Value("sun_side", &render::Sky::sun_side, "", "broad brightening on the sun's side",
             Range::AtLeast(0));
+  sky.Enum("model", &render::Sky::model,
+           {{"gradient", render::SkyModel::kGradient}, {"analytic", render::SkyModel::kAnalytic}},
+           "gradient (the keys above); analytic (Perez/Preetham clear sky by the sun's position, "
+           "zenith_radiance at the zenith, with sun disc and glare)");
+  sky.Value("turbidity", &render::Sky::turbidity, "", "analytic: atmospheric turbidity T",
+            Range::Between(1.7, 10));
+  sky.Value("sun_disc_radiance", &render::Sky::sun_disc_radiance, "",
+            "analytic: radiance of the sun's disc", Range::AtLeast(0));
+  sky.Value("sun_disc_deg", &render::Sky::sun_disc_deg, "deg", "analytic: the disc's diameter",
+            Range::Between(0.01, 10));
+  sky.Value("glare", &render::Sky::glare, "", "analytic: glare radiance at the sun's centre",
+            Range::AtLeast(0));
+  sky.Value("glare_width_deg", &render::Sky::glare_width_deg, "deg",
+            "analytic: angular scale of the glare's exponential fall-off",
+            Range::Between(0.05, 20));
   Schema<render::CloudLayer> cloud("A procedural cloud layer (seeded)");
   cloud.Value("altitude_m", &render::CloudLayer::altitude_m, "m", "height of the layer plane");
   cloud.Value("coverage", &render::CloudLayer::coverage, "", "0 clear .. 1 overcast", kProbability);
@@ -269,8 +284,21 @@ Schema<render::View> SceneSchema() {
   cloud.Value("feature_size_m", &render::CloudLayer::feature_size_m, "m", "typical cloud size",
               Range::Positive());
   cloud.Value("softness", &render::CloudLayer::softness, "", "edge softness", Range::Positive());
+  cloud.Enum("style", &render::CloudLayer::style,
+             {{"flat", render::CloudStyle::kFlat}, {"cumulus", render::CloudStyle::kCumulus}},
+             "flat (sky radiance x (1 + contrast)); cumulus (sunlit edges, dark bases, lit tops)");
+  cloud.Value("base_darkening", &render::CloudLayer::base_darkening, "",
+              "cumulus: the base is the sky's radiance x (1 - this)", kProbability);
+  cloud.Value("edge_brightness", &render::CloudLayer::edge_brightness, "",
+              "cumulus: sunlit edges are the sky's radiance x (1 + this x phase)",
+              Range::Between(0, 10));
   Schema<render::Terrain> terrain("Terrain below the horizon: field patchwork");
   terrain.Value("enabled", &render::Terrain::enabled, "", "draw terrain");
+  terrain.Enum(
+      "style", &render::Terrain::style,
+      {{"mosaic", render::TerrainStyle::kMosaic}, {"landcover", render::TerrainStyle::kLandcover}},
+      "mosaic (rows of fields with hedgerows); landcover (Voronoi fields, crops, woods, "
+      "water, villages, roads)");
   terrain.Value("ground_z_m", &render::Terrain::ground_z_m, "m", "ground height AMSL");
   terrain.Value("curved_earth", &render::Terrain::curved_earth, "", "horizon dip sqrt(2h/R)");
   terrain.Value("earth_radius_m", &render::Terrain::earth_radius_m, "m", "earth radius",
@@ -318,6 +346,11 @@ Schema<render::View> SceneSchema() {
                "blend band: threshold .. threshold x ratio", Range::AtLeast(1));
   target.Value("min_supersample", &render::TargetModel::min_supersample, "",
                "mesh supersampling per pixel side", Range::Between(1, 16));
+  Schema<render::AircraftShading> aircraft("Aircraft surface finish (all intruders)");
+  aircraft.Value("specular", &render::AircraftShading::specular, "",
+                 "Blinn-Phong sun glint strength (0: matte)", Range::Between(0, 100));
+  aircraft.Value("shininess", &render::AircraftShading::shininess, "",
+                 "Blinn-Phong exponent (larger: smaller, sharper glint)", Range::Between(1, 10000));
   Schema<View> s("The rendered scene (render/)");
   s.Struct("sun", &View::sun, sun);
   s.Struct("sky", &View::sky, sky);
@@ -326,6 +359,7 @@ Schema<render::View> SceneSchema() {
   s.Struct("atmosphere", &View::atmosphere, atmosphere);
   s.Struct("sensor", &View::sensor, sensor);
   s.Struct("target_model", &View::target_model, target);
+  s.Struct("aircraft", &View::aircraft, aircraft);
   return s;
 }
 

@@ -45,7 +45,17 @@ struct Sun {
 // Sky radiance (relative units: 1 ≈ full scale at unit exposure and the default gain):
 // L = Lz + (Lh − Lz)·exp(−max(sin e, 0)/sin e0) + glow·exp(−(1 − cos γ)/(1 − cos γ0))
 //     + sun_side·(1 + cos γ)/2,   e elevation, γ angle to the sun (docs/render.md).
+enum class SkyModel { kGradient, kAnalytic };
 struct Sky {
+  // kGradient: the formula above. kAnalytic: the Perez et al. (1993) sky luminance
+  // distribution with Preetham et al. (1999) coefficients for turbidity T, scaled so the
+  // zenith is zenith_radiance, plus a sun disc and glare (docs/render.md).
+  SkyModel model = SkyModel::kGradient;
+  double turbidity = 3.0;         // analytic: 1.7 (very clear) .. 10 (hazy)
+  double sun_disc_radiance = 20;  // analytic: radiance of the disc (saturates the sensor)
+  double sun_disc_deg = 0.53;     // analytic: angular diameter of the disc
+  double glare = 0.6;             // analytic: radiance added at the sun's centre
+  double glare_width_deg = 1.5;   // analytic: angular scale of the glare
   double horizon_radiance = 0.78;
   double zenith_radiance = 0.48;
   double horizon_scale_deg = 12.0;  // e0
@@ -55,17 +65,28 @@ struct Sky {
   void Validate(const std::string& where = "view.sky") const;
 };
 
+// kFlat: the layer's radiance is the sky's times (1 + contrast·...). kCumulus: lit by the
+// sun — from below, dark bases inside and bright sunlit edges (brighter towards the sun);
+// from above, sunlit tops (docs/render.md).
+enum class CloudStyle { kFlat, kCumulus };
 struct CloudLayer {
-  double altitude_m = 1500.0;   // world z of the layer plane
-  double coverage = 0.3;        // 0 clear .. 1 overcast
-  double contrast = 0.25;       // mean relative brightness vs sky behind (< 0: dark clouds)
-  double feature_size_m = 800;  // typical cloud size
-  double softness = 0.15;       // edge softness of the coverage threshold
+  CloudStyle style = CloudStyle::kFlat;
+  double base_darkening = 0.45;  // cumulus: base radiance = sky·(1 − this) deep inside
+  double edge_brightness = 0.8;  // cumulus: edge radiance = sky·(1 + this·phase)
+  double altitude_m = 1500.0;    // world z of the layer plane
+  double coverage = 0.3;         // 0 clear .. 1 overcast
+  double contrast = 0.25;        // mean relative brightness vs sky behind (< 0: dark clouds)
+  double feature_size_m = 800;   // typical cloud size
+  double softness = 0.15;        // edge softness of the coverage threshold
   void Validate(const std::string& where) const;
 };
 
+// kMosaic: rows of fields with hedgerows. kLandcover: warped Voronoi fields with crop rows,
+// pasture, woods, water, villages, hedgerows and roads, multi-scale texture (landcover.h).
+enum class TerrainStyle { kMosaic, kLandcover };
 struct Terrain {
   bool enabled = true;
+  TerrainStyle style = TerrainStyle::kMosaic;
   double ground_z_m = 0.0;   // world z of the ground
   bool curved_earth = true;  // horizon dip sqrt(2h/R) at altitude h
   double earth_radius_m = 6371000.0;
@@ -73,6 +94,14 @@ struct Terrain {
   double mean_albedo = 0.25;
   double field_contrast = 0.35;  // relative spread of field albedos
   void Validate(const std::string& where = "view.terrain") const;
+};
+
+// Aircraft surface finish: Blinn-Phong sun glint added to the diffuse term,
+// irradiance·specular·max(0, n·h)^shininess where n·s > 0 (0: matte, the default).
+struct AircraftShading {
+  double specular = 0.0;
+  double shininess = 40.0;
+  void Validate(const std::string& where = "view.aircraft") const;
 };
 
 struct Atmosphere {
@@ -135,6 +164,7 @@ struct View {
   Atmosphere atmosphere;
   Sensor sensor;
   TargetModel target_model;
+  AircraftShading aircraft;
   uint64_t scene_seed = 1;  // terrain and cloud patterns
   uint64_t noise_seed = 1;  // sensor noise stream (with frame_index)
   uint64_t frame_index = 0;
