@@ -25,6 +25,22 @@ inline float Mixf(float a, float b, float t) { return a + (b - a) * t; }
 // Keeps a coordinate inside int range before floor → int (far hits are faded anyway).
 inline float Bounded(float x) { return std::min(std::max(x, -1.0e9f), 1.0e9f); }
 
+// Where ray r meets the layer plane hc above the camera: whether it does, in front of
+// the ground hit sg (when `terrain`), and the texel coordinates (s, t) of the hit.
+struct LayerGeom {
+  float hc, camx, camy, inv_tile, off_x, off_y;
+};
+inline bool LayerHit(const LayerGeom& g, float rx, float ry, float rz, const float* sg, int k,
+                     bool terrain, float* s, float* t) {
+  constexpr int N = kCloudTexSize;
+  bool hit = g.hc * rz > 0.0f;
+  const float sc = g.hc / (hit ? rz : 1.0f);
+  if (terrain) hit = hit & !((sg[k] > 0.0f) & (sc > sg[k]));
+  *s = Bounded(((g.camx + sc * rx) * g.inv_tile + g.off_x) * N - 0.5f);
+  *t = Bounded(((g.camy + sc * ry) * g.inv_tile + g.off_y) * N - 0.5f);
+  return hit;
+}
+
 // Bilinear tap of the packed periodic RG8 cloud texture at texel coordinates (s, t)
 // (texel centres at i + 0.5 … already subtracted): noise values in [0, 1].
 inline void CloudTap(const uint32_t* tex, float s, float t, float* nr, float* ng) {
@@ -302,23 +318,19 @@ void BackgroundSample::CumulusLayer(const Layer& l, const float* r0, const float
                                     const float* sg, const float* sky, const float* tl,
                                     const float* dl, int n, bool terrain, float* dst) const {
   const float t_0 = tl[0], dtr = dl[0], a_0 = tl[1], da = dl[1], f_0 = tl[2], df = dl[2];
-  const float hc = l.hc, inv_tile = l.inv_tile, off_x = l.off_x, off_y = l.off_y;
+  const LayerGeom geom{l.hc, cam_.x, cam_.y, l.inv_tile, l.off_x, l.off_y};
   const float thr = l.threshold, inv_2soft = l.inv_2soft, base = l.base, edge = l.edge;
-  const float camx = cam_.x, camy = cam_.y, sx = sun_.x, sy = sun_.y, sz = sun_.z;
+  const float sx = sun_.x, sy = sun_.y, sz = sun_.z;
   const float top = 0.9f * irr_;
-  const bool from_below = hc > 0.0f;
+  const bool from_below = l.hc > 0.0f;
   const float rx0 = r0[0], ry0 = r0[1], rz0 = r0[2], drx = dr[0], dry = dr[1], drz = dr[2];
   const uint32_t* tex = tex_;
-  constexpr int N = kCloudTexSize;
 #pragma omp simd
   for (int k = 0; k < n; ++k) {
     const float fk = float(k);
     const float rx = rx0 + fk * drx, ry = ry0 + fk * dry, rz = rz0 + fk * drz;
-    bool hit = hc * rz > 0.0f;
-    const float sc = hc / (hit ? rz : 1.0f);
-    hit = hit & !(terrain & (sg[k] > 0.0f) & (sc > sg[k]));
-    const float s = Bounded(((camx + sc * rx) * inv_tile + off_x) * N - 0.5f);
-    const float t = Bounded(((camy + sc * ry) * inv_tile + off_y) * N - 0.5f);
+    float s, t;
+    const bool hit = LayerHit(geom, rx, ry, rz, sg, k, terrain, &s, &t);
     float nr, ng;
     CloudTap(tex, s, t, &nr, &ng);
     const float fade = f_0 + fk * df;

@@ -192,14 +192,17 @@ double MeanOver(const ImageF& img, int r0, int r1, int c0, int c1) {
   return s / ((r1 - r0) * (c1 - c0));
 }
 
-View AnalyticSkyView() {
+// Sky only (no terrain, haze or noise), analytic model, the sun at (azimuth, elevation).
+View AnalyticSkyView(double sun_azimuth_deg = 0, double sun_elevation_deg = 30,
+                     const glm::dvec3& forward = {0, 1, 0}) {
   View v = PaperView();
+  v.R_WC = LookRotation(forward);
   v.terrain.enabled = false;
   v.atmosphere.haze = false;
   v.sensor.noise = false;
   v.sky.model = SkyModel::kAnalytic;
-  v.sun.azimuth_deg = 0;
-  v.sun.elevation_deg = 30;
+  v.sun.azimuth_deg = sun_azimuth_deg;
+  v.sun.elevation_deg = sun_elevation_deg;
   return v;
 }
 
@@ -216,10 +219,7 @@ TEST(RenderAnalyticSky, BrighterTowardsTheSunAndTheHorizon) {
 }
 
 TEST(RenderAnalyticSky, SunDiscWhereTheSunIsAndHiddenByCloud) {
-  View v = AnalyticSkyView();
-  v.sun.azimuth_deg = 10;
-  v.sun.elevation_deg = 8;
-  v.R_WC = LookRotation({0, 1, 0.05});
+  View v = AnalyticSkyView(10, 8, {0, 1, 0.05});
   double u, w;
   const glm::dvec3 s(std::cos(8 * M_PI / 180) * std::sin(10 * M_PI / 180),
                      std::cos(8 * M_PI / 180) * std::cos(10 * M_PI / 180),
@@ -293,21 +293,22 @@ TEST(RenderAnalyticSky, OneSunLightsLandAndAircraft) {
   EXPECT_GT(glint(1.0), glint(0.0) + 0.3);
 }
 
-// Cumulus seen from below: brighter than the clear sky at the edges, darker in the cores.
-TEST(RenderCumulus, BrightEdgesDarkBases) {
-  View v = AnalyticSkyView();
-  v.sun.azimuth_deg = 20;
-  v.sun.elevation_deg = 35;
-  v.R_WC = LookRotation({0, 1, 0.5});
-  ImageF clear, cloudy;
-  SharedRenderer().RenderRadiance(v, &clear);
+CloudLayer Cumulus(double altitude_m, double coverage, double feature_size_m) {
   CloudLayer c;
   c.style = CloudStyle::kCumulus;
-  c.altitude_m = 1500;
-  c.coverage = 0.45;
+  c.altitude_m = altitude_m;
+  c.coverage = coverage;
   c.softness = 0.03;
-  c.feature_size_m = 500;
-  v.clouds = {c};
+  c.feature_size_m = feature_size_m;
+  return c;
+}
+
+// Cumulus seen from below: brighter than the clear sky at the edges, darker in the cores.
+TEST(RenderCumulus, BrightEdgesDarkBases) {
+  View v = AnalyticSkyView(20, 35, {0, 1, 0.5});
+  ImageF clear, cloudy;
+  SharedRenderer().RenderRadiance(v, &clear);
+  v.clouds = {Cumulus(1500, 0.45, 500)};
   SharedRenderer().RenderRadiance(v, &cloudy);
   // Cloud pixels by ratio to the clear sky; edge = within 3 px of a clear pixel, core =
   // no clear pixel within 10 px.
@@ -347,13 +348,7 @@ View FarmlandView() {
   v.sky.model = SkyModel::kAnalytic;
   v.sun.azimuth_deg = 20;
   v.sun.elevation_deg = 25;
-  CloudLayer c;
-  c.style = CloudStyle::kCumulus;
-  c.altitude_m = 1400;
-  c.coverage = 0.3;
-  c.softness = 0.03;
-  c.feature_size_m = 600;
-  v.clouds = {c};
+  v.clouds = {Cumulus(1400, 0.3, 600)};
   v.atmosphere.visibility_km = 25;
   return v;
 }
@@ -377,11 +372,8 @@ TEST(RenderLandcover, WritesPictures) {
   down.terrain.style = TerrainStyle::kMosaic;
   SharedRenderer().Render(down, &img);
   testing::WritePng(img, testing::OutPath("render_mosaic_oblique.png"));
-  View sky = AnalyticSkyView();
-  sky.sun.azimuth_deg = 15;
-  sky.sun.elevation_deg = 12;
+  View sky = AnalyticSkyView(15, 12, {0, 1, 0.12});
   sky.sensor.noise = true;
-  sky.R_WC = LookRotation({0, 1, 0.12});
   CloudLayer c = FarmlandView().clouds[0];
   c.coverage = 0.4;
   sky.clouds = {c};
