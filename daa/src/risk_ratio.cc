@@ -133,16 +133,30 @@ RiskRatioSummary SummarizeRiskRatio(std::span<const PairedOutcome> pairs,
   if (sums[kEqNmac] > 0) s.induced_share = sums[kInduced] / sums[kEqNmac];
 
   // Paired bootstrap: draw n encounters with replacement, each with both its outcomes and
-  // its weight. Only encounters with some event add to a sum, so draws of the others are
-  // skipped cheaply.
+  // its weight. Only encounters with some event (m of n) add to a sum, so the draws are
+  // made among those alone: the number of draws between two that hit one is geometric
+  // with p = m / n, and each hit is uniform among the m. Same distribution as n uniform
+  // draws, at O(m) instead of O(n) per resample.
+  std::vector<size_t> eventful;
+  for (size_t i = 0; i < n; ++i) {
+    if (flags[i]) eventful.push_back(i);
+  }
+  const double p_hit = static_cast<double>(eventful.size()) / static_cast<double>(n);
+  const double log_miss = std::log1p(-p_hit);  // -inf when every encounter has an event
+  const int last = static_cast<int>(eventful.size()) - 1;
   Rng rng(bootstrap.seed);
-  const int last = static_cast<int>(n) - 1;
   std::vector<double> rs(slots);
   for (int b = 0; b < bootstrap.resamples; ++b) {
     std::fill(rs.begin(), rs.end(), 0.0);
-    for (size_t d = 0; d < n; ++d) {
-      const size_t i = static_cast<size_t>(rng.UniformInt(0, last));
-      for (uint64_t f = flags[i]; f; f &= f - 1) rs[std::countr_zero(f)] += w[i];
+    if (!eventful.empty()) {
+      double drawn = 0;  // draws made so far, out of n
+      while (true) {
+        if (p_hit < 1) drawn += std::floor(std::log(1 - rng.Uniform()) / log_miss);  // misses
+        if (drawn >= static_cast<double>(n)) break;
+        drawn += 1;
+        const size_t i = eventful[static_cast<size_t>(rng.UniformInt(0, last))];
+        for (uint64_t f = flags[i]; f; f &= f - 1) rs[std::countr_zero(f)] += w[i];
+      }
     }
     for (Ratio& r : ratios) {
       if (rs[r.den] > 0) {

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "daasim/core/error.h"
 #include "daasim/core/rng.h"
 
@@ -27,6 +29,14 @@ EncounterOutcome Outcome(bool nmac, bool lowc_astm, bool lowc_do365,
   o.nmac = event("nmac", nmac);
   o.loss_of_well_clear = {event("astm_f3442", lowc_astm), event("do365_noncoop", lowc_do365)};
   for (const AlertTime& a : alerts) o.alert_levels.push_back(a.level);
+  return o;
+}
+
+// No well-clear volumes: only the NMAC.
+EncounterOutcome NmacOnly(bool nmac) {
+  EncounterOutcome o;
+  o.nmac.name = "nmac";
+  if (nmac) o.nmac.t_entry_s = 30.0;
   return o;
 }
 
@@ -130,7 +140,8 @@ TEST(RiskRatioTest, NoUnequippedEventIsUndefinedNotNan) {
   const RiskRatioSummary r = SummarizeRiskRatio(rare, {});
   EXPECT_EQ(*r.nmac.value, 0.0);
   EXPECT_FALSE(r.nmac.ci.has_value());
-  EXPECT_GT(r.nmac.undefined_resamples, 500);
+  // P(no draw of it in 40) = (39/40)^40 = 0.363: 726 +- 21.5 of 2000 resamples (4 sigma).
+  EXPECT_NEAR(r.nmac.undefined_resamples, 2000 * std::pow(39.0 / 40, 40), 86);
 }
 
 TEST(RiskRatioTest, TheSameSeedGivesTheSameIntervalAndAnotherSeedAnother) {
@@ -161,7 +172,7 @@ TEST(RiskRatioTest, BootstrapIntervalCoversTheTruthOnABernoulliPopulation) {
     for (PairedOutcome& p : pairs) {
       const bool uneq = rng.Uniform() < 0.3;
       const bool eq = rng.Uniform() < (uneq ? 0.2 : 0.02);
-      p = Pair(eq, uneq);
+      p = {1, NmacOnly(eq), NmacOnly(uneq)};
     }
     b.seed = static_cast<uint64_t>(rep);
     const RiskRatioSummary s = SummarizeRiskRatio(pairs, b);
