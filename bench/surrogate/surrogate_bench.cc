@@ -27,9 +27,9 @@ void BM_SampleEncounter900Frames(benchmark::State& state) {
     declared += out.back().declared;
     benchmark::DoNotOptimize(out.data());
   }
-  state.counters["encounters_per_cpu_minute"] =
-      benchmark::Counter(60.0 * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  // A rate per second of CPU time times 60 (the console appends "/s" to every rate).
+  state.counters["encounters_per_cpu_minute"] = benchmark::Counter(
+      60.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(x.size()));
   benchmark::DoNotOptimize(declared);
 }
