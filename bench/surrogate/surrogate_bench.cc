@@ -42,10 +42,13 @@ void BM_Fit100kRows(benchmark::State& state) {
   testing::SyntheticOptions opt;
   opt.runs = 334;
   const auto rows = testing::SyntheticRuns(testing::TrueModel(), opt, 5);
+  int iterations = 0;
   for (auto _ : state) {
     const SensorModel m = FitSensorModel(rows, SensorModelConfig{});
+    iterations = m.diagnostics.iterations;
     benchmark::DoNotOptimize(m.declaration.intercept);
   }
+  state.counters["newton_iterations"] = iterations;
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(rows.size()));
 }
 BENCHMARK(BM_Fit100kRows)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", bench::Min);

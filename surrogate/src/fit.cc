@@ -243,7 +243,10 @@ void FitDeclaration(const DesignRows& d, const SensorModelConfig& config, Sensor
     a(0, k + 1) = -mean[j] / sd[j];
   }
   const Eigen::VectorXd raw = a * beta;
-  const Eigen::MatrixXd cov = a * cov_std * a.transpose();
+  Eigen::MatrixXd cov = a * cov_std * a.transpose();
+  // A singular curvature (no penalty, separable rows) has no standard errors: 0 there,
+  // with converged false, rather than a non-finite number the model file cannot hold.
+  if (!cov.allFinite()) cov.setZero();
   dm.intercept = raw[0];
   dm.intercept_standard_error = std::sqrt(std::max(0.0, cov(0, 0)));
   for (Eigen::Index j = 0; j < p; ++j) {

@@ -176,6 +176,7 @@ TEST(FitSensorModelTest, SeparableDataConvergesThanksToL2) {
   const SensorModel unpenalised = FitSensorModel(rows, config);
   EXPECT_FALSE(unpenalised.diagnostics.converged);
   EXPECT_EQ(unpenalised.diagnostics.iterations, 60);
+  EXPECT_TRUE(ParseSensorModel(SensorModelToJson(unpenalised)) == unpenalised);
 }
 
 TEST(FitSensorModelTest, AllDeclaredAndNoneDeclaredConverge) {
