@@ -37,7 +37,6 @@ TEST(MeasureExtentPx, RecoversTheDiameterOfDiscs) {
       const auto got = MeasureExtentPx(img, 30, 31, cfg);
       ASSERT_TRUE(got) << d << " " << off;
       // Pixel quantisation: within 0.35 px for the smallest discs, 5 % from 7 px up.
-      // Pixel quantisation: within 0.35 px for the smallest discs, 5 % from 7 px up.
       EXPECT_NEAR(*got, d, std::max(0.35, 0.05 * d)) << d << " " << off;
     }
   }
