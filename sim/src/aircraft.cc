@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
+#include <string>
 
+#include "daasim/core/error.h"
 #include "daasim/core/units.h"
 #include "daasim/sim/frames.h"
 #include "validate.h"
@@ -183,6 +186,44 @@ void SetAttitude(const Turbulence& turbulence, AircraftState* s) {
   s->yaw_rad = WrapPi(s->heading_rad + turbulence.d_yaw_rad());
   s->pitch_rad = s->flight_path_rad + turbulence.d_pitch_rad();
   s->roll_rad = WrapPi(s->bank_rad + turbulence.d_roll_rad());
+}
+
+const FlightCommand& ScheduledFlightConfig::CommandAt(double t_s) const {
+  DAASIM_CHECK(!commands.empty());
+  // The tolerance puts an entry at a grid time on that grid step despite rounding.
+  const auto after =
+      std::upper_bound(commands.begin(), commands.end(), t_s + 1e-9,
+                       [](double t, const ScheduledCommand& c) { return t < c.t_s; });
+  return after == commands.begin() ? commands.front().command : std::prev(after)->command;
+}
+
+void ScheduledFlightConfig::Validate(std::string_view where) const {
+  using internal::Field;
+  const std::string w(where);
+  for (int i = 0; i < 3; ++i) {
+    internal::RequireFinite(w, "initial.p_W", initial.p_W[i]);
+    internal::RequireFinite(w, "initial.v_W", initial.v_W[i]);
+  }
+  internal::RequireNonNegative(w, "initial.speed_mps", initial.speed_mps);
+  internal::RequireFinite(w, "initial.heading_rad", initial.heading_rad);
+  internal::RequireFinite(w, "initial.flight_path_rad", initial.flight_path_rad);
+  internal::RequireFinite(w, "initial.turn_rate_radps", initial.turn_rate_radps);
+  internal::RequireFinite(w, "initial.bank_rad", initial.bank_rad);
+  internal::RequireNonNegative(w, "max_accel_mps2", max_accel_mps2);
+  DAASIM_REQUIRE(!commands.empty(), Field(w, "commands"), "", "must hold at least one command");
+  DAASIM_REQUIRE(commands.front().t_s == 0, Field(w, "commands[0].t_s"), commands.front().t_s,
+                 "must be 0 (the schedule starts the flight)");
+  for (size_t i = 0; i < commands.size(); ++i) {
+    const std::string c = Field(w, "commands[" + std::to_string(i) + "]");
+    internal::RequireFinite(c, "t_s", commands[i].t_s);
+    if (i > 0) {
+      DAASIM_REQUIRE(commands[i].t_s > commands[i - 1].t_s, Field(c, "t_s"), commands[i].t_s,
+                     "must be later than the previous command's t_s");
+    }
+    internal::RequireNonNegative(c, "command.speed_mps", commands[i].command.speed_mps);
+    internal::RequireFinite(c, "command.turn_rate_radps", commands[i].command.turn_rate_radps);
+    internal::RequireFinite(c, "command.climb_rate_mps", commands[i].command.climb_rate_mps);
+  }
 }
 
 }  // namespace daasim::sim

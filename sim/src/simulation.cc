@@ -30,9 +30,12 @@ void SimConfig::Validate(std::string_view where) const {
                  tti_window_s, "needs more than 1e6 history steps; use a larger step");
   if (trajectory == TrajectoryMode::kEncounter) {
     encounter.Validate(Field(where, "encounter"));
-  } else {
+  } else if (trajectory == TrajectoryMode::kWaypoints) {
     ownship_path.Validate(Field(where, "ownship_path"));
     intruder_path.Validate(Field(where, "intruder_path"));
+  } else {
+    ownship_schedule.Validate(Field(where, "ownship_schedule"));
+    intruder_schedule.Validate(Field(where, "intruder_schedule"));
   }
   ownship_airframe.Validate(Field(where, "ownship_airframe"));
   intruder_airframe.Validate(Field(where, "intruder_airframe"));
@@ -106,6 +109,11 @@ struct Simulation::Impl {
       intr_cmd = e.intruder_cmd;
       own_guide.reset();
       intr_guide.reset();
+    } else if (config.trajectory == TrajectoryMode::kSchedule) {
+      own = config.ownship_schedule.initial;
+      intr = config.intruder_schedule.initial;
+      own_guide.reset();
+      intr_guide.reset();
     } else {
       own_guide.emplace(config.ownship_path);
       intr_guide.emplace(config.intruder_path);
@@ -126,12 +134,24 @@ struct Simulation::Impl {
 
   double MaxAccel(bool ownship) const {
     if (config.trajectory == TrajectoryMode::kEncounter) return 0;
+    if (config.trajectory == TrajectoryMode::kSchedule) {
+      return ownship ? config.ownship_schedule.max_accel_mps2
+                     : config.intruder_schedule.max_accel_mps2;
+    }
     return ownship ? config.ownship_path.max_accel_mps2 : config.intruder_path.max_accel_mps2;
   }
 
+  bool scheduled() const { return config.trajectory == TrajectoryMode::kSchedule; }
+
   void Commands(FlightCommand* own_c, FlightCommand* intr_c) {
-    *own_c = own_override ? *own_override : own_guide ? own_guide->Command(own) : own_cmd;
-    *intr_c = intr_guide ? intr_guide->Command(intr) : intr_cmd;
+    const double t = step * dt_s;
+    *own_c = own_override  ? *own_override
+             : own_guide   ? own_guide->Command(own)
+             : scheduled() ? config.ownship_schedule.CommandAt(t)
+                           : own_cmd;
+    *intr_c = intr_guide    ? intr_guide->Command(intr)
+              : scheduled() ? config.intruder_schedule.CommandAt(t)
+                            : intr_cmd;
   }
 
   void AdvanceGrid(long target_step) {
@@ -140,11 +160,17 @@ struct Simulation::Impl {
         StepKinematics(*own_override, own_override_accel_mps2, dt_s, &own);
       } else if (own_guide) {
         own_guide->Step(dt_s, &own);
+      } else if (scheduled()) {
+        StepKinematics(config.ownship_schedule.CommandAt(step * dt_s),
+                       config.ownship_schedule.max_accel_mps2, dt_s, &own);
       } else {
         StepKinematics(own_cmd, 0, dt_s, &own);
       }
       if (intr_guide) {
         intr_guide->Step(dt_s, &intr);
+      } else if (scheduled()) {
+        StepKinematics(config.intruder_schedule.CommandAt(step * dt_s),
+                       config.intruder_schedule.max_accel_mps2, dt_s, &intr);
       } else {
         StepKinematics(intr_cmd, 0, dt_s, &intr);
       }

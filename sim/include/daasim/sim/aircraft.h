@@ -90,6 +90,23 @@ class WaypointGuidance {
   int active_ = 1;
 };
 
+// A flight flown from a time-stamped command schedule (TrajectoryMode::kSchedule): from
+// t_s on, `command` holds until the next entry's t_s. Entry times are taken on the
+// integration grid (an entry applies from the first grid time >= t_s), so schedules at
+// multiples of the step are flown exactly. After the last entry its command holds.
+struct ScheduledCommand {
+  double t_s = 0;
+  FlightCommand command;
+};
+struct ScheduledFlightConfig {
+  AircraftState initial;                   // at t = 0
+  std::vector<ScheduledCommand> commands;  // first at t_s = 0, strictly increasing t_s
+  double max_accel_mps2 = 1;               // limit on speed changes toward command.speed_mps
+  // The command in force at time t_s (commands[0] before the first entry).
+  const FlightCommand& CommandAt(double t_s) const;
+  void Validate(std::string_view where = "ScheduledFlightConfig") const;
+};
+
 // One fixed internal step of the point-mass model (midpoint rule on position, so the
 // error is O(dt^2) and shrinks as the step shrinks). Updates path angles, speed
 // (accel-limited), position, velocity and odometer; attitude is set by SetAttitude.

@@ -19,12 +19,16 @@
 
 namespace daasim::sim {
 
-enum class TrajectoryMode { kEncounter, kWaypoints };
+// kEncounter: straight lines (EncounterConfig); kWaypoints: flight plans; kSchedule: each
+// aircraft flies a time-stamped command schedule (airspace/ builds these from encounter
+// models).
+enum class TrajectoryMode { kEncounter, kWaypoints, kSchedule };
 
 struct SimConfig {
   TrajectoryMode trajectory = TrajectoryMode::kEncounter;
   EncounterConfig encounter;
-  WaypointPathConfig ownship_path, intruder_path;  // kWaypoints only
+  WaypointPathConfig ownship_path, intruder_path;             // kWaypoints only
+  ScheduledFlightConfig ownship_schedule, intruder_schedule;  // kSchedule only
   AirframeDims ownship_airframe = PresetAirframe("flamingo");
   AirframeDims intruder_airframe = PresetAirframe("boomerang");
   TurbulenceConfig ownship_turbulence, intruder_turbulence;
