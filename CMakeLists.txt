@@ -39,6 +39,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(sim)
+add_subdirectory(airspace)
 add_subdirectory(render)
 add_subdirectory(detector)
 add_subdirectory(stabilize)
