@@ -1,6 +1,7 @@
 daasim_add_module(scenarios
   SOURCES src/schema.cc src/scenario.cc
   DEPS daasim::core daasim::sim daasim::render daasim::detector daasim::eval daasim::stabilize
+       daasim::track daasim::daa daasim::airspace
        yaml-cpp)
 # Shipped data (models, likelihood table) is found in the source tree unless
 # $DAASIM_ASSETS points elsewhere (an installed copy, a cluster's shared folder).

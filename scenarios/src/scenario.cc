@@ -1,9 +1,16 @@
 #include "daasim/scenarios/scenario.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <mutex>
 
+#include "daasim/airspace/correlated.h"
+#include "daasim/airspace/engagement.h"
+#include "daasim/airspace/model.h"
 #include "daasim/core/error.h"
+#include "daasim/core/rng.h"
 
 namespace daasim::scenarios {
 namespace fs = std::filesystem;
@@ -80,8 +87,9 @@ Schema<sim::SimConfig> EngagementSchema() {
   Schema<S> s("The two-aircraft engagement (sim/)");
   s.Enum("trajectory", &S::trajectory,
          {{"encounter", sim::TrajectoryMode::kEncounter},
-          {"waypoints", sim::TrajectoryMode::kWaypoints}},
-         "how the trajectories are defined");
+          {"waypoints", sim::TrajectoryMode::kWaypoints},
+          {"schedule", sim::TrajectoryMode::kSchedule}},
+         "how the trajectories are defined (schedule: set by encounter_model)");
   s.Struct("encounter", &S::encounter, EncounterSchema());
   s.Struct("ownship_path", &S::ownship_path, PathSchema());
   s.Struct("intruder_path", &S::intruder_path, PathSchema());
@@ -453,6 +461,132 @@ Schema<AircraftSetup> AircraftSchema(const std::string& doc) {
   return s;
 }
 
+Schema<DaaSettings> DaaSchema() {
+  using D = DaaSettings;
+  using track::AlertLevel;
+  Schema<track::TrackerConfig> tr("Bearings-only tracker (docs/track.md)");
+  using T = track::TrackerConfig;
+  tr.Value("accel_psd_rad2_s3", &T::accel_psd_rad2_s3, "rad^2/s^3",
+           "PSD of the white angular acceleration (process noise)", Range::Positive());
+  tr.Value("init_rate_sigma_rad_s", &T::init_rate_sigma_rad_s, "rad/s",
+           "sigma of a new track's rates", Range::Positive());
+  tr.Value("gate_chi2", &T::gate_chi2, "",
+           "association gate on the innovation's squared "
+           "Mahalanobis distance (2 dof)",
+           Range::Positive());
+  tr.Value("confirm_m", &T::confirm_m, "frames", "M of M-of-N confirmation", Range::AtLeast(1));
+  tr.Value("confirm_n", &T::confirm_n, "frames", "N of M-of-N confirmation", Range::Between(1, 32));
+  tr.Value("max_coast_s", &T::max_coast_s, "s", "a track not updated for longer is deleted",
+           Range::Positive());
+  tr.Value("max_tracks", &T::max_tracks, "", "live tracks at most", Range::AtLeast(1));
+  Schema<track::ThreatConfig> th("Threat assessment and alerting without range (docs/track.md)");
+  using H = track::ThreatConfig;
+  th.Value("max_los_rate_rad_s", &H::max_los_rate_rad_s, "rad/s",
+           "collision course when |LOS rate| - k sigma is below this", Range::AtLeast(0));
+  th.Value("rate_sigma_k", &H::rate_sigma_k, "", "k of the collision-course test",
+           Range::AtLeast(0));
+  th.Value("min_resolved_size_rad", &H::min_resolved_size_rad, "rad",
+           "angular size from which tau = theta / theta_dot is used", Range::Positive());
+  th.Value("tau_corrective_s", &H::tau_corrective_s, "s", "corrective alert when tau is below",
+           Range::Positive());
+  th.Value("tau_warning_s", &H::tau_warning_s, "s", "warning alert when tau is below",
+           Range::Positive());
+  th.Value("corrective_when_unresolved", &H::corrective_when_unresolved, "",
+           "a confirmed collision-course track without tau (unresolved) is corrective");
+  th.Value("alert_while_coasting", &H::alert_while_coasting, "", "a coasting track keeps alerting");
+  Schema<track::ExtentConfig> ex("The target's apparent size in the CMO output");
+  using X = track::ExtentConfig;
+  ex.Value("window_radius_px", &X::window_radius_px, "px", "the blob must fit in (2r+1)^2",
+           Range::Between(1, 64));
+  ex.Value("threshold_fraction", &X::threshold_fraction, "",
+           "pixels above this fraction of the peak belong to the blob", Range::Open(0, 1));
+  ex.Value("min_diameter_px", &X::min_diameter_px, "px", "below this: unresolved",
+           Range::Positive());
+  Schema<daa::ManoeuvreConfig> mv("The avoidance manoeuvre (docs/daa.md)");
+  using M = daa::ManoeuvreConfig;
+  mv.Value("delay_s", &M::delay_s, "s", "alert to the start of the manoeuvre (pilot/autopilot)",
+           Range::AtLeast(0));
+  mv.Enum("mode", &M::mode,
+          {{"turn", daa::ManoeuvreMode::kTurn},
+           {"climb", daa::ManoeuvreMode::kClimb},
+           {"turn_and_climb", daa::ManoeuvreMode::kTurnAndClimb}},
+          "what the escape does");
+  mv.Enum("turn_rule", &M::turn_rule,
+          {{"away", daa::TurnRule::kAwayFromThreat},
+           {"left", daa::TurnRule::kLeft},
+           {"right", daa::TurnRule::kRight}},
+          "turn direction: away from the threat's side (dead ahead: right)");
+  mv.Value("turn_rate_deg_s", &M::turn_rate_deg_s, "deg/s", "escape turn rate", Range::Positive());
+  mv.Value("turn_accel_deg_s2", &M::turn_accel_deg_s2, "deg/s^2",
+           "turn-rate change limit (roll-in)", Range::Positive());
+  mv.Value("max_heading_change_deg", &M::max_heading_change_deg, "deg",
+           "roll out when turned this far", Range::Between(0, 180));
+  mv.Enum("vertical_rule", &M::vertical_rule,
+          {{"away", daa::VerticalRule::kAwayFromThreat},
+           {"climb", daa::VerticalRule::kClimb},
+           {"descend", daa::VerticalRule::kDescend}},
+          "climb when the threat is below, else descend (away), or always one way");
+  mv.Value("vertical_rate_mps", &M::vertical_rate_mps, "m/s", "escape climb/descent rate",
+           Range::Positive());
+  mv.Value("vertical_accel_mps2", &M::vertical_accel_mps2, "m/s^2", "climb-rate change limit",
+           Range::Positive());
+  mv.Value("max_altitude_change_m", &M::max_altitude_change_m, "m",
+           "level off this far from the start altitude", Range::Positive());
+  mv.Value("min_hold_s", &M::min_hold_s, "s", "the escape lasts at least this", Range::AtLeast(0));
+  mv.Value("release_after_s", &M::release_after_s, "s",
+           "then ends when no alert came for this long", Range::AtLeast(0));
+  Schema<D> s("Closed-loop detect and avoid: tracker, alerting, avoidance (docs/daa.md)");
+  s.Value("enabled", &D::enabled, "",
+          "fly the closed loop (outputs gain tracks.csv and the "
+          "paired unequipped outcome)");
+  s.Enum("sensor", &D::sensor,
+         {{"image", DaaSensor::kImage}, {"parametric", DaaSensor::kParametric}},
+         "image: rendered frames through the detectors; parametric: a sensor model fitted on "
+         "image-in-the-loop runs (no rendering)");
+  s.Value("sensor_model_file", &D::sensor_model_file, "",
+          "parametric: fitted model JSON (relative to the scenario; empty: the shipped fit)");
+  s.Strings("sources", &D::sources,
+            "the detectors whose declarations feed the tracker (empty: every one that runs)");
+  s.Value("measurement_sigma_px", &D::measurement_sigma_px, "px",
+          "bearing sigma of one declaration", Range::Positive());
+  s.Value("avoid", &D::avoid, "", "manoeuvre on an alert (false: alert only)");
+  s.Enum("trigger", &D::trigger,
+         {{"advisory", AlertLevel::kAdvisory},
+          {"corrective", AlertLevel::kCorrective},
+          {"warning", AlertLevel::kWarning}},
+         "the alert level that starts the manoeuvre");
+  s.Struct("tracker", &D::tracker, tr);
+  s.Struct("threat", &D::threat, th);
+  s.Struct("extent", &D::extent, ex);
+  s.Struct("manoeuvre", &D::manoeuvre, mv);
+  return s;
+}
+
+Schema<EncounterModelSettings> EncounterModelSchema() {
+  using E = EncounterModelSettings;
+  Schema<E> s("An engagement sampled from MIT LL's correlated encounter model (docs/airspace.md)");
+  s.Value("enabled", &E::enabled, "",
+          "replace the engagement's trajectories by a sampled encounter");
+  s.Value("file", &E::file, "",
+          "model file (relative to the scenario; empty: the shipped cor_v1.txt)");
+  s.Value("seed", &E::seed, "", "seed of the encounter stream (not the run's seed)");
+  s.Value("sample", &E::sample, "", "which encounter of the stream", Range::AtLeast(0));
+  s.Value("look_ahead_s", &E::look_ahead_s, "s", "run start before the CPA", Range::Between(1, 40));
+  s.Value("look_past_s", &E::look_past_s, "s", "run end after the CPA", Range::AtLeast(0));
+  s.Value("ownship_aircraft", &E::ownship_aircraft, "",
+          "the model's aircraft (1 or 2) that carries the camera", Range::Between(1, 2));
+  s.Enum("intruder_side", &E::intruder_side,
+         {{"random", VerticalSide::kRandom},
+          {"above", VerticalSide::kAbove},
+          {"below", VerticalSide::kBelow}},
+         "which side of the ownship the intruder passes vertically (random: drawn per encounter)");
+  s.Numbers("hmd_bin_factors", &E::hmd_bin_factors, 0, "",
+            "importance sampling: proposal factor per hmd bin (empty: none)");
+  s.Numbers("vmd_bin_factors", &E::vmd_bin_factors, 0, "",
+            "importance sampling: proposal factor per vmd bin (empty: none)");
+  return s;
+}
+
 Schema<ScenarioConfig> MakeScenarioSchema() {
   using S = ScenarioConfig;
   Schema<OutputSettings> out(
@@ -484,6 +618,8 @@ Schema<ScenarioConfig> MakeScenarioSchema() {
   s.Struct("detector", &S::detector, DetectorSchema());
   s.Struct("eval", &S::eval, EvalSchema());
   s.Struct("output", &S::output, out);
+  s.Struct("encounter_model", &S::encounter_model, EncounterModelSchema());
+  s.Struct("daa", &S::daa, DaaSchema());
   return s;
 }
 
@@ -498,6 +634,69 @@ void SyncDerived(ScenarioConfig* c) {
   c->sim.horizon.curved_earth = c->scene.terrain.curved_earth;
   c->sim.horizon.earth_radius_m = c->scene.terrain.earth_radius_m;
 }
+
+// The encounter model's sampler for a model file, read once per process: a study loads
+// it for thousands of cases.
+const airspace::CorrelatedSampler& SamplerFor(const std::string& path,
+                                              const airspace::CorrelatedSamplerOptions& options) {
+  static std::mutex mu;
+  static std::map<std::string, airspace::BayesNetModel> models;
+  static std::map<std::string, std::unique_ptr<airspace::CorrelatedSampler>> samplers;
+  std::string key = path + "|";
+  for (double f : options.hmd.bin_factors) key += FormatDouble(f) + ",";
+  key += "|";
+  for (double f : options.vmd.bin_factors) key += FormatDouble(f) + ",";
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = samplers.find(key);
+  if (it != samplers.end()) return *it->second;
+  auto m = models.find(path);
+  if (m == models.end()) m = models.emplace(path, airspace::ReadEncounterModelFile(path)).first;
+  return *samplers.emplace(key, std::make_unique<airspace::CorrelatedSampler>(m->second, options))
+              .first->second;
+}
+
+}  // namespace
+
+std::string EncounterModelPath(const ScenarioConfig& config) {
+  const std::string& f = config.encounter_model.file;
+  if (f.empty()) return airspace::ShippedCorrelatedModelPath();
+  const fs::path p(f);
+  return p.is_absolute() ? f : (fs::path(config.source_dir) / p).string();
+}
+
+void ApplyEncounterModel(ScenarioConfig* c) {
+  const EncounterModelSettings& em = c->encounter_model;
+  airspace::CorrelatedSamplerOptions options;
+  options.hmd.bin_factors = em.hmd_bin_factors;
+  options.vmd.bin_factors = em.vmd_bin_factors;
+  const airspace::CorrelatedSampler& sampler = [&]() -> const airspace::CorrelatedSampler& {
+    try {
+      return SamplerFor(EncounterModelPath(*c), options);
+    } catch (const Error& e) {
+      // The sampler names its own option; say which scenario key set it.
+      if (e.where().rfind("CorrelatedSamplerOptions.", 0) != 0) throw;
+      const std::string field = e.where().substr(std::string("CorrelatedSamplerOptions.").size());
+      throw Error(e.problem(), e.value(), "encounter_model." + field.substr(0, 3) + "_bin_factors");
+    }
+  }();
+  // Encounter i of the stream is the same whatever else the case varies, so the tiers of
+  // a study and its parts see the same encounters.
+  Rng rng(Rng::DeriveSeed(em.seed, static_cast<uint64_t>(em.sample)));
+  const airspace::CorrelatedEncounter e = sampler.Sample(rng);
+  airspace::EngagementOptions o;
+  o.look_ahead_s = em.look_ahead_s;
+  o.look_past_s = em.look_past_s;
+  o.frame_rate_hz = c->sim.frame_rate_hz;
+  o.ownship_aircraft = em.ownship_aircraft;
+  o.aircraft2_above = em.intruder_side == VerticalSide::kRandom
+                          ? rng.Uniform() < 0.5
+                          : em.intruder_side == VerticalSide::kAbove;
+  o.base = c->sim;
+  c->sim = airspace::ToSimConfig(e, o);
+  c->encounter_weight = e.weight;
+}
+
+namespace {
 
 ScenarioConfig LoadNode(const YAML::Node& root, const std::string& name,
                         const std::string& source_dir) {
@@ -521,6 +720,7 @@ ScenarioConfig LoadNode(const YAML::Node& root, const std::string& name,
   ScenarioSchema().Load(root, c, {name}, "");
   SyncDerived(&c);
   try {
+    if (c.encounter_model.enabled) ApplyEncounterModel(&c);
     c.Validate();
   } catch (const Error& e) {
     throw e.WithContext(name);
@@ -541,6 +741,18 @@ bool RunsViterbi(Algorithms a) {
 bool RunsExternal(Algorithms a) {
   return a == Algorithms::kExternal || a == Algorithms::kHmmExternal ||
          a == Algorithms::kViterbiExternal || a == Algorithms::kAll;
+}
+
+void DaaSettings::Validate(std::string_view where) const {
+  const std::string w(where);
+  tracker.Validate(w + ".tracker");
+  threat.Validate(w + ".threat");
+  extent.Validate(w + ".extent");
+  manoeuvre.Validate(w + ".manoeuvre");
+  DAASIM_REQUIRE(std::isfinite(measurement_sigma_px) && measurement_sigma_px > 0,
+                 w + ".measurement_sigma_px", measurement_sigma_px, "must be > 0");
+  DAASIM_REQUIRE(trigger != track::AlertLevel::kNone, w + ".trigger", "none",
+                 "expected advisory, corrective or warning");
 }
 
 void ScenarioConfig::Validate() const {
@@ -571,6 +783,16 @@ void ScenarioConfig::Validate() const {
   const std::string model = IntruderModelPath(*this);
   std::error_code ec;  // e.g. a name too long for the file system: no such file, no throw
   DAASIM_REQUIRE(fs::exists(model, ec), "intruder.model", model, "no such model file");
+  if (daa.enabled) {
+    daa.Validate("daa");
+    for (const std::string& source : daa.sources) {
+      const bool runs = (source == "hmm" && RunsHmm(detector.algorithms)) ||
+                        (source == "viterbi" && RunsViterbi(detector.algorithms)) ||
+                        (source == detector.external.name && RunsExternal(detector.algorithms));
+      DAASIM_REQUIRE(runs, "daa.sources", source,
+                     "not a detector this scenario runs (detector.algorithms)");
+    }
+  }
 }
 
 int ScenarioConfig::NumFrames() const {

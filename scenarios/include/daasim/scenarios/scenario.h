@@ -4,8 +4,10 @@
 // the modules that use them. scenarios/ is the only code that reads YAML.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "daasim/daa/manoeuvre.h"
 #include "daasim/detector/cmo.h"
 #include "daasim/detector/hmm_bank.h"
 #include "daasim/detector/viterbi.h"
@@ -14,6 +16,9 @@
 #include "daasim/scenarios/schema.h"
 #include "daasim/sim/simulation.h"
 #include "daasim/stabilize/stabilizer.h"
+#include "daasim/track/extent.h"
+#include "daasim/track/threat.h"
+#include "daasim/track/tracker.h"
 
 namespace daasim::scenarios {
 
@@ -62,6 +67,49 @@ struct OutputSettings {
   bool plots = true;        // PNG plots through python3-matplotlib
 };
 
+// Closed-loop detect and avoid (docs/daa.md): the tracker, threat assessment and avoidance
+// after the detectors, and the same encounter flown unequipped beside it. Off by default:
+// a run then is what it always was.
+enum class DaaSensor { kImage, kParametric };
+struct DaaSettings {
+  bool enabled = false;
+  // image: the rendered frames through the detectors (the image-in-the-loop tier);
+  // parametric: declarations drawn from a sensor model fitted on image-in-the-loop runs
+  // (surrogate/; no rendering: the fast tier of a risk-ratio study).
+  DaaSensor sensor = DaaSensor::kImage;
+  std::string sensor_model_file;  // parametric: empty = the shipped fit (assets/sensor_models/)
+  // The detectors whose declarations feed the tracker; empty: every detector that runs.
+  std::vector<std::string> sources;
+  // One declaration's bearing σ, px: its position is a pixel (the jitter comes on top).
+  double measurement_sigma_px = 1.0;
+  bool avoid = true;  // false: alert only, never manoeuvre (the "suppressed" case)
+  track::AlertLevel trigger = track::AlertLevel::kCorrective;  // the level that starts it
+  track::TrackerConfig tracker;
+  track::ThreatConfig threat;
+  track::ExtentConfig extent;
+  daa::ManoeuvreConfig manoeuvre;
+
+  void Validate(std::string_view where = "daa") const;
+};
+
+// An engagement drawn from MIT Lincoln Laboratory's correlated encounter model
+// (docs/airspace.md). When enabled, it replaces the engagement's trajectories with the
+// sampled encounter's (the camera, airframes, jitter and the rest stay the scenario's).
+enum class VerticalSide { kRandom, kAbove, kBelow };
+struct EncounterModelSettings {
+  bool enabled = false;
+  std::string file;   // empty: the shipped cor_v1.txt (assets/encounter_models/)
+  uint64_t seed = 1;  // the encounter stream (not the run's seed)
+  int sample = 0;     // which encounter of the stream: case i of a study
+  double look_ahead_s = 30;
+  double look_past_s = 10;
+  int ownship_aircraft = 1;  // the model's aircraft (1 or 2) that carries the camera
+  VerticalSide intruder_side = VerticalSide::kRandom;  // the model's vmd has no sign
+  // Importance sampling of the miss distances: the proposal's factor per hmd / vmd bin
+  // (empty: the model's own distribution, weight 1).
+  std::vector<double> hmd_bin_factors, vmd_bin_factors;
+};
+
 struct ScenarioConfig {
   std::string name = "default";
   std::string description;
@@ -77,6 +125,11 @@ struct ScenarioConfig {
   DetectorSettings detector;
   eval::EvalConfig eval;
   OutputSettings output;
+  EncounterModelSettings encounter_model;
+  DaaSettings daa;
+  // Set on load from encounter_model: the sampled encounter's importance weight p/q (1
+  // without importance sampling or without a model).
+  double encounter_weight = 1;
   std::string source_dir;  // folder of the scenario file: relative paths resolve here
 
   // Checks every module's config and the cross-module rules (e.g. the renderer draws
@@ -103,6 +156,12 @@ std::string ScenarioDocMarkdown();
 std::string ResolveModelPath(const std::string& model, const std::string& source_dir);
 // The intruder's glTF file, with the airframe's shipped model when none is named.
 std::string IntruderModelPath(const ScenarioConfig& config);
+// The encounter model file a scenario samples (encounter_model.file or the shipped one).
+std::string EncounterModelPath(const ScenarioConfig& config);
+// Replaces config->sim's trajectories with encounter_model's sampled encounter and sets
+// encounter_weight (LoadScenario* call it when encounter_model.enabled). Throws
+// daasim::Error.
+void ApplyEncounterModel(ScenarioConfig* config);
 // Root of the shipped data (assets/): $DAASIM_ASSETS, else the source tree's assets/.
 std::string AssetDir();
 
