@@ -26,6 +26,10 @@ std::string_view FeatureName(Feature f) {
       return "contrast";
     case Feature::kPrevDeclared:
       return "prev_declared";
+    case Feature::kLogSizeSquared:
+      return "log_size_sq";
+    case Feature::kPrevDeclaredLogSize:
+      return "prev_declared_log_size";
   }
   DAASIM_CHECK(false);
   return "";
@@ -33,7 +37,7 @@ std::string_view FeatureName(Feature f) {
 
 Feature ParseFeature(std::string_view name, const std::string& where) {
   std::vector<std::string> names;
-  for (const Feature f : kAllFeatures) {
+  for (const Feature f : kKnownFeatures) {
     if (FeatureName(f) == name) return f;
     names.emplace_back(FeatureName(f));
   }
@@ -57,6 +61,12 @@ double FeatureValue(Feature f, const FrameFeatures& x, bool prev_declared, doubl
       return x.contrast;
     case Feature::kPrevDeclared:
       return prev_declared ? 1.0 : 0.0;
+    case Feature::kLogSizeSquared: {
+      const double l = std::log(std::max(x.target_size_px, min_size_px));
+      return l * l;
+    }
+    case Feature::kPrevDeclaredLogSize:
+      return prev_declared ? std::log(std::max(x.target_size_px, min_size_px)) : 0.0;
   }
   DAASIM_CHECK(false);
   return 0;

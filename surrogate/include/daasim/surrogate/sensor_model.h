@@ -54,11 +54,33 @@ FrameFeatures FeaturesOf(const FrameObservation& o);
 // Regressors of the declaration model. kPrevDeclared is the Markov term: the filters
 // integrate over frames, so a declaration persists and this term carries the detector's
 // latency and persistence.
-enum class Feature { kLogRange, kLogSize, kJitter, kBelowHorizon, kContrast, kPrevDeclared };
+enum class Feature {
+  kLogRange,
+  kLogSize,
+  kJitter,
+  kBelowHorizon,
+  kContrast,
+  kPrevDeclared,
+  // log(size)^2: the paper's detector finds a 4-8 px target more readily than a smaller or
+  // a larger one (CMO's structuring element removes what outgrows it), which a term
+  // monotone in size cannot follow.
+  kLogSizeSquared,
+  // prev_declared * log(size): persistence that depends on the size (a large target's
+  // declarations break up for the same reason).
+  kPrevDeclaredLogSize,
+};
+// The default regressors (SensorModelConfig).
 inline constexpr Feature kAllFeatures[] = {Feature::kLogRange, Feature::kLogSize,
                                            Feature::kJitter,   Feature::kBelowHorizon,
                                            Feature::kContrast, Feature::kPrevDeclared};
-// "log_range", "log_size", "jitter", "below_horizon", "contrast", "prev_declared".
+// Every regressor a model may name.
+inline constexpr Feature kKnownFeatures[] = {
+    Feature::kLogRange,       Feature::kLogSize,
+    Feature::kJitter,         Feature::kBelowHorizon,
+    Feature::kContrast,       Feature::kPrevDeclared,
+    Feature::kLogSizeSquared, Feature::kPrevDeclaredLogSize};
+// "log_range", "log_size", "jitter", "below_horizon", "contrast", "prev_declared",
+// "log_size_sq", "prev_declared_log_size".
 std::string_view FeatureName(Feature f);
 // The inverse of FeatureName; throws daasim::Error naming `where` for an unknown name.
 Feature ParseFeature(std::string_view name, const std::string& where);
