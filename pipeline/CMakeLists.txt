@@ -6,7 +6,7 @@ daasim_add_module(pipeline
   SOURCES src/engagement_view.cc src/frame_maker.cc src/frame_source.cc
           src/synthetic_sequence.cc src/detector_set.cc src/external_detector.cc src/run.cc src/run_outputs.cc
           src/detect.cc src/plots.cc src/groundtruth.cc src/json_file.cc src/float_map.cc
-          src/stabilization_stats.cc
+          src/stabilization_stats.cc src/daa_loop.cc src/parametric_tier.cc
   DEPS daasim::core daasim::sim daasim::render daasim::detector daasim::eval
-       daasim::scenarios daasim::stabilize ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+       daasim::scenarios daasim::stabilize daasim::track daasim::daa daasim::surrogate ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 target_include_directories(daasim_pipeline PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

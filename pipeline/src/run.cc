@@ -1,8 +1,10 @@
 #include "daasim/pipeline/run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -12,7 +14,9 @@
 #include "daasim/pipeline/detector_set.h"
 #include "daasim/pipeline/engagement_view.h"
 #include "daasim/pipeline/frame_maker.h"
+#include "daasim/pipeline/parametric_tier.h"
 #include "daasim/render/model.h"
+#include "daasim/track/extent.h"
 #include "run_outputs.h"
 
 namespace daasim::pipeline {
@@ -137,6 +141,14 @@ nlohmann::ordered_json StabilizationJson(const StabilizationSummary& s) {
   return j;
 }
 
+// A closed loop steers the ownship from each frame's detections, so stage 1 must not run
+// ahead of stage 2.
+RunOptions EffectiveOptions(const RunOptions& o, const scenarios::ScenarioConfig& config) {
+  RunOptions e = o;
+  if (config.daa.enabled) e.pipelined = false;
+  return e;
+}
+
 }  // namespace
 
 struct EngagementRun::Impl {
@@ -149,6 +161,11 @@ struct EngagementRun::Impl {
   std::vector<eval::RunScorer> scorers;  // one per detector
   StabilizationScorer stabilization_scorer;
   std::unique_ptr<RunOutputs> outputs;  // null: nothing written
+  // The closed loop (daa.enabled): the alerting chain, the manoeuvre, the equipped
+  // trajectory.
+  std::optional<AlertingChain> alerting;
+  std::optional<daa::AvoidanceManoeuvre> manoeuvre;
+  std::vector<daa::TrajectorySample> daa_samples;
   RunResult result;
   FrameRecord record;
   int done = 0;
@@ -172,13 +189,13 @@ struct EngagementRun::Impl {
 
   Impl(const scenarios::ScenarioConfig& c, const RunOptions& o)
       : config(c),
-        options(o),
+        options(EffectiveOptions(o, c)),
         detectors(MakeDetectors(config, o)),
         maker(WithModelLoaded(config)),
         stabilization_scorer(stabilize::MethodName(config.stabilization.method),
                              maker.intrinsics()),
         progress("run " + c.name, maker.frames(), ProgressBar::ShouldShow(o.quiet)),
-        ring(o.pipelined ? kPipelineDepth : 1) {
+        ring(options.pipelined ? kPipelineDepth : 1) {
     for (int i = 0; i < detectors.size(); ++i) scorers.emplace_back(config.eval);
     result.hmm.enabled = detectors.Find("hmm") != nullptr;
     result.hmm.threshold = config.detector.hmm_threshold;
@@ -189,6 +206,7 @@ struct EngagementRun::Impl {
       if (d.name() == "hmm" || d.name() == "viterbi") continue;
       result.others.push_back({d.name(), {true, d.threshold(), {}}});
     }
+    if (config.daa.enabled) OpenClosedLoop();
     InstallInterruptHandler();
     // Inputs are open; now the outputs.
     if (!options.out_dir.empty()) {
@@ -202,6 +220,91 @@ struct EngagementRun::Impl {
   ~Impl() {
     ring.Cancel();
     if (worker.joinable()) worker.join();
+  }
+
+  void OpenClosedLoop() {
+    DAASIM_REQUIRE(config.daa.sensor == scenarios::DaaSensor::kImage, "daa.sensor", "parametric",
+                   "an EngagementRun renders frames: the parametric tier is RunScenario's");
+    for (const std::string& source : config.daa.sources) {
+      DAASIM_REQUIRE(detectors.Find(source) != nullptr, "daa.sources", source,
+                     "not a detector of this run (detector.algorithms)");
+    }
+    alerting.emplace(config.daa, config.sim);
+    manoeuvre.emplace(config.daa.manoeuvre);
+    daa_samples.reserve(static_cast<size_t>(maker.frames()));
+  }
+
+  // The closed loop's stage: declarations to tracks and alerts, the manoeuvre flown from
+  // the next frame on.
+  void StepClosedLoop(const FramePacket& p) {
+    std::vector<Declaration> declarations;
+    for (int i = 0; i < detectors.size(); ++i) {
+      const FrameRecord::Detection& d = record.detections[static_cast<size_t>(i)];
+      if (!d.score.declared) continue;
+      Declaration x;
+      x.source = d.algorithm;
+      x.u_px = d.estimate.col;
+      x.v_px = d.estimate.row;
+      x.statistic = d.estimate.statistic;
+      // The size is read where the detector saw the target: in the CMO of its frame.
+      const eval::Estimate seen = detectors.at(i).estimate();
+      x.extent_px = track::MeasureExtentPx(p.cmo, seen.row, seen.col, config.daa.extent);
+      x.on_target = d.score.on_target;
+      declarations.push_back(x);
+    }
+    const sim::FrameTruth& t = record.truth;
+    record.alert = alerting->Step(t, declarations);
+    if (config.daa.avoid && record.alert.level >= config.daa.trigger)
+      manoeuvre->OnAlert(t.t_s, record.alert.rel_bearing_rad, record.alert.elevation_rad);
+    if (const std::optional<sim::FlightCommand> cmd = manoeuvre->Command(t.t_s, t.ownship))
+      maker.CommandOwnship(*cmd, manoeuvre->max_accel_mps2());
+    daa_samples.push_back({t.t_s, t.ownship.p_W, t.intruder.p_W});
+    record.tracks.clear();
+    const Eigen::Matrix3d R_CW = (t.ownship.R_WB() * config.sim.camera.mount.R_BC()).transpose();
+    for (const track::Track& tr : alerting->tracks()) {
+      if (const auto px = sim::Project(maker.intrinsics(), R_CW * tr.los_W())) {
+        record.tracks.push_back({tr.id, tr.status != track::TrackStatus::kTentative, *px});
+      }
+    }
+    if (outputs) {
+      std::string rows;
+      alerting->AppendTracksCsvRows(t, &rows);
+      outputs->WriteTracks(rows);
+    }
+  }
+
+  // The frame as a training row of the sensor model: did the detectors the tracker
+  // listens to declare the target (the strongest such declaration gives the bearing
+  // error), or declare something else.
+  void Observe() {
+    const sim::FrameTruth& t = record.truth;
+    const surrogate::FrameFeatures x = SensorFeatures(t);
+    surrogate::FrameObservation o;
+    o.run_id = options.observation_run_id;
+    o.t_s = t.t_s;
+    o.range_m = x.range_m;
+    o.target_size_px = x.target_size_px;
+    o.in_view = x.in_view;
+    o.below_horizon = x.below_horizon;
+    o.jitter_px = x.jitter_px;
+    o.contrast = x.contrast;
+    const std::vector<std::string>& sources = config.daa.sources;
+    double best = -std::numeric_limits<double>::infinity();
+    for (const FrameRecord::Detection& d : record.detections) {
+      if (!sources.empty() &&
+          std::find(sources.begin(), sources.end(), d.algorithm) == sources.end())
+        continue;
+      if (!d.score.declared) continue;
+      if (!d.score.on_target) {
+        o.false_declaration = true;
+      } else if (d.estimate.statistic > best) {
+        best = d.estimate.statistic;
+        o.declared = true;
+        o.bearing_error_u_px = d.estimate.col - t.centre_px.u;
+        o.bearing_error_v_px = d.estimate.row - t.centre_px.v;
+      }
+    }
+    options.observations->push_back(o);
   }
 
   // Stage 1: step sim, render, CMO.
@@ -324,6 +427,8 @@ struct EngagementRun::Impl {
     Detect(*p);
     const auto t0 = Clock::now();
     Score(*p);
+    if (alerting) StepClosedLoop(*p);
+    if (options.observations) Observe();
     const auto t1 = Clock::now();
     times.eval_s += std::chrono::duration<double>(t1 - t0).count();
     if (outputs) outputs->WriteFrame(record, p->image, p->cmo, detectors);
@@ -349,6 +454,11 @@ struct EngagementRun::Impl {
     for (int i = 0; i < detectors.size(); ++i) {
       ResultOf(i).summary = scorers[static_cast<size_t>(i)].summary();
     }
+    if (alerting && !daa_samples.empty()) {
+      std::optional<double> start;
+      if (manoeuvre->active()) start = manoeuvre->t_start_s();
+      result.daa = MakeDaaResult(config, "image", alerting->figures(), daa_samples, start);
+    }
     if (outputs) {
       result.out_dir = outputs->Commit(RunSummaryJson(config, result, options));
       outputs.reset();
@@ -373,6 +483,8 @@ void EngagementRun::CommandOwnship(const sim::FlightCommand& command, double max
 }
 
 RunResult RunScenario(const scenarios::ScenarioConfig& config, const RunOptions& options) {
+  if (config.daa.enabled && config.daa.sensor == scenarios::DaaSensor::kParametric)
+    return RunParametric(config, options);
   EngagementRun run(config, options);
   while (run.Step()) {
   }
@@ -405,6 +517,7 @@ nlohmann::ordered_json RunSummaryJson(const scenarios::ScenarioConfig& config,
   for (const auto& [name, a] : result.others) {
     j["algorithms"][name] = AlgorithmJson(a, std::nullopt, config.sim.frame_rate_hz);
   }
+  if (result.daa.enabled) j["daa"] = DaaJson(result.daa);
   const StageTimes& times = result.times;
   j["timing"] = {{"wall_s", times.wall_s},
                  {"frames_per_second", result.frames / std::max(times.wall_s, 1e-9)}};

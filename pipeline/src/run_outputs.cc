@@ -58,6 +58,21 @@ void DrawOverlay(const Image8& image, const FrameRecord& r, cv::Mat* bgr) {
   };
   stat("HMM eta", hmm, cv::Scalar(255, 120, 0));
   stat("Viterbi lambda", viterbi, cv::Scalar(0, 140, 255));
+  // The closed loop: each track where it points, confirmed ones bold, and the alert.
+  for (const FrameRecord::TrackMark& m : r.tracks) {
+    const cv::Scalar magenta(255, 0, 255);
+    const cv::Point c(static_cast<int>(std::lround(m.px.u)), static_cast<int>(std::lround(m.px.v)));
+    cv::rectangle(*bgr, c - cv::Point(12, 12), c + cv::Point(12, 12), magenta, m.confirmed ? 2 : 1);
+    std::snprintf(text, sizeof(text), "T%d", m.id);
+    cv::putText(*bgr, text, c + cv::Point(14, -14), cv::FONT_HERSHEY_SIMPLEX, 0.4, magenta, 1,
+                cv::LINE_AA);
+  }
+  if (r.alert.level != track::AlertLevel::kNone) {
+    std::snprintf(text, sizeof(text), "ALERT %s (track %d)",
+                  std::string(track::ToString(r.alert.level)).c_str(), r.alert.track_id);
+    cv::putText(*bgr, text, {8, y + 10}, cv::FONT_HERSHEY_SIMPLEX, 0.7, cv::Scalar(0, 0, 255), 2,
+                cv::LINE_AA);
+  }
 }
 
 }  // namespace
@@ -72,6 +87,10 @@ RunOutputs::RunOutputs(const scenarios::ScenarioConfig& config, const std::strin
   detections_file_.open(dir_.Path("detections.csv"), std::ios::binary);
   detections_file_ << "frame,t_s,range_m,algorithm,statistic,row,col,error_px,tracked,declared,"
                       "false_alarm,tdsnr_db,fdsnr_db,delta_dsnr_db\n";
+  if (config.daa.enabled) {
+    tracks_file_.open(dir_.Path("tracks.csv"), std::ios::binary);
+    tracks_file_ << AlertingChain::TracksCsvHeader();
+  }
   if (settings_.video) {
     const std::string path = dir_.Path("video.mp4");
     video_.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
@@ -124,7 +143,8 @@ void RunOutputs::WriteFrame(const FrameRecord& r, const Image8& image, const Ima
 std::string RunOutputs::Commit(const nlohmann::ordered_json& summary) {
   truth_file_.close();
   detections_file_.close();
-  if (!truth_file_ || !detections_file_) {
+  if (tracks_file_.is_open()) tracks_file_.close();
+  if (!truth_file_ || !detections_file_ || (config_.daa.enabled && !tracks_file_)) {
     throw Error("write failed (disk full?)", "", dir_.Path(""));
   }
   if (video_.isOpened()) video_.release();

@@ -31,6 +31,8 @@ class RunOutputs {
   // frame, PNG and maps.
   void WriteFrame(const FrameRecord& record, const Image8& image, const Image8& cmo,
                   const DetectorSet& detectors);
+  // The closed loop's tracks.csv rows of one frame (AlertingChain::AppendTracksCsvRows).
+  void WriteTracks(const std::string& rows) { tracks_file_ << rows; }
   // Closes the streams, writes summary.json and the plots, moves the folder into place;
   // returns the final folder.
   std::string Commit(const nlohmann::ordered_json& summary);
@@ -39,7 +41,7 @@ class RunOutputs {
   const scenarios::ScenarioConfig& config_;
   scenarios::OutputSettings settings_;
   StagedOutputDir dir_;
-  std::ofstream truth_file_, detections_file_;
+  std::ofstream truth_file_, detections_file_, tracks_file_;
   sim::TruthCsvWriter truth_writer_;
   cv::VideoWriter video_;
   cv::Mat overlay_;

@@ -11,3 +11,7 @@ daasim_add_test(external_detector_test
   SOURCES external_detector_test.cc
   DEPS daasim::pipeline)
 target_include_directories(external_detector_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/app)
+# The closed detect-and-avoid loop: both tiers, paired outcomes, bad input.
+daasim_add_test(closed_loop_test
+  SOURCES closed_loop_test.cc
+  DEPS daasim::pipeline LABELS e2e)

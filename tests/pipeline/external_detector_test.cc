@@ -25,9 +25,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The source tree (the example detector lives there): $DAASIM_SOURCE_DIR for an installed
+// test binary, else the tree it was built from.
 std::string SourceDir() {
   const char* d = std::getenv("DAASIM_SOURCE_DIR");
-  return d ? d : ".";
+  return d && *d ? d : DAASIM_SOURCE_DIR;
 }
 
 // Debian's python3 (scripts/setup installs python3-opencv for it), as plots.cc picks it.

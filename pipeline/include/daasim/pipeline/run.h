@@ -14,10 +14,12 @@
 #include <vector>
 
 #include "daasim/eval/metrics.h"
+#include "daasim/pipeline/daa_loop.h"
 #include "daasim/pipeline/stabilization_stats.h"
 #include "daasim/scenarios/scenario.h"
 #include "daasim/sim/aircraft.h"
 #include "daasim/sim/truth.h"
+#include "daasim/surrogate/sensor_model.h"
 
 namespace daasim::pipeline {
 
@@ -32,6 +34,10 @@ struct RunOptions {
   // Render frame k+1 while frame k is detected. A closed loop (CommandOwnship) needs
   // false: a pipelined run has simulated frames ahead of the command.
   bool pipelined = true;
+  // When set, one training row per frame for the parametric tier's sensor model
+  // (`daasim fit-sensor`): the union of the detectors daa.sources names (all when empty).
+  std::vector<surrogate::FrameObservation>* observations = nullptr;
+  int64_t observation_run_id = 0;
   // Low-jitter baseline ΔDSNR_0 per algorithm (from another run's summary.json), for the
   // rule-of-thumb check.
   std::optional<double> baseline_delta_dsnr_hmm_db, baseline_delta_dsnr_viterbi_db;
@@ -56,6 +62,7 @@ struct RunResult {
   // Detectors besides these two (the external one), by name, in DetectorSet order.
   std::vector<std::pair<std::string, AlgorithmResult>> others;
   StabilizationSummary stabilization;
+  DaaResult daa;  // enabled when the scenario flies the closed loop (daa.enabled)
   StageTimes times;
   int frames = 0;
   std::string out_dir;
@@ -71,9 +78,18 @@ struct FrameRecord {
     eval::Estimate estimate;
     eval::FrameScore score;
   };
+  // The closed loop's frame (daa.enabled): the highest alert and where each live track
+  // points in the rendered frame (through the camera pose the platform knows).
+  struct TrackMark {
+    int id = 0;
+    bool confirmed = false;
+    PixelPos px;
+  };
   sim::FrameTruth truth;
   StabilizationRecord stabilization;
   std::vector<Detection> detections;
+  FrameAlert alert;
+  std::vector<TrackMark> tracks;
 };
 
 class EngagementRun {
