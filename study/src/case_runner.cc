@@ -83,6 +83,55 @@ StabilizationFigures Figures(const pipeline::StabilizationSummary& s) {
   return f;
 }
 
+// The lead of the first trigger-level alert before one event of the unequipped run.
+std::optional<double> LeadOf(const daa::EventOutcome& e, const daa::EncounterOutcome& o,
+                             const std::string& level) {
+  const std::optional<size_t> i = o.AlertIndex(level);
+  if (!i || *i >= e.alert_lead_s.size()) return std::nullopt;
+  return e.alert_lead_s[*i];
+}
+
+DaaFigures Figures(const pipeline::DaaResult& r) {
+  const daa::EncounterOutcome& eq = r.outcome.equipped;
+  const daa::EncounterOutcome& un = r.outcome.unequipped;
+  auto lowc = [](const daa::EncounterOutcome& o,
+                 const std::string& name) -> const daa::EventOutcome& {
+    for (const daa::EventOutcome& e : o.loss_of_well_clear) {
+      if (e.name == name) return e;
+    }
+    throw std::logic_error("no well-clear volume " + name);
+  };
+  const std::string astm = daa::AstmF3442WellClear().name;
+  const std::string do365 = daa::Do365NonCooperativeWellClear().name;
+  DaaFigures f;
+  f.weight = r.outcome.weight;
+  f.nmac_unequipped = un.Nmac();
+  f.nmac_equipped = eq.Nmac();
+  f.lowc_astm_unequipped = lowc(un, astm).occurred();
+  f.lowc_astm_equipped = lowc(eq, astm).occurred();
+  f.lowc_do365_unequipped = lowc(un, do365).occurred();
+  f.lowc_do365_equipped = lowc(eq, do365).occurred();
+  f.min_hsep_unequipped_m = un.horizontal_at_min_3d_m;
+  f.min_vsep_unequipped_m = std::abs(un.vertical_at_min_3d_m);
+  f.min_hsep_equipped_m = eq.horizontal_at_min_3d_m;
+  f.min_vsep_equipped_m = std::abs(eq.vertical_at_min_3d_m);
+  f.alert_time_s = r.t_trigger_s;
+  if (r.t_trigger_s) f.alert_lead_cpa_s = un.t_min_3d_s - *r.t_trigger_s;
+  f.alert_lead_nmac_s = LeadOf(un.nmac, un, r.trigger_level);
+  f.alert_lead_lowc_astm_s = LeadOf(lowc(un, astm), un, r.trigger_level);
+  f.alert_lead_lowc_do365_s = LeadOf(lowc(un, do365), un, r.trigger_level);
+  f.manoeuvre_start_s = r.t_manoeuvre_start_s;
+  const pipeline::AlertingFigures& a = r.figures;
+  f.confirmed_tracks = a.confirmed_tracks;
+  f.false_tracks = a.false_tracks;
+  f.first_declaration_range_m = a.first_declaration_range_m;
+  f.confirm_range_m = a.confirm_range_m;
+  f.time_to_confirm_s = a.time_to_confirm_s;
+  f.bearing_rms_mrad = a.bearing_rms_mrad;
+  f.bearing_rate_rms_mradps = a.bearing_rate_rms_mradps;
+  return f;
+}
+
 }  // namespace
 
 CaseOutcome RunCase(const scenarios::SweepSpec& spec, int index, const CaseSettings& settings) {
@@ -112,6 +161,7 @@ CaseOutcome RunCase(const scenarios::SweepSpec& spec, int index, const CaseSetti
     row.algorithms[0] = Figures(r.hmm);
     row.algorithms[1] = Figures(r.viterbi);
     row.stabilization = Figures(r.stabilization);
+    if (r.daa.enabled) row.daa = Figures(r.daa);
     out.frames = r.frames;
   } catch (const std::exception& e) {
     if (Interrupted()) return out;

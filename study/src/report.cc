@@ -641,6 +641,149 @@ StudyDefinition LoadStudyDefinition(const SweepResults& results) {
   return d;
 }
 
+// ---- The closed loop -------------------------------------------------------------------
+
+namespace {
+
+// A results row's paired outcome as the risk-ratio statistics take it: the events and the
+// trigger alert's lead before each (the row holds no more).
+daa::PairedOutcome PairedOf(const DaaFigures& f) {
+  const std::string astm = daa::AstmF3442WellClear().name;
+  const std::string do365 = daa::Do365NonCooperativeWellClear().name;
+  auto outcome = [&](bool nmac, bool lowc_astm, bool lowc_do365, bool unequipped) {
+    daa::EncounterOutcome o;
+    o.alert_levels = {"trigger"};
+    auto event = [&](const std::string& name, bool occurred, const std::optional<double>& lead) {
+      daa::EventOutcome e;
+      e.name = name;
+      if (occurred) e.t_entry_s = 0;
+      e.alert_lead_s = {occurred && unequipped ? lead : std::nullopt};
+      if (!f.alert_time_s) e.alert_lead_s = {};
+      return e;
+    };
+    o.nmac = event("nmac", nmac, f.alert_lead_nmac_s);
+    o.loss_of_well_clear = {event(astm, lowc_astm, f.alert_lead_lowc_astm_s),
+                            event(do365, lowc_do365, f.alert_lead_lowc_do365_s)};
+    if (!f.alert_time_s) o.alert_levels.clear();
+    return o;
+  };
+  daa::PairedOutcome p;
+  p.weight = f.weight;
+  p.equipped = outcome(f.nmac_equipped, f.lowc_astm_equipped, f.lowc_do365_equipped, false);
+  p.unequipped = outcome(f.nmac_unequipped, f.lowc_astm_unequipped, f.lowc_do365_unequipped, true);
+  return p;
+}
+
+std::optional<double> Median(std::vector<double> v) {
+  if (v.empty()) return std::nullopt;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string RatioText(const daa::RatioEstimate& r) {
+  char b[96];
+  if (!r.value) {
+    std::snprintf(b, sizeof(b), "undefined (no unequipped event)");
+  } else if (r.ci) {
+    std::snprintf(b, sizeof(b), "%.3f [%.3f, %.3f]", *r.value, r.ci->low, r.ci->high);
+  } else {
+    std::snprintf(b, sizeof(b), "%.3f [CI undefined]", *r.value);
+  }
+  return b;
+}
+
+}  // namespace
+
+DaaSection MakeDaaSection(const ReportRows& r, uint64_t bootstrap_seed) {
+  DaaSection s;
+  std::vector<std::string> parts;
+  for (const ResultRow& row : r.rows) {
+    if (row.daa && std::find(parts.begin(), parts.end(), row.part) == parts.end())
+      parts.push_back(row.part);
+  }
+  for (const std::string& part : parts) {
+    DaaLine l;
+    l.part = part;
+    std::vector<daa::PairedOutcome> pairs;
+    std::vector<double> first, confirm;
+    double false_tracks = 0;
+    for (const ResultRow& row : r.rows) {
+      if (row.part != part || !row.daa) continue;
+      const DaaFigures& f = *row.daa;
+      pairs.push_back(PairedOf(f));
+      ++l.n;
+      l.alerted += f.alert_time_s.has_value();
+      l.manoeuvred += f.manoeuvre_start_s.has_value();
+      false_tracks += f.false_tracks;
+      if (f.first_declaration_range_m) first.push_back(*f.first_declaration_range_m);
+      if (f.confirm_range_m) confirm.push_back(*f.confirm_range_m);
+    }
+    l.mean_false_tracks = false_tracks / l.n;
+    l.median_first_declaration_range_m = Median(first);
+    l.median_confirm_range_m = Median(confirm);
+    daa::BootstrapConfig b;
+    b.seed = bootstrap_seed;
+    l.summary = daa::SummarizeRiskRatio(pairs, b);
+    l.leads = daa::SummarizeLeadTimes(pairs);
+    s.lines.push_back(std::move(l));
+  }
+  return s;
+}
+
+std::string DaaText(const DaaSection& s) {
+  if (s.lines.empty()) return "";
+  std::string t =
+      "Closed loop (docs/daa.md): each encounter flown equipped and unequipped; ratios are "
+      "weighted (importance sampling), 95 % CIs from a paired bootstrap\n";
+  char b[512];
+  for (const DaaLine& l : s.lines) {
+    const daa::RiskRatioSummary& m = l.summary;
+    std::snprintf(b, sizeof(b),
+                  "  %s: %d encounters (sum of weights %.2f, effective sample size %.1f); "
+                  "alerted %d, manoeuvred %d; false tracks %.2f per encounter\n",
+                  l.part.c_str(), l.n, m.total_weight, m.effective_sample_size, l.alerted,
+                  l.manoeuvred, l.mean_false_tracks);
+    t += b;
+    std::snprintf(b, sizeof(b),
+                  "    NMAC: %d unequipped, %d equipped (%d induced); risk ratio %s\n",
+                  m.nmac.denominator_count, m.nmac.numerator_count, m.induced_nmac_count,
+                  RatioText(m.nmac).c_str());
+    t += b;
+    for (size_t i = 0; i < m.volume_names.size(); ++i) {
+      const daa::RatioEstimate& v = m.loss_of_well_clear[i];
+      std::snprintf(
+          b, sizeof(b), "    loss of well clear (%s): %d unequipped, %d equipped; ratio %s\n",
+          m.volume_names[i].c_str(), v.denominator_count, v.numerator_count, RatioText(v).c_str());
+      t += b;
+    }
+    auto range = [](const std::optional<double>& v) {
+      char x[32] = "-";
+      if (v) std::snprintf(x, sizeof(x), "%.0f m", *v);
+      return std::string(x);
+    };
+    std::snprintf(
+        b, sizeof(b), "    median range at first declaration %s, at the confirmed track %s\n",
+        range(l.median_first_declaration_range_m).c_str(), range(l.median_confirm_range_m).c_str());
+    t += b;
+    for (const daa::LeadTimeSummary& d : l.leads) {
+      if (d.count + d.missed == 0) continue;
+      std::string q;
+      for (size_t i = 0; i < d.lead_s.size(); ++i) {
+        char x[48];
+        std::snprintf(x, sizeof(x), "%sp%.0f %.1f s", i ? ", " : "", 100 * d.probabilities[i],
+                      d.lead_s[i]);
+        q += x;
+      }
+      std::snprintf(b, sizeof(b),
+                    "    alert lead before unequipped %s: %d alerted, %d missed%s%s\n",
+                    d.event.c_str(), d.count, d.missed, q.empty() ? "" : "; ", q.c_str());
+      t += b;
+    }
+  }
+  return t;
+}
+
 Report MakeReport(const SweepResults& results) {
   if (!results.schema)
     throw Error("no results yet (results.csv is missing or empty)", "", results.dir);
@@ -690,13 +833,18 @@ Report MakeReport(const SweepResults& results) {
     const std::string stabilization = StabilizationText(g.stabilization);
     if (!stabilization.empty()) rep.text += stabilization + "\n";
     rep.stabilization_section |= !stabilization.empty();
-    if (rep.geometry_section || jitter.empty()) {
+    if (rep.ok.schema.daa()) {
+      g.daa = MakeDaaSection(rows, spec ? spec->seed : 1);
+      rep.text += DaaText(*g.daa) + "\n";
+      rep.daa_section = true;
+    }
+    if (rep.geometry_section || (jitter.empty() && !rep.ok.schema.daa())) {
       g.geometry = MakeGeometrySection(rows, spec);
       rep.text += GeometryText(*g.geometry);
     }
     rep.groups.push_back(std::move(g));
   }
-  rep.geometry_section |= !rep.jitter_section;
+  rep.geometry_section |= !rep.jitter_section && !rep.daa_section;
   return rep;
 }
 

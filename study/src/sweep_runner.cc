@@ -44,7 +44,23 @@ using Clock = std::chrono::steady_clock;
 
 const char* const kTimingHeader = "case,rank,worker,frames,wall_s";
 
-ResultsSchema Schema(const scenarios::SweepSpec& spec) { return ResultsSchema(spec.columns); }
+// The closed loop's columns come with a sweep whose cases fly it (each part's first case
+// tells; a case that does not load is a failed row whatever the columns).
+bool FliesClosedLoop(const scenarios::SweepSpec& spec) {
+  for (const scenarios::SweepPart& part : spec.parts) {
+    if (part.NumCases() == 0) continue;
+    try {
+      const scenarios::SweepCase c = scenarios::ExpandCase(spec, part.first_case);
+      if (scenarios::CaseScenario(spec, c).daa.enabled) return true;
+    } catch (const Error&) {
+    }
+  }
+  return false;
+}
+
+ResultsSchema Schema(const scenarios::SweepSpec& spec) {
+  return ResultsSchema(spec.columns, FliesClosedLoop(spec));
+}
 
 void FsyncDir(const std::string& dir) {
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);

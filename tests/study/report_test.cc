@@ -379,3 +379,57 @@ TEST(ReportTest, Base64) {
 
 }  // namespace
 }  // namespace daasim::study
+
+namespace daasim::study {
+namespace {
+
+ResultRow DaaRow(const std::string& part, double weight, bool nmac_un, bool nmac_eq,
+                 std::optional<double> lead_nmac) {
+  ResultRow r;
+  r.part = part;
+  r.values = {"0"};
+  DaaFigures f;
+  f.weight = weight;
+  f.nmac_unequipped = nmac_un;
+  f.nmac_equipped = nmac_eq;
+  f.lowc_astm_unequipped = f.lowc_do365_unequipped = nmac_un;
+  f.lowc_astm_equipped = f.lowc_do365_equipped = nmac_eq;
+  if (lead_nmac) {
+    f.alert_time_s = 10;
+    f.alert_lead_nmac_s = lead_nmac;
+  }
+  r.daa = f;
+  return r;
+}
+
+// The closed loop's table: the weighted risk ratio per part from the rows' paired
+// outcomes, induced NMACs counted, missed alerts counted, the text naming each figure.
+TEST(ReportTest, ClosedLoopTablesGiveTheWeightedRiskRatioPerPart) {
+  ReportRows r{ResultsSchema({"encounter_model.sample"}, true), {}};
+  // image: unequipped NMAC weight 2 + 1 + 1 = 4, equipped NMAC weight 1 (of the first
+  // kind) + an induced one of weight 0.5: risk ratio 1.5 / 4.
+  r.rows.push_back(DaaRow("image", 2, true, false, 12.0));
+  r.rows.push_back(DaaRow("image", 1, true, true, 4.0));
+  r.rows.push_back(DaaRow("image", 1, true, false, std::nullopt));
+  r.rows.push_back(DaaRow("image", 0.5, false, true, std::nullopt));
+  r.rows.push_back(DaaRow("image", 3, false, false, std::nullopt));
+  r.rows.push_back(DaaRow("parametric", 1, true, true, std::nullopt));
+  const DaaSection s = MakeDaaSection(r, 7);
+  ASSERT_EQ(s.lines.size(), 2u);
+  const DaaLine& image = s.lines[0];
+  EXPECT_EQ(image.part, "image");
+  EXPECT_EQ(image.n, 5);
+  EXPECT_EQ(image.alerted, 2);
+  ASSERT_TRUE(image.summary.nmac.value);
+  EXPECT_DOUBLE_EQ(*image.summary.nmac.value, 1.5 / 4);
+  EXPECT_EQ(image.summary.induced_nmac_count, 1);
+  EXPECT_DOUBLE_EQ(*s.lines[1].summary.nmac.value, 1.0);
+  const std::string text = DaaText(s);
+  EXPECT_THAT(text, HasSubstr("image: 5 encounters"));
+  EXPECT_THAT(text, HasSubstr("NMAC: 3 unequipped, 2 equipped (1 induced); risk ratio 0.375"));
+  EXPECT_THAT(text, HasSubstr("alert lead before unequipped nmac: 2 alerted, 1 missed"));
+  EXPECT_THAT(text, HasSubstr("loss of well clear (do365_noncoop)"));
+}
+
+}  // namespace
+}  // namespace daasim::study

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "daasim/daa/risk_ratio.h"
 #include "daasim/scenarios/sweep.h"
 #include "daasim/study/results_log.h"
 
@@ -141,12 +142,30 @@ struct StudyDefinition {
 };
 StudyDefinition LoadStudyDefinition(const SweepResults& results);
 
+// The closed loop's tables (sweeps whose cases fly it, ResultsSchema::daa): per part, the
+// weighted risk ratio and loss-of-well-clear ratios with bootstrap CIs (daa/risk_ratio.h),
+// the induced share, the alert lead times and the tracker's figures.
+struct DaaLine {
+  std::string part;
+  int n = 0, alerted = 0, manoeuvred = 0;
+  double mean_false_tracks = 0;
+  std::optional<double> median_first_declaration_range_m, median_confirm_range_m;
+  daa::RiskRatioSummary summary;
+  std::vector<daa::LeadTimeSummary> leads;
+};
+struct DaaSection {
+  std::vector<DaaLine> lines;
+};
+DaaSection MakeDaaSection(const ReportRows& r, uint64_t bootstrap_seed);
+std::string DaaText(const DaaSection& s);
+
 // One block of the report: the rows of one P_T definition (value empty: not varied).
 struct ReportGroup {
   std::string target_value;
   JitterSection jitter;
   StabilizationSection stabilization;
   std::optional<GeometrySection> geometry;
+  std::optional<DaaSection> daa;
 };
 
 struct Report {
@@ -155,7 +174,8 @@ struct Report {
   ReportRows ok;               // unset eval.target_value filled with the default
   std::vector<ResultRow> all;  // every row read, failed ones included, by case index
   int cases = 0;
-  bool jitter_section = false, stabilization_section = false, geometry_section = false;
+  bool jitter_section = false, stabilization_section = false, geometry_section = false,
+       daa_section = false;
   StudyDefinition study;
   std::vector<ReportGroup> groups;
 };
