@@ -3,7 +3,7 @@ daasim_embed_script(plots/report_plots.py kReportPlotsScript report_plots_script
 daasim_add_module(app
   SOURCES src/cli.cc
           src/detect_command.cc src/run_command.cc src/train_command.cc
-          src/sweep_command.cc src/report_command.cc
+          src/sweep_command.cc src/report_command.cc src/fit_sensor_command.cc
           src/export_command.cc src/score_command.cc
   DEPS daasim::study daasim::pipeline daasim::core daasim::detector daasim::sim daasim::render daasim::eval
        daasim::scenarios ${OpenCV_LIBS} nlohmann_json::nlohmann_json)

@@ -37,6 +37,8 @@ const Command kCommands[] = {
     {"export", daasim::app::ExportCommand,
      "write a scenario's frames and ground truth for other detectors"},
     {"score", daasim::app::ScoreCommand, "score someone's detections against exported truth"},
+    {"fit-sensor", daasim::app::FitSensorCommand,
+     "fit the closed loop's parametric sensor model on image-in-the-loop runs"},
     {"schema", daasim::app::SchemaCommand, "print a complete scenario file with every default"},
     {"detect", daasim::app::DetectCommand,
      "run the CMO + HMM / Viterbi detector on a video, a folder of frames or --synthetic"},

@@ -1,5 +1,6 @@
 // daasim run / schema / render: the scenario-driven commands.
 
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -66,6 +67,44 @@ std::optional<double> BaselineDelta(const nlohmann::json& j, const char* algo,
   return a["mean_delta_dsnr_db"].get<double>();
 }
 
+// The closed loop's lines: the alert, the manoeuvre and the paired outcome.
+std::string FormatDaaLines(const pipeline::DaaResult& d) {
+  std::string s;
+  char buf[400];
+  auto opt = [](const std::optional<double>& v, const char* fmt) {
+    char b[32] = "-";
+    if (v) std::snprintf(b, sizeof(b), fmt, *v);
+    return std::string(b);
+  };
+  const pipeline::AlertingFigures& f = d.figures;
+  std::snprintf(buf, sizeof(buf),
+                "  daa (%s tier): first declaration at %s m, confirmed track at %s m; %d confirmed "
+                "track(s), %d false; bearing RMS %s mrad, rate RMS %s mrad/s\n",
+                d.tier.c_str(), opt(f.first_declaration_range_m, "%.0f").c_str(),
+                opt(f.confirm_range_m, "%.0f").c_str(), f.confirmed_tracks, f.false_tracks,
+                opt(f.bearing_rms_mrad, "%.2f").c_str(),
+                opt(f.bearing_rate_rms_mradps, "%.2f").c_str());
+  s += buf;
+  std::snprintf(buf, sizeof(buf), "  daa: %s alert at t = %s s, manoeuvre from t = %s s\n",
+                d.trigger_level.c_str(), opt(d.t_trigger_s, "%.2f").c_str(),
+                opt(d.t_manoeuvre_start_s, "%.2f").c_str());
+  s += buf;
+  auto outcome = [&](const char* name, const daa::EncounterOutcome& o) {
+    std::string lowc;
+    for (const daa::EventOutcome& e : o.loss_of_well_clear)
+      lowc += std::string(", ") + e.name + (e.occurred() ? " lost" : " kept");
+    std::snprintf(buf, sizeof(buf),
+                  "  daa %-10s closest %.0f m (horizontal %.0f m, vertical %.0f m) at t = %.1f s: "
+                  "%s%s\n",
+                  name, o.min_3d_m, o.horizontal_at_min_3d_m, std::abs(o.vertical_at_min_3d_m),
+                  o.t_min_3d_s, o.Nmac() ? "NMAC" : "no NMAC", lowc.c_str());
+    s += buf;
+  };
+  outcome("equipped", d.outcome.equipped);
+  outcome("unequipped", d.outcome.unequipped);
+  return s;
+}
+
 // The per-run table printed on stdout.
 std::string FormatRunTable(const scenarios::ScenarioConfig& config, const pipeline::RunResult& r) {
   std::string s;
@@ -103,7 +142,8 @@ std::string FormatRunTable(const scenarios::ScenarioConfig& config, const pipeli
                   st.residual_motion_px.rms, st.raw_motion_px.rms);
     s += buf;
   }
-  s += "  outputs: " + r.out_dir + "/\n";
+  if (r.daa.enabled) s += FormatDaaLines(r.daa);
+  if (!r.out_dir.empty()) s += "  outputs: " + r.out_dir + "/\n";
   return s;
 }
 

@@ -21,5 +21,7 @@ int ReportCommand(const std::vector<std::string>& args);
 // Ground truth for other people's CI (app/src/export_command.cc, score_command.cc).
 int ExportCommand(const std::vector<std::string>& args);
 int ScoreCommand(const std::vector<std::string>& args);
+// The parametric tier's sensor model from image-in-the-loop runs (fit_sensor_command.cc).
+int FitSensorCommand(const std::vector<std::string>& args);
 
 }  // namespace daasim::app
