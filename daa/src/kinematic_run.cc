@@ -26,6 +26,7 @@ std::vector<TrajectorySample> FlyUnequipped(const sim::SimConfig& config, uint64
   c.jitter.level = sim::JitterLevel::kNone;
   c.gyro.sample_rate_hz = std::max(c.gyro.sample_rate_hz, c.frame_rate_hz);
   c.gyro.time_offset_s = 0;
+  c.gyro.simulated = false;
   sim::Simulation sim(c, seed);
   std::vector<TrajectorySample> out;
   out.reserve(static_cast<size_t>(sim.num_frames()));

@@ -24,12 +24,57 @@ def column(rows, key):
     return [float(r[key]) for r in rows]
 
 
+def plot_closed_loop(run_dir, summary, name):
+    """Both trajectories from above and the separation against time, with the alert."""
+    path = os.path.join(run_dir, "daa_trajectories.csv")
+    if not os.path.exists(path) or "daa" not in summary:
+        return
+    rows = read_csv(path)
+    daa = summary["daa"]
+    fig, (top, sep) = plt.subplots(1, 2, figsize=(12, 4.5))
+    for run, style in (("unequipped", "--"), ("equipped", "-")):
+        r = [x for x in rows if x["run"] == run]
+        if not r:
+            continue
+        top.plot(column(r, "ownship_e_m"), column(r, "ownship_n_m"), style, color="tab:blue",
+                 lw=1.2, label=f"ownship, {run}")
+        h = [((float(x["intruder_e_m"]) - float(x["ownship_e_m"])) ** 2 +
+              (float(x["intruder_n_m"]) - float(x["ownship_n_m"])) ** 2) ** 0.5 for x in r]
+        sep.plot(column(r, "t_s"), h, style, color="tab:blue", lw=1.2,
+                 label=f"horizontal separation, {run}")
+        if run == "unequipped":
+            top.plot(column(r, "intruder_e_m"), column(r, "intruder_n_m"), color="tab:red",
+                     lw=1.2, label="intruder")
+    for t, label, colour in ((daa.get("t_trigger_s"), "alert", "tab:red"),
+                             (daa.get("t_manoeuvre_start_s"), "manoeuvre", "tab:green")):
+        if t is not None:
+            sep.axvline(t, color=colour, lw=1, label=f"{label} at {t:.1f} s")
+    sep.axhline(152.4, color="k", ls=":", lw=0.8, label="NMAC 500 ft")
+    sep.axhline(670.56, color="0.5", ls=":", lw=0.8, label="DO-365 well clear 2200 ft")
+    top.set_xlabel("east [m]")
+    top.set_ylabel("north [m]")
+    top.set_aspect("equal", adjustable="datalim")
+    top.set_title(f"{name}: trajectories from above")
+    sep.set_xlabel("time [s]")
+    sep.set_ylabel("horizontal separation [m]")
+    sep.set_yscale("log")
+    sep.set_title("separation and the alert timeline")
+    for ax in (top, sep):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(os.path.join(run_dir, "closed_loop.png"), dpi=110)
+    plt.close(fig)
+
+
 def main(run_dir):
     truth = read_csv(os.path.join(run_dir, "truth.csv"))
     detections = read_csv(os.path.join(run_dir, "detections.csv"))
     with open(os.path.join(run_dir, "summary.json")) as f:
         summary = json.load(f)
     algorithms = [a for a in ("hmm", "viterbi") if any(d["algorithm"] == a for d in detections)]
+    name0 = summary.get("scenario", {}).get("name", os.path.basename(run_dir.rstrip("/")))
+    plot_closed_loop(run_dir, summary, name0)
     by_algo = {a: [d for d in detections if d["algorithm"] == a] for a in algorithms}
     name = summary.get("scenario", {}).get("name", os.path.basename(run_dir.rstrip("/")))
 

@@ -42,9 +42,8 @@ AlertingChain::AlertingChain(const scenarios::DaaSettings& settings, const sim::
       false_tracks_(kTrueTrackMatch_rad) {}
 
 bool AlertingChain::Listens(const std::string& source) const {
-  return settings_.sources.empty() ||
-         std::find(settings_.sources.begin(), settings_.sources.end(), source) !=
-             settings_.sources.end();
+  return settings_.sources.empty() || std::find(settings_.sources.begin(), settings_.sources.end(),
+                                                source) != settings_.sources.end();
 }
 
 FrameAlert AlertingChain::Step(const sim::FrameTruth& truth,
@@ -114,8 +113,8 @@ FrameAlert AlertingChain::Step(const sim::FrameTruth& truth,
     figures_.bearing_rate_rms_mradps = error_stats_.rms_rate_mrad_s();
   }
   // The first time each level was reached; a warning is also a corrective alert.
-  for (track::AlertLevel l :
-       {track::AlertLevel::kAdvisory, track::AlertLevel::kCorrective, track::AlertLevel::kWarning}) {
+  for (track::AlertLevel l : {track::AlertLevel::kAdvisory, track::AlertLevel::kCorrective,
+                              track::AlertLevel::kWarning}) {
     if (alert.level < l) break;
     const std::string name(track::ToString(l));
     const bool seen = std::any_of(figures_.alerts.begin(), figures_.alerts.end(),
@@ -161,10 +160,15 @@ DaaResult MakeDaaResult(const scenarios::ScenarioConfig& config, std::string tie
                         std::span<const daa::TrajectorySample> equipped,
                         std::optional<double> t_manoeuvre_start_s) {
   DAASIM_CHECK(!equipped.empty());
+  // The unequipped twin needs no camera: sampled at 10 Hz (or the frame rate, if lower),
+  // which ComputeOutcome's interpolation between samples makes exact for straight relative
+  // motion and within centimetres through the model's turns (docs/daa_metrics.md).
+  const double dt = std::max(0.1, 1 / config.sim.frame_rate_hz);
   std::vector<daa::TrajectorySample> unequipped =
-      daa::FlyUnequipped(config.sim, SimulationSeed(config), 1 / config.sim.frame_rate_hz);
+      daa::FlyUnequipped(config.sim, SimulationSeed(config), dt);
   // The same span of time as the equipped run (max_frames may have cut it short).
-  while (unequipped.size() > equipped.size()) unequipped.pop_back();
+  while (unequipped.size() > 1 && unequipped.back().t_s > equipped.back().t_s + 1e-9)
+    unequipped.pop_back();
   const std::vector<daa::WellClearVolume> volumes = daa::DefaultWellClearVolumes();
   DaaResult r;
   r.enabled = true;
@@ -178,6 +182,8 @@ DaaResult MakeDaaResult(const scenarios::ScenarioConfig& config, std::string tie
   r.outcome.weight = config.encounter_weight;
   r.outcome.equipped = daa::ComputeOutcome(equipped, volumes, figures.alerts);
   r.outcome.unequipped = daa::ComputeOutcome(unequipped, volumes, figures.alerts);
+  r.equipped_samples.assign(equipped.begin(), equipped.end());
+  r.unequipped_samples = std::move(unequipped);
   return r;
 }
 
@@ -206,7 +212,8 @@ nlohmann::ordered_json OutcomeJson(const daa::EncounterOutcome& o) {
     return x;
   };
   j["nmac"] = event(o.nmac);
-  for (const daa::EventOutcome& e : o.loss_of_well_clear) j["loss_of_well_clear"][e.name] = event(e);
+  for (const daa::EventOutcome& e : o.loss_of_well_clear)
+    j["loss_of_well_clear"][e.name] = event(e);
   return j;
 }
 

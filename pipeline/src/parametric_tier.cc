@@ -27,7 +27,9 @@ surrogate::FrameFeatures SensorFeatures(const sim::FrameTruth& t) {
 
 std::string SensorModelPath(const scenarios::ScenarioConfig& config) {
   const std::string& f = config.daa.sensor_model_file;
-  if (f.empty()) return (std::filesystem::path(scenarios::AssetDir()) / "sensor_models" / "default.json").string();
+  if (f.empty())
+    return (std::filesystem::path(scenarios::AssetDir()) / "sensor_models" / "default.json")
+        .string();
   const std::filesystem::path p(f);
   return p.is_absolute() ? f : (std::filesystem::path(config.source_dir) / p).string();
 }
@@ -39,7 +41,8 @@ const surrogate::SensorModel& LoadSensorModel(const scenarios::ScenarioConfig& c
   const std::string path = SensorModelPath(config);
   std::lock_guard<std::mutex> lock(mu);
   auto it = cache.find(path);
-  if (it == cache.end()) it = cache.emplace(path, surrogate::ParseSensorModel(ReadFile(path), path)).first;
+  if (it == cache.end())
+    it = cache.emplace(path, surrogate::ParseSensorModel(ReadFile(path), path)).first;
   return it->second;
 }
 
@@ -48,7 +51,9 @@ RunResult RunParametric(const scenarios::ScenarioConfig& config, const RunOption
   config.Validate();
   const surrogate::SensorModel& model = LoadSensorModel(config);
   sim::SimConfig sim = config.sim;
-  if (config.max_frames > 0) sim.duration_s = std::min(sim.duration_s, (config.max_frames - 1) / sim.frame_rate_hz);
+  sim.gyro.simulated = false;  // the sensor model reads no gyro
+  if (config.max_frames > 0)
+    sim.duration_s = std::min(sim.duration_s, (config.max_frames - 1) / sim.frame_rate_hz);
   scenarios::DaaSettings settings = config.daa;
   settings.sources.clear();  // the sensor model stands for the detectors the tracker listens to
   AlertingChain chain(settings, sim);
@@ -62,10 +67,16 @@ RunResult RunParametric(const scenarios::ScenarioConfig& config, const RunOption
     prev = x.in_view && surrogate::SampleDeclaration(model, x, prev, rng);
     if (prev) {
       const Eigen::Vector2d e = surrogate::SampleBearingErrorPx(model, x, rng);
-      d[n++] = {"parametric", t.centre_px.u + e.x(), t.centre_px.v + e.y(), 1.0, std::nullopt, true};
+      d[n++] = {"parametric", t.centre_px.u + e.x(), t.centre_px.v + e.y(),
+                1.0,          std::nullopt,          true};
     }
     if (surrogate::SampleFalseDeclaration(model, x, rng)) {
-      d[n++] = {"parametric", rng.Uniform(-0.5, k.width - 0.5), rng.Uniform(-0.5, k.height - 0.5), 1.0, std::nullopt, false};
+      d[n++] = {"parametric",
+                rng.Uniform(-0.5, k.width - 0.5),
+                rng.Uniform(-0.5, k.height - 0.5),
+                1.0,
+                std::nullopt,
+                false};
     }
     const FrameAlert a = chain.Step(t, std::span<const Declaration>(d, static_cast<size_t>(n)));
     if (a.level < config.daa.trigger) return std::nullopt;
@@ -77,7 +88,8 @@ RunResult RunParametric(const scenarios::ScenarioConfig& config, const RunOption
     return out;
   };
   const uint64_t sim_seed = SimulationSeed(config);
-  const daa::ClosedLoopResult equipped = daa::ClosedLoopKinematic(sim, sim_seed, config.daa.manoeuvre).Run(sensor);
+  const daa::ClosedLoopResult equipped =
+      daa::ClosedLoopKinematic(sim, sim_seed, config.daa.manoeuvre).Run(sensor);
   RunResult result;
   result.frames = static_cast<int>(equipped.samples.size());
   result.daa = MakeDaaResult(config, "parametric", chain.figures(), equipped.samples,

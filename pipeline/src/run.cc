@@ -458,6 +458,7 @@ struct EngagementRun::Impl {
       std::optional<double> start;
       if (manoeuvre->active()) start = manoeuvre->t_start_s();
       result.daa = MakeDaaResult(config, "image", alerting->figures(), daa_samples, start);
+      if (outputs) outputs->WriteDaaTrajectories(result.daa);
     }
     if (outputs) {
       result.out_dir = outputs->Commit(RunSummaryJson(config, result, options));

@@ -140,6 +140,22 @@ void RunOutputs::WriteFrame(const FrameRecord& r, const Image8& image, const Ima
   }
 }
 
+void RunOutputs::WriteDaaTrajectories(const DaaResult& daa) {
+  std::string csv =
+      "run,t_s,ownship_e_m,ownship_n_m,ownship_u_m,intruder_e_m,intruder_n_m,intruder_u_m\n";
+  char line[256];
+  for (const auto& [run, samples] : {std::pair{"equipped", &daa.equipped_samples},
+                                     std::pair{"unequipped", &daa.unequipped_samples}}) {
+    for (const daa::TrajectorySample& x : *samples) {
+      std::snprintf(line, sizeof(line), "%s,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", run, x.t_s,
+                    x.ownship_p_W.x(), x.ownship_p_W.y(), x.ownship_p_W.z(), x.intruder_p_W.x(),
+                    x.intruder_p_W.y(), x.intruder_p_W.z());
+      csv += line;
+    }
+  }
+  WriteFileAtomically(dir_.Path("daa_trajectories.csv"), csv);
+}
+
 std::string RunOutputs::Commit(const nlohmann::ordered_json& summary) {
   truth_file_.close();
   detections_file_.close();

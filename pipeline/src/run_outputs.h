@@ -33,6 +33,8 @@ class RunOutputs {
                   const DetectorSet& detectors);
   // The closed loop's tracks.csv rows of one frame (AlertingChain::AppendTracksCsvRows).
   void WriteTracks(const std::string& rows) { tracks_file_ << rows; }
+  // daa_trajectories.csv: both runs of the closed loop, one row per sample.
+  void WriteDaaTrajectories(const DaaResult& daa);
   // Closes the streams, writes summary.json and the plots, moves the folder into place;
   // returns the final folder.
   std::string Commit(const nlohmann::ordered_json& summary);

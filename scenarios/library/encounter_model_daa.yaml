@@ -13,6 +13,10 @@ intruder:
   airframe: cessna172
 jitter:
   level: low
+engagement:
+  # The model's dynamics change once a second: a 20 ms step integrates them to well under
+  # a metre over an encounter and costs half of the default 10 ms step's time.
+  integration_step_s: 0.02
 encounter_model:
   enabled: true
   seed: 2015

@@ -230,7 +230,12 @@ FrameTruth Simulation::Impl::Frame(int kf) {
   f.camera.p_WC = f.ownship.p_W + R_WB_own * config.camera.mount.offset_B_m;
   if (kf != last_frame) {
     const Eigen::Matrix3d R_prev_cur = last_R_WC.transpose() * f.camera.R_WC;
-    const std::optional<Eigen::Matrix3d> measured = gyro.Measure(kf, f.camera.R_WC);
+    std::optional<Eigen::Matrix3d> measured;
+    if (config.gyro.simulated) {
+      measured = gyro.Measure(kf, f.camera.R_WC);
+    } else if (last_frame >= 0 && kf == last_frame + 1) {
+      measured = R_prev_cur;
+    }
     last_motion = FrameMotion();
     if (kf == last_frame + 1 && measured) {
       last_motion = BackgroundMotion(k, R_prev_cur);

@@ -204,4 +204,27 @@ TEST(BackgroundMotionTest, SimulationMotionMatchesTheJitterInCalmFlight) {
 }
 
 }  // namespace
+// A run that reads no gyro skips its samples: the "measurement" is then the true rotation,
+// with the same validity, and nothing else in the truth moves.
+TEST(GyroTest, AnUnsimulatedGyroReportsTheTrueRotationAndChangesNothingElse) {
+  SimConfig with = PresetEngagement("paper1_head_on");
+  with.jitter.level = JitterLevel::kModerate;
+  SimConfig without = with;
+  without.gyro.simulated = false;
+  Simulation a(with, 7), b(without, 7);
+  FrameTruth fa, fb;
+  for (int k = 0; k < 30; ++k) {
+    ASSERT_TRUE(a.Step(&fa));
+    ASSERT_TRUE(b.Step(&fb));
+    EXPECT_EQ(fa.camera.R_WC, fb.camera.R_WC);
+    EXPECT_EQ(fa.intruder.p_W, fb.intruder.p_W);
+    EXPECT_EQ(fa.motion.valid, fb.motion.valid) << k;
+    EXPECT_EQ(fa.motion.dx_px, fb.motion.dx_px);
+    if (fb.motion.valid) {
+      EXPECT_EQ(fb.motion.gyro_R_prev_cur, fb.motion.R_prev_cur);
+    }
+    EXPECT_EQ(fb.motion.valid, k > 0);
+  }
+}
+
 }  // namespace daasim::sim

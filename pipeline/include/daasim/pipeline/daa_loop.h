@@ -54,12 +54,14 @@ struct AlertingFigures {
 // and the chain's own figures.
 struct DaaResult {
   bool enabled = false;
-  std::string tier;  // "image" or "parametric"
+  std::string tier;            // "image" or "parametric"
   daa::PairedOutcome outcome;  // weight: the encounter's importance weight
   AlertingFigures figures;
-  std::string trigger_level;  // the alert level that starts the manoeuvre
+  std::string trigger_level;          // the alert level that starts the manoeuvre
   std::optional<double> t_trigger_s;  // the first alert of that level
   std::optional<double> t_manoeuvre_start_s;
+  // Both trajectories as scored (for daa_trajectories.csv and its plot).
+  std::vector<daa::TrajectorySample> equipped_samples, unequipped_samples;
 };
 
 // The simulation's seed in a run of this scenario (FrameMaker's), which the unequipped

@@ -32,6 +32,10 @@ struct GyroConfig {
   double scale_factor_sigma = 0.01;
   double time_offset_s = 0.0025;  // latency: a sample stamped t measured the rate at t − this
   double quantum_dps = 2000.0 / 32768.0;  // 0: no quantisation
+  // false: no samples are drawn and the "measurement" is the true rotation — for runs that
+  // read no gyro (the closed loop's kinematic runs), where 400 Hz of noise draws would be
+  // most of the cost.
+  bool simulated = true;
 
   // A perfect gyro: every error term zero (the sample rate stays).
   static GyroConfig Perfect();
