@@ -97,8 +97,8 @@ std::string ObservationsCsv(const std::vector<surrogate::FrameObservation>& trai
   for (const auto* rows : {&train, &held_out}) {
     for (const surrogate::FrameObservation& o : *rows) {
       std::snprintf(line, sizeof(line), "%s,%lld,%.4f,%.3f,%.4f,%d,%d,%.4f,%d,%d,%.4f,%.4f\n",
-                    rows == &train ? "train" : "validate", static_cast<long long>(o.run_id),
-                    o.t_s, o.range_m, o.target_size_px, o.in_view, o.below_horizon, o.jitter_px,
+                    rows == &train ? "train" : "validate", static_cast<long long>(o.run_id), o.t_s,
+                    o.range_m, o.target_size_px, o.in_view, o.below_horizon, o.jitter_px,
                     o.declared, o.false_declaration, o.bearing_error_u_px, o.bearing_error_v_px);
       s += line;
     }
@@ -188,16 +188,17 @@ int FitSensorCommand(const std::vector<std::string>& args) {
   WriteFileAtomically(dir.Path("validation.json"), j.dump(2) + "\n");
   dir.Commit();
   const surrogate::FitDiagnostics& d = model.diagnostics;
-  std::printf("daasim fit-sensor: %d training runs (%zu frames, %lld in view, %lld declared), "
-              "%s in %d iterations\n",
-              train.NumCases(), train_rows.size(), static_cast<long long>(d.n),
-              static_cast<long long>(d.n_declared), d.converged ? "converged" : "NOT converged",
-              d.iterations);
-  std::printf("  held out (%s, %zu runs): first-detection range error %.1f %% (mean abs, %d runs "
-              "both detected, %d disagree), 10-90 %% coverage %.0f %%, Brier %.4f, log loss %.4f\n",
-              validate.name.c_str(), v.runs.size(), v.mean_abs_range_error_pct,
-              v.runs_both_detected, v.runs_detection_disagree, 100 * v.coverage_10_90, v.brier,
-              v.log_loss);
+  std::printf(
+      "daasim fit-sensor: %d training runs (%zu frames, %lld in view, %lld declared), "
+      "%s in %d iterations\n",
+      train.NumCases(), train_rows.size(), static_cast<long long>(d.n),
+      static_cast<long long>(d.n_declared), d.converged ? "converged" : "NOT converged",
+      d.iterations);
+  std::printf(
+      "  held out (%s, %zu runs): first-detection range error %.1f %% (mean abs, %d runs "
+      "both detected, %d disagree), 10-90 %% coverage %.0f %%, Brier %.4f, log loss %.4f\n",
+      validate.name.c_str(), v.runs.size(), v.mean_abs_range_error_pct, v.runs_both_detected,
+      v.runs_detection_disagree, 100 * v.coverage_10_90, v.brier, v.log_loss);
   std::printf("  outputs: %s/\n", dir.final_dir().c_str());
   return 0;
 }

@@ -32,15 +32,15 @@ scenarios::ScenarioConfig Encounter(int sample, scenarios::DaaSensor sensor) {
 
 void BM_LoadEncounterScenario(benchmark::State& state) {
   int i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(Encounter(i++ % 50, scenarios::DaaSensor::kParametric));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(Encounter(i++ % 50, scenarios::DaaSensor::kParametric));
 }
 BENCHMARK(BM_LoadEncounterScenario)->Unit(benchmark::kMillisecond);
 
 void BM_FlyUnequipped(benchmark::State& state) {
   const scenarios::ScenarioConfig c = Encounter(6, scenarios::DaaSensor::kParametric);
   for (auto _ : state)
-    benchmark::DoNotOptimize(
-        daa::FlyUnequipped(c.sim, SimulationSeed(c), 1 / c.sim.frame_rate_hz));
+    benchmark::DoNotOptimize(daa::FlyUnequipped(c.sim, SimulationSeed(c), 1 / c.sim.frame_rate_hz));
 }
 BENCHMARK(BM_FlyUnequipped)->Unit(benchmark::kMillisecond);
 
