@@ -99,7 +99,8 @@ std::string SensorModelFile(double intercept, double sigma_px, const std::string
   return p.string();
 }
 
-TEST(ClosedLoopTest, ParametricTierWithAPerfectSensorReachesTheManoeuvresLimitAndWithNoneChangesNothing) {
+TEST(ClosedLoopTest,
+     ParametricTierWithAPerfectSensorReachesTheManoeuvresLimitAndWithNoneChangesNothing) {
   scenarios::ScenarioConfig config = HeadOn();
   config.daa.sensor = scenarios::DaaSensor::kParametric;
   // A perfect sensor declares the target in every frame it is in view.
