@@ -2,7 +2,8 @@
 # usage: report_plots.py ROWS.csv OUT_DIR SECTIONS [PAPER.csv]  -- ROWS.csv: the ok rows of
 # results.csv as daasim report read them (torn lines dropped, an empty eval.target_value
 # filled with the default); SECTIONS: the report's sections, "jitter", "stabilization",
-# "geometry", comma-separated; PAPER.csv: the paper's figures to mark (study::PaperMarksCsv:
+# "geometry", "daa", comma-separated; DAA.csv (with "daa"): the closed loop's ratios per part
+# (part, metric, value, low, high) as the report computed them; PAPER.csv: the paper's figures to mark (study::PaperMarksCsv:
 # target_value, kind, label, algorithm, outcome, figure, value, source). Writes the PNGs
 # and prints one line per file written.
 import csv
@@ -314,6 +315,55 @@ def geometry_by_method_plots(rows, out_dir, suffix="", title_note="", marks=()):
     save(fig, out_dir, "detection_probability" + suffix + ".png")
 
 
+def daa_plots(rows, ratios, out_dir):
+    """The closed loop: each part's risk ratio and LoWC ratios with their bootstrap CIs, and
+    the weighted distribution of the alert's lead before the unequipped DO-365 LoWC."""
+    parts = []
+    for r in ratios:
+        if r["part"] not in parts:
+            parts.append(r["part"])
+    metrics = [("nmac", "risk ratio (NMAC)"), ("astm_f3442", "LoWC ratio, ASTM F3442"),
+               ("do365_noncoop", "LoWC ratio, DO-365 non-coop")]
+    fig, (ax, lead) = plt.subplots(1, 2, figsize=(12, 4.2))
+    width = 0.8 / len(metrics)
+    for j, (key, label) in enumerate(metrics):
+        xs, ys, lo, hi = [], [], [], []
+        for i, part in enumerate(parts):
+            for r in ratios:
+                if r["part"] == part and r["metric"] == key and num(r["value"]) is not None:
+                    v = num(r["value"])
+                    xs.append(i + (j - 1) * width)
+                    ys.append(v)
+                    low, high = num(r["low"]), num(r["high"])
+                    lo.append(v - low if low is not None else 0)
+                    hi.append(high - v if high is not None else 0)
+        ax.errorbar(xs, ys, yerr=[lo, hi], fmt="o", capsize=3, label=label)
+    ax.axhline(1, color="k", lw=0.8, ls="--")
+    ax.set_xticks(range(len(parts)))
+    ax.set_xticklabels(parts)
+    ax.set_ylabel("equipped / unequipped (weighted)")
+    ax.set_title("risk ratio and loss-of-well-clear ratios, 95 % bootstrap CI")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    for part in parts:
+        pr = [r for r in rows if r.get("part") == part]
+        leads = [(num(r.get("daa_alert_lead_lowc_do365_s")), num(r.get("daa_weight")) or 1) for r in pr]
+        leads = [(v, w) for v, w in leads if v is not None]
+        if leads:
+            lead.hist([v for v, _ in leads], bins=20, weights=[w for _, w in leads], histtype="step",
+                      density=True, lw=1.4, label=f"{part} ({len(leads)} alerted)")
+    for t, label in ((55, "DO-365B corrective 55 s"), (25, "warning 25 s"), (12.5, "paper 12.5 s")):
+        lead.axvline(t, color="0.4", ls=":", lw=0.9)
+        lead.text(t, 0.98, label, rotation=90, va="top", ha="right", fontsize=7,
+                  transform=lead.get_xaxis_transform())
+    lead.set_xlabel("corrective alert before the unequipped DO-365 loss of well clear [s]")
+    lead.set_ylabel("weighted density")
+    lead.set_title("alert lead time")
+    lead.grid(alpha=0.3)
+    lead.legend(fontsize=8)
+    save(fig, out_dir, "daa_risk_ratio.png")
+
+
 def main():
     path, out_dir, sections = sys.argv[1], sys.argv[2], sys.argv[3].split(",")
     with open(path, newline="") as f:
@@ -322,6 +372,10 @@ def main():
     if len(sys.argv) > 4:
         with open(sys.argv[4], newline="") as f:
             marks = list(csv.DictReader(f))
+    ratios = []
+    if len(sys.argv) > 5:
+        with open(sys.argv[5], newline="") as f:
+            ratios = list(csv.DictReader(f))
     os.makedirs(out_dir, exist_ok=True)
     if not rows:
         return
@@ -338,6 +392,8 @@ def main():
             stabilization_plots(group, out_dir, suffix, note)
         if "geometry" in sections:
             geometry_plots(group, out_dir, suffix, note, group_marks)
+    if "daa" in sections and ratios:
+        daa_plots(rows, ratios, out_dir)
 
 
 if __name__ == "__main__":

@@ -22,16 +22,17 @@ namespace fs = std::filesystem;
 namespace {
 
 // Runs the embedded plotting script on `rows_csv` for the report's `sections` ("jitter",
-// "stabilization", "geometry", comma-separated); returns the PNGs it wrote (none after one warning
-// line on stderr when python3-matplotlib is missing).
+// "stabilization", "geometry", "daa", comma-separated); returns the PNGs it wrote (none after one
+// warning line on stderr when python3-matplotlib is missing).
 std::vector<std::string> MakePlots(const std::string& rows_csv, const std::string& out_dir,
-                                   const std::string& sections, const std::string& paper_csv) {
+                                   const std::string& sections, const std::string& paper_csv,
+                                   const std::string& daa_csv) {
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   std::vector<std::string> pngs;
   std::string last;
   try {
     const ProcessResult r = RunProcess(
-        {python, "-c", kReportPlotsScript, rows_csv, out_dir, sections, paper_csv}, true);
+        {python, "-c", kReportPlotsScript, rows_csv, out_dir, sections, paper_csv, daa_csv}, true);
     std::istringstream lines(r.output);
     for (std::string l; std::getline(lines, l);) {
       if (l.size() > 4 && l.substr(l.size() - 4) == ".png" && fs::exists(l)) pngs.push_back(l);
@@ -86,13 +87,17 @@ int ReportCommand(const std::vector<std::string>& args) {
     // The paper's figures that the study file gives, as markers.
     const std::string paper_csv = (fs::path(out) / ".paper_marks.csv").string();
     WriteFileAtomically(paper_csv, study::PaperMarksCsv(report));
+    const std::string daa_csv = (fs::path(out) / ".daa_ratios.csv").string();
+    WriteFileAtomically(daa_csv, study::DaaRatiosCsv(report));
     pngs = MakePlots(rows_csv, out,
                      std::string(report.jitter_section ? "jitter," : "") +
                          (report.stabilization_section ? "stabilization," : "") +
-                         (report.geometry_section ? "geometry" : ""),
-                     paper_csv);
+                         (report.geometry_section ? "geometry," : "") +
+                         (report.daa_section ? "daa" : ""),
+                     paper_csv, daa_csv);
     fs::remove(rows_csv, ec);
     fs::remove(paper_csv, ec);
+    fs::remove(daa_csv, ec);
   }
   WriteFileAtomically((fs::path(out) / "report.txt").string(), report.text);
   WriteFileAtomically((fs::path(out) / "index.html").string(), study::ReportHtml(report, pngs));

@@ -848,6 +848,27 @@ Report MakeReport(const SweepResults& results) {
   return rep;
 }
 
+std::string DaaRatiosCsv(const Report& report) {
+  std::string csv = "part,metric,value,low,high\n";
+  auto cell = [](const std::optional<double>& v) {
+    return v ? scenarios::FormatDouble(*v) : std::string();
+  };
+  for (const ReportGroup& g : report.groups) {
+    if (!g.daa) continue;
+    for (const DaaLine& l : g.daa->lines) {
+      auto add = [&](const std::string& metric, const daa::RatioEstimate& r) {
+        csv += CsvCell(l.part) + "," + metric + "," + cell(r.value) + "," +
+               cell(r.ci ? std::optional<double>(r.ci->low) : std::nullopt) + "," +
+               cell(r.ci ? std::optional<double>(r.ci->high) : std::nullopt) + "\n";
+      };
+      add("nmac", l.summary.nmac);
+      for (size_t i = 0; i < l.summary.volume_names.size(); ++i)
+        add(l.summary.volume_names[i], l.summary.loss_of_well_clear[i]);
+    }
+  }
+  return csv;
+}
+
 std::string RowsCsv(const ReportRows& r) {
   std::string s = r.schema.Header() + "\n";
   for (const auto& row : r.rows) s += r.schema.FormatRow(row) + "\n";

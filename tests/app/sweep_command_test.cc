@@ -683,3 +683,39 @@ TEST(SweepCommandTest, ReportPageShowsItsTablesAndPlotsInHeadlessChromium) {
 
 }  // namespace
 }  // namespace daasim
+
+namespace daasim {
+namespace {
+
+// A closed-loop study through the parametric tier: results.csv gains the daa_ columns,
+// shards merge to the same rows, and the report prints the risk ratio with its CI and
+// plots it.
+TEST(SweepCommandTest, ARiskRatioStudyRunsShardsMergesAndReportsItsRatios) {
+  testing::ScratchDir dir("risk_ratio");
+  const std::string sweep = dir / "rr.yaml";
+  testing::WriteFile(sweep, "name: rr\nbase: " + std::string(DAASIM_SOURCE_DIR) +
+                                "/scenarios/library/encounter_model_daa.yaml\n"
+                                "seed: 5\nset: {daa.sensor: parametric}\n"
+                                "grid:\n  encounter_model.sample: {start: 0, stop: 39, step: 1}\n");
+  const std::string& exe = kExe;
+  auto run = [](const std::string& cmd) {
+    const auto r = testing::RunCommand(cmd);
+    EXPECT_EQ(r.exit_code, 0) << cmd << "\n" << r.output;
+    return r;
+  };
+  run(exe + " sweep " + sweep + " --quiet --out " + (dir / "all"));
+  run(exe + " sweep " + sweep + " --quiet --shard 1/2 --out " + (dir / "s1"));
+  run(exe + " sweep " + sweep + " --quiet --shard 2/2 --out " + (dir / "s2"));
+  run(exe + " merge " + (dir / "s1") + " " + (dir / "s2") + " --out " + (dir / "m"));
+  const std::string all = testing::ReadFile((fs::path(dir / "all") / "results.csv").string());
+  EXPECT_THAT(all, HasSubstr(",daa_weight,daa_nmac_unequipped,"));
+  const auto report = run(exe + " report " + (dir / "m"));
+  EXPECT_THAT(report.output, HasSubstr("rr: 40 encounters"));
+  EXPECT_THAT(report.output, ContainsRegex("risk ratio [0-9.]+ \\["));
+  EXPECT_THAT(report.output, HasSubstr("loss of well clear (astm_f3442)"));
+  EXPECT_THAT(report.output, HasSubstr("(1 plots)"));
+  EXPECT_TRUE(fs::exists(fs::path(dir / "m") / "report" / "daa_risk_ratio.png"));
+}
+
+}  // namespace
+}  // namespace daasim

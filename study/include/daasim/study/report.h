@@ -190,6 +190,10 @@ std::string RowsCsv(const ReportRows& r);
 // the sweep varies stabilization.method), algorithm,
 // outcome, figure, value, source.
 std::string PaperMarksCsv(const Report& report);
+// The closed loop's ratios for the plotting script, as CSV: part, metric (nmac or a
+// well-clear volume's name), value, low, high (empty where undefined). Header only when the
+// report has no closed-loop section.
+std::string DaaRatiosCsv(const Report& report);
 // The self-contained HTML page: the study's definition, the tables (the paper's figures
 // beside ours), the PNGs embedded as base64 with captions, and the text report.
 std::string ReportHtml(const Report& report, const std::vector<std::string>& pngs);
