@@ -160,15 +160,11 @@ DaaResult MakeDaaResult(const scenarios::ScenarioConfig& config, std::string tie
                         std::span<const daa::TrajectorySample> equipped,
                         std::optional<double> t_manoeuvre_start_s) {
   DAASIM_CHECK(!equipped.empty());
-  // The unequipped twin needs no camera: sampled at 10 Hz (or the frame rate, if lower),
-  // which ComputeOutcome's interpolation between samples makes exact for straight relative
-  // motion and within centimetres through the model's turns (docs/daa_metrics.md).
-  const double dt = std::max(0.1, 1 / config.sim.frame_rate_hz);
+  // Sampled at the frame times, as the equipped run is, so both outcomes cover the same
+  // span of time (max_frames may have cut the equipped run short).
   std::vector<daa::TrajectorySample> unequipped =
-      daa::FlyUnequipped(config.sim, SimulationSeed(config), dt);
-  // The same span of time as the equipped run (max_frames may have cut it short).
-  while (unequipped.size() > 1 && unequipped.back().t_s > equipped.back().t_s + 1e-9)
-    unequipped.pop_back();
+      daa::FlyUnequipped(config.sim, SimulationSeed(config), 1 / config.sim.frame_rate_hz);
+  if (unequipped.size() > equipped.size()) unequipped.resize(equipped.size());
   const std::vector<daa::WellClearVolume> volumes = daa::DefaultWellClearVolumes();
   DaaResult r;
   r.enabled = true;
