@@ -695,7 +695,7 @@ std::string RatioText(const daa::RatioEstimate& r) {
 
 }  // namespace
 
-DaaSection MakeDaaSection(const ReportRows& r, uint64_t bootstrap_seed) {
+DaaSection MakeDaaSection(const ReportRows& r, uint64_t bootstrap_seed, double frame_rate_hz) {
   DaaSection s;
   std::vector<std::string> parts;
   for (const ResultRow& row : r.rows) {
@@ -706,8 +706,8 @@ DaaSection MakeDaaSection(const ReportRows& r, uint64_t bootstrap_seed) {
     DaaLine l;
     l.part = part;
     std::vector<daa::PairedOutcome> pairs;
-    std::vector<double> first, confirm;
-    double false_tracks = 0;
+    std::vector<double> first, confirm, to_confirm, bearing, rate;
+    double false_tracks = 0, frames = 0;
     for (const ResultRow& row : r.rows) {
       if (row.part != part || !row.daa) continue;
       const DaaFigures& f = *row.daa;
@@ -716,12 +716,20 @@ DaaSection MakeDaaSection(const ReportRows& r, uint64_t bootstrap_seed) {
       l.alerted += f.alert_time_s.has_value();
       l.manoeuvred += f.manoeuvre_start_s.has_value();
       false_tracks += f.false_tracks;
+      frames += row.frames;
+      if (f.time_to_confirm_s) to_confirm.push_back(*f.time_to_confirm_s);
+      if (f.bearing_rms_mrad) bearing.push_back(*f.bearing_rms_mrad);
+      if (f.bearing_rate_rms_mradps) rate.push_back(*f.bearing_rate_rms_mradps);
       if (f.first_declaration_range_m) first.push_back(*f.first_declaration_range_m);
       if (f.confirm_range_m) confirm.push_back(*f.confirm_range_m);
     }
     l.mean_false_tracks = false_tracks / l.n;
     l.median_first_declaration_range_m = Median(first);
     l.median_confirm_range_m = Median(confirm);
+    l.median_time_to_confirm_s = Median(to_confirm);
+    l.median_bearing_rms_mrad = Median(bearing);
+    l.median_bearing_rate_rms_mradps = Median(rate);
+    if (frames > 0) l.false_tracks_per_hour = false_tracks / (frames / frame_rate_hz / 3600);
     daa::BootstrapConfig b;
     b.seed = bootstrap_seed;
     l.summary = daa::SummarizeRiskRatio(pairs, b);
@@ -765,6 +773,19 @@ std::string DaaText(const DaaSection& s) {
     std::snprintf(
         b, sizeof(b), "    median range at first declaration %s, at the confirmed track %s\n",
         range(l.median_first_declaration_range_m).c_str(), range(l.median_confirm_range_m).c_str());
+    t += b;
+    auto fig = [](const std::optional<double>& v, const char* unit) {
+      char x[32] = "-";
+      if (v) std::snprintf(x, sizeof(x), "%.2f %s", *v, unit);
+      return std::string(x);
+    };
+    std::snprintf(b, sizeof(b),
+                  "    tracker (medians): first declaration to confirmed track %s, bearing RMS %s, "
+                  "rate RMS %s (SC-228 parametric: 1 mrad, 1.4 mrad/s); %.0f false tracks per "
+                  "hour\n",
+                  fig(l.median_time_to_confirm_s, "s").c_str(),
+                  fig(l.median_bearing_rms_mrad, "mrad").c_str(),
+                  fig(l.median_bearing_rate_rms_mradps, "mrad/s").c_str(), l.false_tracks_per_hour);
     t += b;
     for (const daa::LeadTimeSummary& d : l.leads) {
       if (d.count + d.missed == 0) continue;

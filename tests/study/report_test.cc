@@ -429,6 +429,7 @@ TEST(ReportTest, ClosedLoopTablesGiveTheWeightedRiskRatioPerPart) {
   EXPECT_THAT(text, HasSubstr("NMAC: 3 unequipped, 2 equipped (1 induced); risk ratio 0.375"));
   EXPECT_THAT(text, HasSubstr("alert lead before unequipped nmac: 2 alerted, 1 missed"));
   EXPECT_THAT(text, HasSubstr("loss of well clear (do365_noncoop)"));
+  EXPECT_THAT(text, HasSubstr("tracker (medians)"));
 }
 
 }  // namespace

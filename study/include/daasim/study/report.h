@@ -150,13 +150,18 @@ struct DaaLine {
   int n = 0, alerted = 0, manoeuvred = 0;
   double mean_false_tracks = 0;
   std::optional<double> median_first_declaration_range_m, median_confirm_range_m;
+  // The tracker beside RTCA SC-228's parametric EO/IR figures (bearing σ 1 mrad, rate σ
+  // 1.4 mrad/s): medians over the encounters with a true track.
+  std::optional<double> median_time_to_confirm_s, median_bearing_rms_mrad,
+      median_bearing_rate_rms_mradps;
+  double false_tracks_per_hour = 0;  // over the frames flown (frames / 15 Hz by default)
   daa::RiskRatioSummary summary;
   std::vector<daa::LeadTimeSummary> leads;
 };
 struct DaaSection {
   std::vector<DaaLine> lines;
 };
-DaaSection MakeDaaSection(const ReportRows& r, uint64_t bootstrap_seed);
+DaaSection MakeDaaSection(const ReportRows& r, uint64_t bootstrap_seed, double frame_rate_hz = 15);
 std::string DaaText(const DaaSection& s);
 
 // One block of the report: the rows of one P_T definition (value empty: not varied).
