@@ -13,6 +13,7 @@
 #include "daasim/core/error.h"
 #include "daasim/core/files.h"
 #include "daasim/daa/kinematic_run.h"
+#include "daasim/daa/risk_ratio.h"
 #include "daasim/pipeline/parametric_tier.h"
 #include "daasim/pipeline/run.h"
 #include "daasim/scenarios/scenario.h"
@@ -131,6 +132,53 @@ TEST(ClosedLoopTest,
   EXPECT_FALSE(none.daa.t_trigger_s);
   EXPECT_TRUE(none.daa.outcome.equipped.Nmac());
   EXPECT_EQ(none.daa.outcome.equipped.min_3d_m, none.daa.outcome.unequipped.min_3d_m);
+}
+
+// Over encounter-model Monte Carlo: with no sensor the risk ratio is exactly 1, and with a
+// perfect one it is the manoeuvre's own limit — the same manoeuvre triggered by the truth
+// at the moment the perfect sensor's alert came.
+TEST(ClosedLoopTest, RiskRatioIsOneWithoutASensorAndTheManoeuvresLimitWithAPerfectOne) {
+  const std::string perfect = SensorModelFile(30, 0.3, "daasim_perfect_sensor_rr.json");
+  const std::string none = SensorModelFile(-40, 0.3, "daasim_no_sensor_rr.json");
+  std::vector<daa::PairedOutcome> with_none, with_perfect, limit;
+  for (int i = 0; i < 60; ++i) {
+    scenarios::ScenarioConfig c = scenarios::LoadScenarioFile(
+        std::string(DAASIM_SOURCE_DIR) + "/scenarios/library/encounter_model_daa.yaml");
+    c.encounter_model.sample = i;
+    scenarios::ApplyEncounterModel(&c);
+    c.daa.sensor = scenarios::DaaSensor::kParametric;
+    c.daa.sensor_model_file = none;
+    with_none.push_back(RunScenario(c, Quiet()).daa.outcome);
+    c.daa.sensor_model_file = perfect;
+    const DaaResult p = RunScenario(c, Quiet()).daa;
+    with_perfect.push_back(p.outcome);
+    daa::PairedOutcome l = p.outcome;
+    if (p.t_trigger_s) {
+      const double t_alert = *p.t_trigger_s;
+      const daa::ClosedLoopResult truth =
+          daa::ClosedLoopKinematic(c.sim, SimulationSeed(c), c.daa.manoeuvre)
+              .Run([&](const sim::FrameTruth& f) -> std::optional<daa::Alert> {
+                if (f.t_s + 1e-9 < t_alert) return std::nullopt;
+                return daa::TrueThreatAlert(f, "corrective");
+              });
+      l.equipped = daa::ComputeOutcome(truth.samples, daa::DefaultWellClearVolumes());
+    }
+    limit.push_back(l);
+  }
+  daa::BootstrapConfig b;
+  b.resamples = 200;
+  const daa::RiskRatioSummary rr_none = daa::SummarizeRiskRatio(with_none, b);
+  ASSERT_TRUE(rr_none.nmac.value) << "the sample needs unequipped NMACs";
+  EXPECT_GE(rr_none.nmac.denominator_count, 5);
+  EXPECT_EQ(*rr_none.nmac.value, 1.0);
+  const daa::RiskRatioSummary rr_perfect = daa::SummarizeRiskRatio(with_perfect, b);
+  const daa::RiskRatioSummary rr_limit = daa::SummarizeRiskRatio(limit, b);
+  ASSERT_TRUE(rr_perfect.nmac.value && rr_limit.nmac.value);
+  EXPECT_LT(*rr_perfect.nmac.value, 1.0) << "a perfect sensor must help";
+  EXPECT_NEAR(*rr_perfect.nmac.value, *rr_limit.nmac.value, 0.1);
+  RecordProperty("unequipped_nmacs", rr_none.nmac.denominator_count);
+  RecordProperty("risk_ratio_perfect", std::to_string(*rr_perfect.nmac.value));
+  RecordProperty("risk_ratio_limit", std::to_string(*rr_limit.nmac.value));
 }
 
 TEST(ClosedLoopTest, BadClosedLoopInputIsOneErrorNamingTheKey) {
