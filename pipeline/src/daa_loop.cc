@@ -41,18 +41,13 @@ AlertingChain::AlertingChain(const scenarios::DaaSettings& settings, const sim::
       tracker_((settings.Validate(), settings.tracker)),
       false_tracks_(kTrueTrackMatch_rad) {}
 
-bool AlertingChain::Listens(const std::string& source) const {
-  return settings_.sources.empty() || std::find(settings_.sources.begin(), settings_.sources.end(),
-                                                source) != settings_.sources.end();
-}
-
 FrameAlert AlertingChain::Step(const sim::FrameTruth& truth,
                                std::span<const Declaration> declarations) {
-  // The platform's knowledge of its camera: attitude and mounting, not the jitter.
-  const Eigen::Matrix3d R_WC = truth.ownship.R_WB() * R_BC_;
-  std::vector<track::BearingMeasurement> ms;
+  const Eigen::Matrix3d R_WC = PlatformR_WC(truth);
+  std::vector<track::BearingMeasurement>& ms = measurements_;
+  ms.clear();
   for (const Declaration& d : declarations) {
-    if (!Listens(d.source)) continue;
+    if (!settings_.Listens(d.source)) continue;
     if (d.on_target && !figures_.first_declaration_t_s) {
       figures_.first_declaration_t_s = truth.t_s;
       figures_.first_declaration_range_m = truth.range_m;

@@ -54,12 +54,8 @@ eval::FrameScore ViterbiDetector::Score(const eval::TruthSample& truth,
 }
 
 detector::LikelihoodTable LoadLikelihoodTable(const scenarios::ScenarioConfig& config) {
-  if (config.detector.likelihood_file.empty()) {
-    return detector::LikelihoodTable::Load(scenarios::AssetDir() + "/likelihood/default.csv");
-  }
-  std::filesystem::path p(config.detector.likelihood_file);
-  if (p.is_relative()) p = std::filesystem::path(config.source_dir) / p;
-  return detector::LikelihoodTable::Load(p.string());
+  return detector::LikelihoodTable::Load(scenarios::ScenarioDataPath(
+      config, config.detector.likelihood_file, scenarios::AssetDir() + "/likelihood/default.csv"));
 }
 
 std::vector<std::string> ResolveCommand(const std::vector<std::string>& command,

@@ -26,12 +26,8 @@ surrogate::FrameFeatures SensorFeatures(const sim::FrameTruth& t) {
 }
 
 std::string SensorModelPath(const scenarios::ScenarioConfig& config) {
-  const std::string& f = config.daa.sensor_model_file;
-  if (f.empty())
-    return (std::filesystem::path(scenarios::AssetDir()) / "sensor_models" / "default.json")
-        .string();
-  const std::filesystem::path p(f);
-  return p.is_absolute() ? f : (std::filesystem::path(config.source_dir) / p).string();
+  return scenarios::ScenarioDataPath(config, config.daa.sensor_model_file,
+                                     scenarios::AssetDir() + "/sensor_models/default.json");
 }
 
 const surrogate::SensorModel& LoadSensorModel(const scenarios::ScenarioConfig& config) {

@@ -166,6 +166,8 @@ struct EngagementRun::Impl {
   std::optional<AlertingChain> alerting;
   std::optional<daa::AvoidanceManoeuvre> manoeuvre;
   std::vector<daa::TrajectorySample> daa_samples;
+  std::vector<Declaration> daa_declarations;  // per-frame buffers, reused
+  std::string daa_rows;
   RunResult result;
   FrameRecord record;
   int done = 0;
@@ -225,10 +227,6 @@ struct EngagementRun::Impl {
   void OpenClosedLoop() {
     DAASIM_REQUIRE(config.daa.sensor == scenarios::DaaSensor::kImage, "daa.sensor", "parametric",
                    "an EngagementRun renders frames: the parametric tier is RunScenario's");
-    for (const std::string& source : config.daa.sources) {
-      DAASIM_REQUIRE(detectors.Find(source) != nullptr, "daa.sources", source,
-                     "not a detector of this run (detector.algorithms)");
-    }
     alerting.emplace(config.daa, config.sim);
     manoeuvre.emplace(config.daa.manoeuvre);
     daa_samples.reserve(static_cast<size_t>(maker.frames()));
@@ -237,7 +235,8 @@ struct EngagementRun::Impl {
   // The closed loop's stage: declarations to tracks and alerts, the manoeuvre flown from
   // the next frame on.
   void StepClosedLoop(const FramePacket& p) {
-    std::vector<Declaration> declarations;
+    std::vector<Declaration>& declarations = daa_declarations;
+    declarations.clear();
     for (int i = 0; i < detectors.size(); ++i) {
       const FrameRecord::Detection& d = record.detections[static_cast<size_t>(i)];
       if (!d.score.declared) continue;
@@ -260,16 +259,16 @@ struct EngagementRun::Impl {
       maker.CommandOwnship(*cmd, manoeuvre->max_accel_mps2());
     daa_samples.push_back({t.t_s, t.ownship.p_W, t.intruder.p_W});
     record.tracks.clear();
-    const Eigen::Matrix3d R_CW = (t.ownship.R_WB() * config.sim.camera.mount.R_BC()).transpose();
+    const Eigen::Matrix3d R_CW = alerting->PlatformR_WC(t).transpose();
     for (const track::Track& tr : alerting->tracks()) {
       if (const auto px = sim::Project(maker.intrinsics(), R_CW * tr.los_W())) {
         record.tracks.push_back({tr.id, tr.status != track::TrackStatus::kTentative, *px});
       }
     }
     if (outputs) {
-      std::string rows;
-      alerting->AppendTracksCsvRows(t, &rows);
-      outputs->WriteTracks(rows);
+      daa_rows.clear();
+      alerting->AppendTracksCsvRows(t, &daa_rows);
+      outputs->WriteTracks(daa_rows);
     }
   }
 
@@ -288,12 +287,9 @@ struct EngagementRun::Impl {
     o.below_horizon = x.below_horizon;
     o.jitter_px = x.jitter_px;
     o.contrast = x.contrast;
-    const std::vector<std::string>& sources = config.daa.sources;
     double best = -std::numeric_limits<double>::infinity();
     for (const FrameRecord::Detection& d : record.detections) {
-      if (!sources.empty() &&
-          std::find(sources.begin(), sources.end(), d.algorithm) == sources.end())
-        continue;
+      if (!config.daa.Listens(d.algorithm)) continue;
       if (!d.score.declared) continue;
       if (!d.score.on_target) {
         o.false_declaration = true;

@@ -1,5 +1,6 @@
 #include "daasim/scenarios/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -657,11 +658,16 @@ const airspace::CorrelatedSampler& SamplerFor(const std::string& path,
 
 }  // namespace
 
+std::string ScenarioDataPath(const ScenarioConfig& config, const std::string& file,
+                             const std::string& shipped) {
+  if (file.empty()) return shipped;
+  const fs::path p(file);
+  return p.is_absolute() ? file : (fs::path(config.source_dir) / p).string();
+}
+
 std::string EncounterModelPath(const ScenarioConfig& config) {
-  const std::string& f = config.encounter_model.file;
-  if (f.empty()) return airspace::ShippedCorrelatedModelPath();
-  const fs::path p(f);
-  return p.is_absolute() ? f : (fs::path(config.source_dir) / p).string();
+  return ScenarioDataPath(config, config.encounter_model.file,
+                          airspace::ShippedCorrelatedModelPath());
 }
 
 void ApplyEncounterModel(ScenarioConfig* c) {
@@ -741,6 +747,10 @@ bool RunsViterbi(Algorithms a) {
 bool RunsExternal(Algorithms a) {
   return a == Algorithms::kExternal || a == Algorithms::kHmmExternal ||
          a == Algorithms::kViterbiExternal || a == Algorithms::kAll;
+}
+
+bool DaaSettings::Listens(const std::string& source) const {
+  return sources.empty() || std::find(sources.begin(), sources.end(), source) != sources.end();
 }
 
 void DaaSettings::Validate(std::string_view where) const {

@@ -676,9 +676,7 @@ daa::PairedOutcome PairedOf(const DaaFigures& f) {
 
 std::optional<double> Median(std::vector<double> v) {
   if (v.empty()) return std::nullopt;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  return Quantile(std::move(v), 0.5);
 }
 
 std::string RatioText(const daa::RatioEstimate& r) {

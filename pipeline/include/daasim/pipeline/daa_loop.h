@@ -87,6 +87,11 @@ class AlertingChain {
   FrameAlert Step(const sim::FrameTruth& truth, std::span<const Declaration> declarations);
 
   std::span<const track::Track> tracks() const { return tracker_.tracks(); }
+  // The camera orientation the platform knows at this frame: its attitude and the camera
+  // mounting (not the jitter). Declarations become bearings through it.
+  Eigen::Matrix3d PlatformR_WC(const sim::FrameTruth& truth) const {
+    return truth.ownship.R_WB() * R_BC_;
+  }
   // The last frame's assessment of each live track (same order as tracks()).
   std::span<const track::ThreatAssessment> assessments() const { return assessments_; }
   const AlertingFigures& figures() const { return figures_; }
@@ -95,13 +100,12 @@ class AlertingChain {
   void AppendTracksCsvRows(const sim::FrameTruth& truth, std::string* csv) const;
 
  private:
-  bool Listens(const std::string& source) const;
-
   scenarios::DaaSettings settings_;
   sim::CameraIntrinsics intrinsics_;
   Eigen::Matrix3d R_BC_;
   double sigma_rad_;
   track::Tracker tracker_;
+  std::vector<track::BearingMeasurement> measurements_;  // this frame's, reused
   std::vector<track::ThreatAssessment> assessments_;
   track::TrackErrorStats error_stats_;
   track::FalseTrackCounter false_tracks_;

@@ -90,6 +90,8 @@ struct DaaSettings {
   daa::ManoeuvreConfig manoeuvre;
 
   void Validate(std::string_view where = "daa") const;
+  // Whether the tracker takes this detector's declarations.
+  bool Listens(const std::string& source) const;
 };
 
 // An engagement drawn from MIT Lincoln Laboratory's correlated encounter model
@@ -156,6 +158,10 @@ std::string ScenarioDocMarkdown();
 std::string ResolveModelPath(const std::string& model, const std::string& source_dir);
 // The intruder's glTF file, with the airframe's shipped model when none is named.
 std::string IntruderModelPath(const ScenarioConfig& config);
+// A data file a scenario names: `file` resolved against the scenario's folder, or
+// `shipped` when `file` is empty.
+std::string ScenarioDataPath(const ScenarioConfig& config, const std::string& file,
+                             const std::string& shipped);
 // The encounter model file a scenario samples (encounter_model.file or the shipped one).
 std::string EncounterModelPath(const ScenarioConfig& config);
 // Replaces config->sim's trajectories with encounter_model's sampled encounter and sets
