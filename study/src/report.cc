@@ -445,6 +445,14 @@ std::string StabilizationText(const StabilizationSection& ss) {
   return s;
 }
 
+namespace {
+// "median n/N" of one breakdown cell ("- 0/N" with no detection).
+std::string RangeCell(const RangeByValue& c) {
+  return QuantileText(c.ranges, 0.5) + " " + std::to_string(c.ranges.size()) + "/" +
+         std::to_string(c.n);
+}
+}  // namespace
+
 std::string GeometryLabel(const GeometryLine& l) {
   return l.method.empty() ? l.part : l.part + " " + l.method;
 }
@@ -466,6 +474,21 @@ GeometrySection MakeGeometrySection(const ReportRows& r, const scenarios::SweepS
     return std::find(parts.begin(), parts.end(), x.first) <
            std::find(parts.begin(), parts.end(), y.first);
   });
+  for (const std::string& key : r.schema.varied()) {
+    if (key == kMethodKey || key == kTargetValueKey || key == "jitter.level" ||
+        key == "jitter.max_px") {
+      continue;
+    }
+    GeometryAxis axis;
+    axis.key = key;
+    for (const auto& row : r.rows) {
+      const std::string v = r.schema.Value(row, key).value_or("");
+      if (std::find(axis.values.begin(), axis.values.end(), v) == axis.values.end()) {
+        axis.values.push_back(v);
+      }
+    }
+    if (axis.values.size() >= 2) s.axes.push_back(std::move(axis));
+  }
   for (const auto& [p, method] : keys) {
     for (int a = 0; a < static_cast<int>(std::size(kAlgorithms)); ++a) {
       GeometryLine l;
@@ -485,6 +508,17 @@ GeometrySection MakeGeometrySection(const ReportRows& r, const scenarios::SweepS
         if (Algo(row, a)->meets_12_5s_rule) ++l.meets_12_5s;
       }
       if (l.n == 0) continue;
+      for (GeometryAxis& axis : s.axes) {
+        std::vector<RangeByValue>& cells = axis.cells.emplace_back(axis.values.size());
+        for (const auto& row : r.rows) {
+          if (!in_line(row)) continue;
+          const std::string v = r.schema.Value(row, axis.key).value_or("");
+          RangeByValue& c = cells[static_cast<size_t>(
+              std::find(axis.values.begin(), axis.values.end(), v) - axis.values.begin())];
+          ++c.n;
+          if (Algo(row, a)->detection_range_m) c.ranges.push_back(*Algo(row, a)->detection_range_m);
+        }
+      }
       for (double R : {250.0, 500.0, 750.0, 1000.0, 1500.0, 2000.0, 3000.0}) {
         const auto k =
             std::count_if(l.ranges.begin(), l.ranges.end(), [R](double x) { return x >= R; });
@@ -545,7 +579,30 @@ std::string GeometryText(const GeometrySection& gs) {
     prob.pop_back();
     prob += "\n";
   }
-  return s + prob + op;
+  std::string by_axis;
+  for (const GeometryAxis& axis : gs.axes) {
+    by_axis +=
+        "Detection range by " + axis.key + " (median of the detected runs [m], detected/runs)\n";
+    std::snprintf(buf, sizeof(buf), "  %-*s %-8s", w, by_method ? "part method" : "part", "algo");
+    by_axis += buf;
+    for (const std::string& v : axis.values) {
+      std::snprintf(buf, sizeof(buf), " %12.12s", v.c_str());
+      by_axis += buf;
+    }
+    by_axis += "\n";
+    for (size_t i = 0; i < gs.lines.size(); ++i) {
+      const GeometryLine& l = gs.lines[i];
+      std::snprintf(buf, sizeof(buf), "  %-*s %-8s", w, GeometryLabel(l).c_str(),
+                    kAlgorithms[l.algorithm]);
+      by_axis += buf;
+      for (const RangeByValue& c : axis.cells[i]) {
+        std::snprintf(buf, sizeof(buf), " %12s", RangeCell(c).c_str());
+        by_axis += buf;
+      }
+      by_axis += "\n";
+    }
+  }
+  return s + prob + op + by_axis;
 }
 
 std::string GeometryTables(const ReportRows& r) {
@@ -1381,7 +1438,24 @@ std::string GeometryHtml(const GeometrySection& gs) {
          Td(Fmt("%.0f%%", 100.0 * static_cast<double>(o.size()) / l.n), "num") + Td(q(0), "num") +
          Td(q(0.5), "num") + Td(q(1), "num") + "</tr>";
   }
-  return h + "</tbody></table>\n";
+  h += "</tbody></table>\n";
+  for (const GeometryAxis& axis : gs.axes) {
+    std::vector<std::string> ah = {"part", "algorithm"};
+    if (by_method) ah.insert(ah.begin() + 1, "stabilization.method");
+    ah.insert(ah.end(), axis.values.begin(), axis.values.end());  // the caption names the key
+    h +=
+        "<table class=\"by-axis\"><caption>Detection range by " + Html(axis.key) +
+        " (columns: its values): median over the detected runs [m], and detected / runs</caption>" +
+        Th(ah) + "<tbody>";
+    for (size_t i = 0; i < gs.lines.size(); ++i) {
+      const GeometryLine& l = gs.lines[i];
+      h += "<tr>" + label(l, "label") + Td(kAlgorithms[l.algorithm]);
+      for (const RangeByValue& c : axis.cells[i]) h += Td(RangeCell(c), "num");
+      h += "</tr>";
+    }
+    h += "</tbody></table>\n";
+  }
+  return h;
 }
 
 std::string TargetValueMeaning(const std::string& v) {

@@ -280,6 +280,46 @@ TEST(ReportTest, DetectionTablesGiveTheOperationalRangeBesideTheConsistentOne) {
   EXPECT_THAT(text, HasSubstr("67%      480      510      540"));
 }
 
+// A further grid axis (here the sun's azimuth) splits each detection line by its value, so a
+// sensitivity study is not read only pooled over the axis; the jitter level does not (its
+// own tables split by it).
+TEST(ReportTest, DetectionRangeIsSplitByAFurtherGridAxis) {
+  const ResultsSchema schema({"scene.sun.azimuth_deg", "jitter.level"});
+  ReportRows r{schema, {}};
+  const struct {
+    const char* azimuth;
+    double range_m;  // 0: not detected
+  } runs[] = {{"0", 400}, {"0", 420}, {"90", 500}, {"90", 0}};
+  for (const auto& run : runs) {
+    ResultRow row = Row("low", "", 3, 0.3);
+    row.values = {run.azimuth, "low"};
+    if (run.range_m > 0) row.algorithms[0]->detection_range_m = run.range_m;
+    r.rows.push_back(row);
+  }
+  const GeometrySection gs = MakeGeometrySection(r, nullptr);
+  ASSERT_EQ(gs.lines.size(), 1u);
+  ASSERT_EQ(gs.axes.size(), 1u) << "one value of jitter.level, and it is not an axis here";
+  const GeometryAxis& axis = gs.axes[0];
+  EXPECT_EQ(axis.key, "scene.sun.azimuth_deg");
+  EXPECT_EQ(axis.values, (std::vector<std::string>{"0", "90"}));
+  ASSERT_EQ(axis.cells.size(), 1u);
+  EXPECT_EQ(axis.cells[0][0].n, 2);
+  EXPECT_EQ(axis.cells[0][0].ranges, (std::vector<double>{400, 420}));
+  EXPECT_EQ(axis.cells[0][1].n, 2);
+  EXPECT_EQ(axis.cells[0][1].ranges, (std::vector<double>{500}));
+  const std::string text = GeometryText(gs);
+  EXPECT_THAT(text, HasSubstr("Detection range by scene.sun.azimuth_deg"));
+  EXPECT_THAT(text, HasSubstr("410 2/2"));
+  EXPECT_THAT(text, HasSubstr("500 1/2"));
+
+  // Two jitter levels: still no axis of its own.
+  r.rows[0].values[1] = "extreme";
+  EXPECT_EQ(MakeGeometrySection(r, nullptr).axes.size(), 1u);
+  // One azimuth only: nothing to split.
+  for (ResultRow& row : r.rows) row.values[0] = "45";
+  EXPECT_TRUE(MakeGeometrySection(r, nullptr).axes.empty());
+}
+
 TEST(ReportTest, ThePaperFiguresNameResultsColumns) {
   const std::string header = ResultsSchema({}).Header();
   for (const std::string& f : scenarios::kPaperFigures) {

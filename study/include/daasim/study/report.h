@@ -111,8 +111,21 @@ struct GeometryLine {
   std::vector<std::pair<double, double>> probability;  // R [m], P(detected at >= R)
   std::optional<PaperFigure> paper_range;
 };
+// The detection range split by a further key the sweep varies (not the method, P_T's
+// definition or the jitter level: those have their own tables), so a sensitivity study
+// reads off without pooling over its axis: per geometry line and value, the runs.
+struct RangeByValue {
+  int n = 0;
+  std::vector<double> ranges;  // of the detected runs
+};
+struct GeometryAxis {
+  std::string key;
+  std::vector<std::string> values;               // in the order the cases first have them
+  std::vector<std::vector<RangeByValue>> cells;  // [line of GeometrySection::lines][value]
+};
 struct GeometrySection {
   std::vector<GeometryLine> lines;
+  std::vector<GeometryAxis> axes;  // keys with at least two values
 };
 // "part" or "part method": the line's label in the tables and the plots.
 std::string GeometryLabel(const GeometryLine& l);
