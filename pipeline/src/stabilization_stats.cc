@@ -6,11 +6,6 @@
 
 namespace daasim::pipeline {
 
-PixelPos ApplyHomography(const Eigen::Matrix3d& H, const PixelPos& p) {
-  const Eigen::Vector3d x = H * Eigen::Vector3d(p.u, p.v, 1);
-  return {x.x() / x.z(), x.y() / x.z()};
-}
-
 void ToRawFrame(const Eigen::Matrix3d& H_out_from_raw, int* row, int* col) {
   const PixelPos raw = ApplyHomography(
       H_out_from_raw.inverse(), PixelPos{static_cast<double>(*col), static_cast<double>(*row)});

@@ -29,9 +29,7 @@ std::optional<PixelPos> Project(const CameraIntrinsics& k, const Eigen::Vector3d
 }
 
 Eigen::Vector3d BackProject(const CameraIntrinsics& k, const PixelPos& px) {
-  double x = (px.u - k.cx) / k.fx, y = (px.v - k.cy) / k.fy;
-  k.distortion().Undistort(&x, &y);
-  return Eigen::Vector3d(x, y, 1).normalized();
+  return PinholeRay(k.pinhole(), px);
 }
 
 double CameraIntrinsics::CornerRadius() const {

@@ -9,14 +9,12 @@
 #include <vector>
 
 #include "daasim/core/image.h"
+#include "daasim/core/pinhole.h"  // ApplyHomography
 #include "daasim/sim/camera.h"
 #include "daasim/sim/truth.h"
 #include "daasim/stabilize/stabilizer.h"
 
 namespace daasim::pipeline {
-
-// Image position through a homography (u, v, 1) ~ H · (u', v', 1).
-PixelPos ApplyHomography(const Eigen::Matrix3d& H, const PixelPos& p);
 
 // A pixel of the stabilised frame back in the raw frame (rounded to the pixel grid).
 void ToRawFrame(const Eigen::Matrix3d& H_out_from_raw, int* row, int* col);

@@ -11,6 +11,7 @@
 
 #include "daasim/core/image.h"
 #include "daasim/core/lens.h"
+#include "daasim/core/pinhole.h"
 
 namespace daasim::sim {
 
@@ -23,6 +24,7 @@ struct CameraIntrinsics {
   double k1 = 0, k2 = 0;  // radial distortion on normalised coordinates (core/lens.h)
 
   RadialDistortion distortion() const { return {k1, k2}; }
+  Pinhole pinhole() const { return {fx, fy, cx, cy, distortion()}; }
   // Normalised (distorted) radius of the farthest pixel corner from the principal point.
   double CornerRadius() const;
 
@@ -40,7 +42,8 @@ struct CameraPose {
 std::optional<PixelPos> Project(const CameraIntrinsics& k, const Eigen::Vector3d& p_C);
 
 // The unit ray (camera frame, z > 0) through an image position; inverts Project for
-// any point in front of the camera (Newton iteration on the distortion radius).
+// any point in front of the camera (Newton iteration on the distortion radius; the math
+// is core's PinholeRay).
 Eigen::Vector3d BackProject(const CameraIntrinsics& k, const PixelPos& px);
 
 // True when (u, v) lies on the image: u in [-0.5, W-0.5), v in [-0.5, H-0.5).
