@@ -37,6 +37,13 @@ const char* HmmMinValueName(EvalConfig::HmmMinValue value) {
   return value == EvalConfig::HmmMinValue::kUniform ? "uniform" : "floor";
 }
 
+bool AboveHorizon(const HorizonGeometry& g, double u, double v) {
+  PixelPos p{u, v};
+  if (g.H_rendered_from_scored) p = ApplyHomography(*g.H_rendered_from_scored, p);
+  const Eigen::Vector3d ray_W = g.R_WC * PinholeRay(g.camera, p);
+  return std::atan2(ray_W.z(), ray_W.head<2>().norm()) > g.elevation_rad;
+}
+
 const ObjectSample* ObjectAt(const TruthSample& truth, double u, double v, double radius_px) {
   const ObjectSample* best = nullptr;
   double best_d = 0;
@@ -89,9 +96,10 @@ FrameScore ScoreMap(const ScoredMap<T>& map, const TruthSample& truth, const Est
       s.false_alarm = o->bird;
     }
   }
-  if (s.declared && truth.above_horizon) {
-    s.horizon = truth.above_horizon(estimate.col, estimate.row) ? FrameScore::Horizon::kAbove
-                                                                : FrameScore::Horizon::kBelow;
+  if (s.declared && truth.horizon.known) {
+    s.horizon = AboveHorizon(truth.horizon, estimate.col, estimate.row)
+                    ? FrameScore::Horizon::kAbove
+                    : FrameScore::Horizon::kBelow;
   }
 
   // One vectorised pass for the sum and the maximum of every row; only the few rows that

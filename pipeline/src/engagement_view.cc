@@ -155,14 +155,15 @@ eval::TruthSample ToTruthSample(const sim::FrameTruth& t) {
   return s;
 }
 
-std::function<bool(double u, double v)> HorizonTest(const sim::CameraIntrinsics& k,
-                                                    const sim::CameraPose& camera,
-                                                    const sim::HorizonConfig& horizon) {
-  const double elevation = horizon.HorizonElevationRad(camera.p_WC.z());
-  return [k, R_WC = camera.R_WC, elevation](double u, double v) {
-    const Eigen::Vector3d ray_W = R_WC * sim::BackProject(k, PixelPos{u, v});
-    return std::atan2(ray_W.z(), ray_W.head<2>().norm()) > elevation;
-  };
+eval::HorizonGeometry HorizonGeometryOf(const sim::CameraIntrinsics& k,
+                                        const sim::CameraPose& camera,
+                                        const sim::HorizonConfig& horizon) {
+  eval::HorizonGeometry g;
+  g.known = true;
+  g.camera = k.pinhole();
+  g.R_WC = camera.R_WC;
+  g.elevation_rad = horizon.HorizonElevationRad(camera.p_WC.z());
+  return g;
 }
 
 }  // namespace daasim::pipeline

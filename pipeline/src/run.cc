@@ -411,14 +411,9 @@ struct EngagementRun::Impl {
   // frame's pixel a detector-frame position came from.
   eval::TruthSample DetectorFrameTruth(const FramePacket& p) const {
     eval::TruthSample ts = ToTruthSample(p.truth);
-    ts.above_horizon = HorizonTest(maker.intrinsics(), p.truth.camera, config.sim.horizon);
+    ts.horizon = HorizonGeometryOf(maker.intrinsics(), p.truth.camera, config.sim.horizon);
     if (!p.stage.applied) return ts;
-    ts.above_horizon = [raw = std::move(ts.above_horizon),
-                        H_raw_from_out = Eigen::Matrix3d(p.stage.result.H_out_from_raw.inverse())](
-                           double u, double v) {
-      const PixelPos q = ApplyHomography(H_raw_from_out, PixelPos{u, v});
-      return raw(q.u, q.v);
-    };
+    ts.horizon.H_rendered_from_scored = p.stage.result.H_out_from_raw.inverse();
     const Image8& mask = p.stage.detect_mask;
     const auto warp = [&](PixelPos* centre, bool* in_view) {
       if (!*in_view) return;

@@ -2,6 +2,8 @@
 // a detection of that aircraft; with the intruder alone every figure is what it was.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 #include "daasim/eval/external_score.h"
@@ -84,6 +86,43 @@ TEST(ObjectScoring, RunScorerCountsPerAircraftAndBirdFalseAlarms) {
   EXPECT_EQ(s.tracking_fraction, without.summary().tracking_fraction);
 }
 
+// A level camera looking along world y whose principal point is at row `row`: with the
+// horizon at 0 elevation, the rows above `row` see sky.
+HorizonGeometry HorizonAtRow(double row) {
+  HorizonGeometry g;
+  g.known = true;
+  g.camera = {.fx = 500, .fy = 500, .cx = 200, .cy = row, .lens = {}};
+  // Columns: the camera's x (right), y (down), z (forward) in the world (z up).
+  g.R_WC << 1, 0, 0,  //
+      0, 0, 1,        //
+      0, -1, 0;
+  return g;
+}
+
+TEST(AboveHorizon, TheRayThroughAPixelAgainstTheHorizonElevation) {
+  HorizonGeometry g = HorizonAtRow(120);
+  EXPECT_TRUE(AboveHorizon(g, 10, 119.9));
+  EXPECT_FALSE(AboveHorizon(g, 10, 120));  // on the horizon: not above
+  EXPECT_FALSE(AboveHorizon(g, 390, 120.1));
+  // A horizon 0.02 rad below the level (the dip from altitude): 10 px lower at f = 500.
+  g.elevation_rad = -std::atan(10.0 / 500);
+  EXPECT_TRUE(AboveHorizon(g, 200, 129.9));
+  EXPECT_FALSE(AboveHorizon(g, 200, 130.1));
+  // A scored frame shifted 10 rows down from the rendered one: its row 140 is row 130.
+  g.H_rendered_from_scored = Eigen::Matrix3d::Identity();
+  (*g.H_rendered_from_scored)(1, 2) = -10;
+  EXPECT_TRUE(AboveHorizon(g, 200, 139.9));
+  EXPECT_FALSE(AboveHorizon(g, 200, 140.1));
+  // The lens undone: a horizon 0.2 (normalised) below the axis is at row 120 + 500 * 0.2
+  // for a pinhole, at 120 + 500 * 0.2 * (1 - 0.2 * 0.2^2) = 219.2 with k1 = -0.2.
+  HorizonGeometry lens = HorizonAtRow(120);
+  lens.elevation_rad = -std::atan(0.2);
+  EXPECT_TRUE(AboveHorizon(lens, 200, 219.3));
+  lens.camera.lens = {-0.2, 0};
+  EXPECT_TRUE(AboveHorizon(lens, 200, 219.1));
+  EXPECT_FALSE(AboveHorizon(lens, 200, 219.3));
+}
+
 // The horizon split: a horizon at row 120 of the scored frame (rows above it see sky).
 TEST(ObjectScoring, FalseAlarmsSplitByHorizonAndBirdsAddUp) {
   RunScorer scorer(EvalConfig{}, 15.0);
@@ -91,7 +130,7 @@ TEST(ObjectScoring, FalseAlarmsSplitByHorizonAndBirdsAddUp) {
   // below (row 150), 12-14 on aircraft 7 (no false alarm), 15-19 on the intruder.
   for (int k = 0; k < 20; ++k) {
     TruthSample t = Frame(k, true);
-    t.above_horizon = [](double, double v) { return v < 120; };
+    t.horizon = HorizonAtRow(120);
     const double u = k < 3 ? 200 : k < 7 ? 250 : k < 12 ? 250 : k < 15 ? 300 : 100;
     const double v = k < 3 ? 50 : k < 7 ? 60 : k < 12 ? 150 : k < 15 ? 120 : 100;
     const FrameScore f = Declared(t, u, v);
@@ -107,7 +146,7 @@ TEST(ObjectScoring, FalseAlarmsSplitByHorizonAndBirdsAddUp) {
             s.false_alarms);
   EXPECT_DOUBLE_EQ(s.observed_s, 20 / 15.0);
   EXPECT_DOUBLE_EQ(s.PerHour(s.false_alarms_below_horizon), 5 * 3600 / (20 / 15.0));
-  // Without a horizon test the split is not counted, and without a frame rate no time.
+  // Without a horizon geometry the split is not counted, and without a frame rate no time.
   RunScorer blind;
   const TruthSample t = Frame(0, false);
   const FrameScore f = Declared(t, 250, 150);

@@ -18,3 +18,6 @@ daasim_add_test(closed_loop_test
   DEPS daasim::pipeline LABELS e2e)
 # Traffic and birds rendered: every object's centroid against its truth (needs GL).
 daasim_add_test(objects_view_test SOURCES objects_view_test.cc DEPS daasim::pipeline LABELS render)
+# The horizon split's per-frame allocations, counted by replacing operator new (its own
+# binary, so no other test runs under the counter).
+daasim_add_test(horizon_alloc_test SOURCES horizon_alloc_test.cc DEPS daasim::pipeline)

@@ -5,11 +5,13 @@
 // target in W successive frames with zero false alarms) and the jitter rule of thumb.
 // eval knows nothing of how the truth was made: the app fills TruthSample from sim.
 
-#include <functional>
+#include <Eigen/Core>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "daasim/core/image.h"
+#include "daasim/core/pinhole.h"
 #include "daasim/eval/detection_window.h"
 
 namespace daasim::eval {
@@ -57,6 +59,24 @@ struct ObjectSample {
   double range_m = 0;
 };
 
+// What the horizon split of a frame's declarations needs (pipeline's HorizonGeometryOf
+// fills it): the rendered frame's camera, its pose (jitter included) and the elevation of
+// the visible horizon seen from it. Plain data, so a TruthSample is copied without
+// allocating.
+struct HorizonGeometry {
+  bool known = false;  // false: not known, and false alarms are not split by the horizon
+  Pinhole camera;      // the rendered frame's intrinsics and lens
+  Eigen::Matrix3d R_WC = Eigen::Matrix3d::Identity();  // camera to world (world z up)
+  double elevation_rad = 0;  // of the visible horizon, from the camera's position
+  // The scored frame's pixel to the rendered frame's (a stabiliser's warp undone); absent:
+  // the scored frame is the rendered one.
+  std::optional<Eigen::Matrix3d> H_rendered_from_scored;
+};
+
+// Whether the ray through pixel (u = column, v = row) of the scored frame, taken back to
+// the rendered frame, turned into the world, points above the visible horizon. g.known.
+bool AboveHorizon(const HorizonGeometry& g, double u, double v);
+
 struct TruthSample {
   int frame = 0;
   double t_s = 0;
@@ -67,10 +87,9 @@ struct TruthSample {
   double time_to_impact_s = 0;       // the paper's straight-line estimate at this frame
   int id = 1;                        // the intruder's object id
   std::vector<ObjectSample> others;  // further aircraft and birds (empty: the intruder alone)
-  // Whether the ray through pixel (u = column, v = row) of the scored frame points above
-  // the visible horizon (the caller knows the camera pose and the terrain: pipeline's
-  // HorizonTest); empty: not known, and false alarms are not split by the horizon.
-  std::function<bool(double u, double v)> above_horizon;
+  // Which side of the visible horizon a pixel of the scored frame looks at (AboveHorizon;
+  // the caller knows the camera pose and the terrain).
+  HorizonGeometry horizon;
 };
 
 // The object of `others` a position falls on: within max(radius_px, its half-extent) of
@@ -99,7 +118,7 @@ struct FrameScore {
   // alarm, another aircraft's a detection of it.
   int object_id = -1;
   bool on_bird = false;
-  // Where a declaration's pixel is (TruthSample::above_horizon); kUnknown when not declared
+  // Where a declaration's pixel is (TruthSample::horizon); kUnknown when not declared
   // or when the truth does not say.
   enum class Horizon { kUnknown, kAbove, kBelow };
   Horizon horizon = Horizon::kUnknown;

@@ -2,7 +2,6 @@
 // The joints between modules that never see each other: sim's truth becomes render's
 // View and eval's TruthSample here, and nowhere else.
 
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -40,12 +39,13 @@ render::View SceneView(const scenarios::ScenarioConfig& config,
 
 eval::TruthSample ToTruthSample(const sim::FrameTruth& truth);
 
-// eval::TruthSample::above_horizon for one rendered frame: the ray through a pixel (lens
-// distortion undone), turned into the world by the frame's camera pose (jitter included),
-// points above the visible horizon seen from the camera's altitude — the test sim applies
-// to each object's line of sight (ObjectTruth::above_horizon).
-std::function<bool(double u, double v)> HorizonTest(const sim::CameraIntrinsics& k,
-                                                    const sim::CameraPose& camera,
-                                                    const sim::HorizonConfig& horizon);
+// eval::TruthSample::horizon for one rendered frame (known, no homography): with it,
+// eval::AboveHorizon says whether the ray through a pixel (lens distortion undone), turned
+// into the world by the frame's camera pose (jitter included), points above the visible
+// horizon seen from the camera's altitude — the test sim applies to each object's line of
+// sight (ObjectTruth::above_horizon).
+eval::HorizonGeometry HorizonGeometryOf(const sim::CameraIntrinsics& k,
+                                        const sim::CameraPose& camera,
+                                        const sim::HorizonConfig& horizon);
 
 }  // namespace daasim::pipeline
