@@ -872,22 +872,34 @@ void DaaSettings::Validate(std::string_view where) const {
                  "expected advisory, corrective or warning");
 }
 
+namespace {
+// The key a user wrote for a field sim validates under `engagement`: the camera, traffic,
+// birds, jitter and gyro keys sit at the top level of a scenario file, their sim fields
+// inside the engagement.
+std::string UserKey(const std::string& sim_where) {
+  const std::string engagement = "engagement.";
+  for (const char* top : {"camera", "traffic", "birds", "jitter", "gyro"}) {
+    const std::string inner = engagement + top;
+    const size_t n = inner.size();
+    if (sim_where.starts_with(inner) &&
+        (sim_where.size() == n || sim_where[n] == '.' || sim_where[n] == '[')) {
+      return sim_where.substr(engagement.size());
+    }
+  }
+  return sim_where;
+}
+}  // namespace
+
 void ScenarioConfig::Validate() const {
   DAASIM_REQUIRE(!name.empty() && name.find('/') == std::string::npos, "name", name,
                  "must be a non-empty name without '/'");
-  // The traffic and birds keys sit at the top level (their sim fields inside engagement),
-  // so their errors name the keys a user wrote.
-  for (size_t i = 0; i < sim.traffic.size(); ++i) {
-    const std::string w = "traffic[" + std::to_string(i) + "]";
-    sim.traffic[i].Validate(w);
-    for (size_t j = 0; j < i; ++j) {
-      DAASIM_REQUIRE(sim.traffic[j].id != sim.traffic[i].id, w + ".id", sim.traffic[i].id,
-                     "duplicate object id");
-    }
+  // One validation of the engagement, the top-level keys' fields included, each error
+  // named by the key a user wrote.
+  try {
+    sim.Validate("engagement");
+  } catch (const Error& e) {
+    throw Error(e.problem(), e.value(), UserKey(e.where()));
   }
-  sim.birds.Validate("birds");
-  sim.camera.Validate("camera");  // the top-level key a user wrote (engagement.camera in sim)
-  sim.Validate("engagement");
   render::View v = scene;
   v.intrinsics = {};
   v.Validate("scene");

@@ -92,6 +92,33 @@ TEST(ScenarioTest, CameraPresetSetsTheCameraAndTheFilesKeysOverrideIt) {
   EXPECT_NEAR(a.fov_h_deg * M_PI / 180 / a.width * 1e3, 0.48, 0.005);
 }
 
+// The camera, traffic, birds, jitter and gyro keys sit at the top level of a file, their
+// fields inside sim's engagement: validated once (sim's check), an error names the key a
+// user wrote, in one line.
+TEST(ScenarioTest, TopLevelEngagementKeysAreCheckedOnceUnderTheirOwnNames) {
+  const auto one_line = [](const std::string& yaml) {
+    const std::string e = ErrorOf(yaml);
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+    EXPECT_EQ(e.find("engagement."), std::string::npos) << e;
+    return e;
+  };
+  EXPECT_EQ(one_line("camera:\n  mount: {pitch_deg: 95}\n"),
+            "s.yaml: camera.mount.pitch_deg: must be within [-90, 90] (got 95)");
+  EXPECT_THAT(one_line("camera:\n  k1: -1.2\n"),
+              ::testing::StartsWith("s.yaml: camera.k1: radial "));
+  EXPECT_EQ(one_line("jitter: {level: custom, min_px: 3, max_px: 1}\n"),
+            "s.yaml: jitter.max_px: must be >= min_px (got 1)");
+  EXPECT_EQ(one_line("gyro: {time_offset_s: 0.5}\n"),
+            "s.yaml: gyro.time_offset_s: must be shorter than one frame interval (0.06666666667 "
+            "s) (got 0.5)");
+  EXPECT_EQ(one_line("traffic:\n  - {id: 3}\n  - {id: 3}\n"),
+            "s.yaml: traffic[1].id: duplicate object id (got 3)");
+  // A key of the engagement itself keeps its path.
+  EXPECT_EQ(ErrorOf("engagement: {tti_window_s: 1.0e+9}\n"),
+            "s.yaml: engagement.tti_window_s: needs more than 1e6 history steps; use a larger step "
+            "(got 1000000000)");
+}
+
 TEST(ScenarioTest, BadCameraInputIsOneLine) {
   EXPECT_EQ(ErrorOf("camera:\n  preset: gopro\n"),
             "s.yaml:2:11: camera.preset: unknown camera preset; expected one of paper, aot, "
