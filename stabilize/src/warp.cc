@@ -159,12 +159,14 @@ __m256i Positions16(int at, uint16_t p0, uint16_t dp) {
 #endif
 
 // Output pixels o[0..n) of one run: pixel j has taps a[j], a[j+1], b[j], b[j+1] and
-// positions u0 + j * du, v0 + j * dv (mod 2^16).
+// positions u0 + j * du, v0 + j * dv (mod 2^16). kSimd: 16 pixels at a time where the build
+// has AVX2 (the same values as BlendOne's).
+template <bool kSimd>
 void BlendRun(const uint8_t* __restrict a, const uint8_t* __restrict b, uint8_t* __restrict o,
               int n, uint16_t u0, uint16_t du, uint16_t v0, uint16_t dv) {
   int j = 0;
 #if defined(__AVX2__)
-  if (n >= 16) {
+  if (kSimd && n >= 16) {
     const auto block = [&](int at) {
       const __m128i r =
           Blend16(Load16(a + at), Load16(a + at + 1), Load16(b + at), Load16(b + at + 1),
@@ -188,59 +190,61 @@ void BlendRun(const uint8_t* __restrict a, const uint8_t* __restrict b, uint8_t*
 // from pixel jx on (or before jx when flip_x) and 0 elsewhere, likewise sy. The rows and
 // columns are picked per pixel, so the segment needs no splitting into runs (the same
 // values as BlendRun on each run).
-template <bool kSelX, bool kSelY>
+template <bool kSimd, bool kSelX, bool kSelY>
 void BlendSegment(const uint8_t* p0, ptrdiff_t stride, uint8_t* __restrict o, int n, uint16_t u0,
                   uint16_t du, uint16_t v0, uint16_t dv, int jx, bool flip_x, int jy, bool flip_y) {
 #if defined(__AVX2__)
-  const __m256i fx = _mm256_set1_epi16(flip_x ? -1 : 0), fy = _mm256_set1_epi16(flip_y ? -1 : 0);
-  const __m256i ex = _mm256_set1_epi16(static_cast<int16_t>(jx - 1)),
-                ey = _mm256_set1_epi16(static_cast<int16_t>(jy - 1));
-  const auto bytes = [](__m256i m16) {
-    return _mm_packs_epi16(_mm256_castsi256_si128(m16), _mm256_extracti128_si256(m16, 1));
-  };
-  for (int at = 0; at < n; at += 16) {
-    const __m256i J = _mm256_add_epi16(kIota16, _mm256_set1_epi16(static_cast<int16_t>(at)));
-    __m128i mx = _mm_setzero_si128(), my = _mm_setzero_si128();
-    if constexpr (kSelX) mx = bytes(_mm256_xor_si256(_mm256_cmpgt_epi16(J, ex), fx));
-    if constexpr (kSelY) my = bytes(_mm256_xor_si256(_mm256_cmpgt_epi16(J, ey), fy));
-    const auto taps = [&](const uint8_t* row, __m128i* t0, __m128i* t1) {
-      const __m128i l0 = Load16(row + at), l1 = Load16(row + at + 1);
-      if constexpr (kSelX) {
-        const __m128i l2 = Load16(row + at + 2);
-        *t0 = _mm_blendv_epi8(l0, l1, mx);
-        *t1 = _mm_blendv_epi8(l1, l2, mx);
-      } else {
-        *t0 = l0;
-        *t1 = l1;
-      }
+  if constexpr (kSimd) {
+    const __m256i fx = _mm256_set1_epi16(flip_x ? -1 : 0), fy = _mm256_set1_epi16(flip_y ? -1 : 0);
+    const __m256i ex = _mm256_set1_epi16(static_cast<int16_t>(jx - 1)),
+                  ey = _mm256_set1_epi16(static_cast<int16_t>(jy - 1));
+    const auto bytes = [](__m256i m16) {
+      return _mm_packs_epi16(_mm256_castsi256_si128(m16), _mm256_extracti128_si256(m16, 1));
     };
-    __m128i a0, a1, b0, b1;
-    taps(p0, &a0, &a1);
-    taps(p0 + stride, &b0, &b1);
-    if constexpr (kSelY) {
-      __m128i c0, c1;
-      taps(p0 + 2 * stride, &c0, &c1);
-      a0 = _mm_blendv_epi8(a0, b0, my);
-      a1 = _mm_blendv_epi8(a1, b1, my);
-      b0 = _mm_blendv_epi8(b0, c0, my);
-      b1 = _mm_blendv_epi8(b1, c1, my);
+    for (int at = 0; at < n; at += 16) {
+      const __m256i J = _mm256_add_epi16(kIota16, _mm256_set1_epi16(static_cast<int16_t>(at)));
+      __m128i mx = _mm_setzero_si128(), my = _mm_setzero_si128();
+      if constexpr (kSelX) mx = bytes(_mm256_xor_si256(_mm256_cmpgt_epi16(J, ex), fx));
+      if constexpr (kSelY) my = bytes(_mm256_xor_si256(_mm256_cmpgt_epi16(J, ey), fy));
+      const auto taps = [&](const uint8_t* row, __m128i* t0, __m128i* t1) {
+        const __m128i l0 = Load16(row + at), l1 = Load16(row + at + 1);
+        if constexpr (kSelX) {
+          const __m128i l2 = Load16(row + at + 2);
+          *t0 = _mm_blendv_epi8(l0, l1, mx);
+          *t1 = _mm_blendv_epi8(l1, l2, mx);
+        } else {
+          *t0 = l0;
+          *t1 = l1;
+        }
+      };
+      __m128i a0, a1, b0, b1;
+      taps(p0, &a0, &a1);
+      taps(p0 + stride, &b0, &b1);
+      if constexpr (kSelY) {
+        __m128i c0, c1;
+        taps(p0 + 2 * stride, &c0, &c1);
+        a0 = _mm_blendv_epi8(a0, b0, my);
+        a1 = _mm_blendv_epi8(a1, b1, my);
+        b0 = _mm_blendv_epi8(b0, c0, my);
+        b1 = _mm_blendv_epi8(b1, c1, my);
+      }
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(o + at),
+                       Blend16(a0, a1, b0, b1, Positions16(at, u0, du), Positions16(at, v0, dv)));
     }
-    _mm_storeu_si128(reinterpret_cast<__m128i*>(o + at),
-                     Blend16(a0, a1, b0, b1, Positions16(at, u0, du), Positions16(at, v0, dv)));
+    return;
   }
-#else
+#endif
   for (int j = 0; j < n; ++j) {
     const int sx = kSelX ? ((j >= jx) != flip_x) : 0, sy = kSelY ? ((j >= jy) != flip_y) : 0;
     const uint8_t* a = p0 + sy * stride + j + sx;
     o[j] = BlendOne(a, a + stride, static_cast<uint16_t>(u0 + j * du),
                     static_cast<uint16_t>(v0 + j * dv));
   }
-#endif
 }
 
-}  // namespace
-
-int WarpHomography(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Image8* valid) {
+// WarpHomography with the SIMD blends (kSimd, where the build has AVX2) or without.
+template <bool kSimd>
+int WarpHomographyOn(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Image8* valid) {
   PrepareOutputs(src, out, valid);
   const int w = src.width(), h = src.height();
   if (src.empty()) return 0;
@@ -304,13 +308,13 @@ int WarpHomography(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Ima
           const auto du = static_cast<uint16_t>(Ex), dv = static_cast<uint16_t>(DY);
           const bool fx = kxn < kx0, fy = kyn < ky0;
           if (kxn == kx0 && kyn == ky0) {
-            BlendRun(p0, p0 + w, o + c0, n, u0, du, v0, dv);
+            BlendRun<kSimd>(p0, p0 + w, o + c0, n, u0, du, v0, dv);
           } else if (kyn == ky0) {
-            BlendSegment<true, false>(p0, w, o + c0, n, u0, du, v0, dv, jx, fx, jy, fy);
+            BlendSegment<kSimd, true, false>(p0, w, o + c0, n, u0, du, v0, dv, jx, fx, jy, fy);
           } else if (kxn == kx0) {
-            BlendSegment<false, true>(p0, w, o + c0, n, u0, du, v0, dv, jx, fx, jy, fy);
+            BlendSegment<kSimd, false, true>(p0, w, o + c0, n, u0, du, v0, dv, jx, fx, jy, fy);
           } else {
-            BlendSegment<true, true>(p0, w, o + c0, n, u0, du, v0, dv, jx, fx, jy, fy);
+            BlendSegment<kSimd, true, true>(p0, w, o + c0, n, u0, du, v0, dv, jx, fx, jy, fy);
           }
           continue;
         }
@@ -334,9 +338,9 @@ int WarpHomography(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Ima
           const uint8_t* a = src.row(static_cast<int>(ky)) + (kx + j_lo);
           const int64_t ux = lx + (j_lo - l) * Ex - kx * kOne;
           const int64_t uy = ly + (j_lo - l) * DY - ky * kOne;
-          BlendRun(a, a + w, o + c0 + j_lo, static_cast<int>(j_hi - j_lo),
-                   static_cast<uint16_t>(ux), static_cast<uint16_t>(Ex), static_cast<uint16_t>(uy),
-                   static_cast<uint16_t>(DY));
+          BlendRun<kSimd>(a, a + w, o + c0 + j_lo, static_cast<int>(j_hi - j_lo),
+                          static_cast<uint16_t>(ux), static_cast<uint16_t>(Ex),
+                          static_cast<uint16_t>(uy), static_cast<uint16_t>(DY));
         }
         exact(r, c0 + static_cast<int>(j_hi), c0 + static_cast<int>(e));
         l = static_cast<int>(e);
@@ -345,5 +349,17 @@ int WarpHomography(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Ima
   }
   return invalid;
 }
+
+}  // namespace
+
+int WarpHomography(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Image8* valid) {
+  return WarpHomographyOn<true>(src, H, out, valid);
+}
+
+namespace internal {
+int WarpHomographyScalar(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Image8* valid) {
+  return WarpHomographyOn<false>(src, H, out, valid);
+}
+}  // namespace internal
 
 }  // namespace daasim::stabilize

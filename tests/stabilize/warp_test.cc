@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "daasim/stabilize/stabilizer.h"
@@ -143,6 +145,76 @@ TEST(WarpHomography, FixedPointRunsMatchBilinearReferenceAtEveryRollAndScale) {
     EXPECT_EQ(invalid, outside) << k.roll;
     EXPECT_LE(worst, 1.01) << k.roll;
   }
+}
+
+// The SIMD path (a build with AVX2) and the portable one agree to the pixel: rolls both
+// ways (runs cut short, segments with one key change), scales, perspective, pans that put
+// frame borders and the outside in view, widths that are not multiples of 16 or 64. The
+// frames: the texture, and uniform noise (neighbours 0 and 255: the 16-bit blends'
+// extremes). On the texture the portable path is also within 1 DN of the exact bilinear
+// value; on noise the linear map between exact points (a perspective term) moves a tap's
+// weight enough for up to ~1.5 DN there, in both paths alike.
+TEST(WarpHomography, TheScalarPathGivesTheSamePixelsAsTheSimdOne) {
+  struct Size {
+    int w, h;
+  };
+  int cases = 0, compared_inside = 0;
+  for (const Size& z : {Size{333, 217}, Size{1024, 768}, Size{64, 48}, Size{17, 9}}) {
+    const bool full = z.w == 1024;
+    Image8 noise(z.w, z.h);
+    Rng rng(7);
+    for (int r = 0; r < z.h; ++r) {
+      for (int c = 0; c < z.w; ++c) noise.at(r, c) = static_cast<uint8_t>(rng.UniformInt(0, 255));
+    }
+    const Image8 texture = Frame(z.w, z.h);
+    const Image8* const sources[] = {&noise, &texture};
+    for (const Image8* src : sources) {
+      const Image8& in = *src;
+      for (const double roll : {0.0, 0.0035, -0.003, 0.02, -0.1, 0.4, 1.2}) {
+        for (const double scale : {1.0, 0.9, 1.13}) {
+          for (const double g : {0.0, 2e-6, -1e-5}) {
+            for (const Eigen::Vector2d& t :
+                 {Eigen::Vector2d(0, 0), Eigen::Vector2d(3.7, -2.2), Eigen::Vector2d(-0.5, 0.25),
+                  Eigen::Vector2d(0.3 * z.w, -0.4 * z.h), Eigen::Vector2d(-1.5 * z.w, 2.0 * z.h)}) {
+              if (full && (scale != 1.0 || g != 0.0)) continue;  // the big frame: rolls, pans
+              // Out from source: a roll and scale about the centre, a pan, a tilt.
+              const Eigen::Vector2d centre((z.w - 1) / 2.0, (z.h - 1) / 2.0);
+              Eigen::Matrix3d H = Eigen::Matrix3d::Identity();
+              H.topLeftCorner<2, 2>() = scale * Eigen::Rotation2Dd(roll).toRotationMatrix();
+              H.topRightCorner<2, 1>() = centre - H.topLeftCorner<2, 2>() * centre + t;
+              H(2, 0) = g;
+              H(2, 1) = -g;
+              Image8 simd, simd_valid, scalar, scalar_valid;
+              const int a = WarpHomography(in, H, &simd, &simd_valid);
+              const int b = internal::WarpHomographyScalar(in, H, &scalar, &scalar_valid);
+              ++cases;
+              ASSERT_EQ(a, b) << z.w << " roll " << roll << " scale " << scale << " t "
+                              << t.transpose();
+              ASSERT_EQ(simd_valid, scalar_valid);
+              int differing = 0;
+              double worst = 0;
+              for (int r = 0; r < z.h; ++r) {
+                for (int c = 0; c < z.w; ++c) {
+                  differing += simd.at(r, c) != scalar.at(r, c);
+                  if (scalar_valid.at(r, c) == 0 || src == &noise) continue;
+                  ++compared_inside;
+                  const Eigen::Vector3d p = H * Eigen::Vector3d(c, r, 1);
+                  worst = std::max(worst, std::abs(scalar.at(r, c) -
+                                                   Bilinear(in, p.x() / p.z(), p.y() / p.z())));
+                }
+              }
+              ASSERT_EQ(differing, 0) << z.w << " roll " << roll << " scale " << scale << " g " << g
+                                      << " t " << t.transpose();
+              ASSERT_LE(worst, 1.01) << z.w << " roll " << roll << " scale " << scale << " g " << g
+                                     << " t " << t.transpose() << (src == &noise ? " noise" : "");
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(cases, 500);
+  EXPECT_GT(compared_inside, 10'000'000);
 }
 
 TEST(ErodeValid, ShrinksTheValidRegionAndKeepsTheFrameEdge) {

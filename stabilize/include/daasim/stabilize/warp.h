@@ -22,4 +22,12 @@ int WarpTranslate(const Image8& src, double tx, double ty, Image8* out, Image8* 
 int WarpHomography(const Image8& src, const Eigen::Matrix3d& H_src_from_out, Image8* out,
                    Image8* valid);
 
+namespace internal {
+// WarpHomography on its portable path alone, the one a build without AVX2 runs (the same
+// values: the SIMD lanes compute its 16-bit arithmetic); for the test that compares the
+// two in a build with AVX2.
+int WarpHomographyScalar(const Image8& src, const Eigen::Matrix3d& H_src_from_out, Image8* out,
+                         Image8* valid);
+}  // namespace internal
+
 }  // namespace daasim::stabilize
