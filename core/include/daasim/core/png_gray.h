@@ -1,0 +1,54 @@
+#pragma once
+// A fast decoder for the one PNG flavour daasim writes and monochrome footage mostly is:
+// non-interlaced, colour type 0 (grey), bit depth 8. libdeflate inflates the IDAT stream
+// about 3x faster than the zlib under cv::imread, and the decoder keeps its buffers, so a
+// folder of frames decodes with no allocation per frame. Every other PNG (colour, palette,
+// alpha, 16-bit, other depths, interlaced) is "not handled": the caller decodes it some
+// other way (pipeline's FolderSource falls back to OpenCV).
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "daasim/core/image.h"
+
+struct libdeflate_decompressor;
+
+namespace daasim {
+
+// Raw (filtered) scanline bytes above which a frame is refused: 256 MiB, a 16k x 16k frame.
+inline constexpr size_t kPngGrayMaxRawBytes = size_t{1} << 28;
+
+class PngGrayDecoder {
+ public:
+  PngGrayDecoder();
+  ~PngGrayDecoder();
+  PngGrayDecoder(const PngGrayDecoder&) = delete;
+  PngGrayDecoder& operator=(const PngGrayDecoder&) = delete;
+
+  // Decodes the PNG in data[0, size) into `out` (its buffer kept when the size matches)
+  // and returns true; returns false, with `out` untouched, when the bytes are not a PNG
+  // or are a PNG of another flavour. A file that is the handled flavour but broken (bad
+  // CRC, truncated, chunk order, bad zlib stream, wrong data size, bad filter byte, an
+  // unknown critical chunk, too large) throws daasim::Error "cannot decode image: ..."
+  // with `where` = `name`.
+  bool Decode(const uint8_t* data, size_t size, const std::string& name, Image8* out);
+
+  // Reads the file at `path` (into a buffer kept across calls) and decodes it as above.
+  // A file that cannot be read returns false: the caller's fallback names the problem.
+  bool DecodeFile(const std::string& path, Image8* out);
+
+ private:
+  libdeflate_decompressor* inflater_;
+  std::vector<uint8_t> file_;  // DecodeFile's bytes
+  std::vector<uint8_t> idat_;  // the IDAT chunks' data, concatenated
+  // Inflated scanlines (filter byte + width bytes each). Not a vector: resizing one
+  // would zero up to 256 MiB that inflating overwrites anyway.
+  std::unique_ptr<uint8_t[]> raw_;
+  size_t raw_capacity_ = 0;
+  std::vector<uint8_t> zeros_;  // the row above the first row
+};
+
+}  // namespace daasim

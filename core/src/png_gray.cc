@@ -1,0 +1,213 @@
+#include "daasim/core/png_gray.h"
+
+#include <libdeflate.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+
+#include "daasim/core/error.h"
+
+namespace daasim {
+namespace {
+
+constexpr uint8_t kSignature[8] = {137, 'P', 'N', 'G', '\r', '\n', 26, '\n'};
+// Deflate emits at most 258 bytes per 2 bits (a 1-bit length code and a 1-bit distance
+// code), so no valid stream of n bytes inflates to more than 1032 n. Checking this before
+// allocating keeps a 60-byte file that claims 16k x 16k from costing 256 MiB.
+constexpr uint64_t kMaxDeflateRatio = 1032;
+
+uint32_t Be32(const uint8_t* p) {
+  return uint32_t{p[0]} << 24 | uint32_t{p[1]} << 16 | uint32_t{p[2]} << 8 | uint32_t{p[3]};
+}
+
+bool IsLetter(uint8_t c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }
+
+// Chunk types are four ASCII letters; anything else is shown escaped by Error.
+std::string TypeText(const uint8_t* t) { return std::string(reinterpret_cast<const char*>(t), 4); }
+
+[[noreturn]] void Bad(const std::string& what, const std::string& value, const std::string& name) {
+  throw Error("cannot decode image: " + what, value, name);
+}
+
+uint8_t Paeth(int a, int b, int c) {
+  const int p = a + b - c;
+  const int pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
+  if (pa <= pb && pa <= pc) return static_cast<uint8_t>(a);
+  return static_cast<uint8_t>(pb <= pc ? b : c);
+}
+
+// Reverses one row's filter (PNG spec 9.2, one byte per pixel). `prev` is the row above
+// as decoded, all zeros for the first row.
+void Unfilter(int filter, const uint8_t* in, const uint8_t* prev, int width, uint8_t* out) {
+  switch (filter) {
+    case 0:
+      std::memcpy(out, in, width);
+      break;
+    case 1: {
+      // A prefix sum: each byte waits for its left neighbour (~0.3 ns/byte).
+      uint8_t left = 0;
+      for (int i = 0; i < width; ++i) out[i] = left = static_cast<uint8_t>(in[i] + left);
+      break;
+    }
+    case 2:
+#pragma omp simd
+      for (int i = 0; i < width; ++i) out[i] = static_cast<uint8_t>(in[i] + prev[i]);
+      break;
+    case 3: {
+      int left = 0;
+      for (int i = 0; i < width; ++i) {
+        out[i] = static_cast<uint8_t>(in[i] + ((left + prev[i]) >> 1));
+        left = out[i];
+      }
+      break;
+    }
+    case 4: {
+      int left = 0, up_left = 0;
+      for (int i = 0; i < width; ++i) {
+        out[i] = static_cast<uint8_t>(in[i] + Paeth(left, prev[i], up_left));
+        left = out[i];
+        up_left = prev[i];
+      }
+      break;
+    }
+    default:
+      DAASIM_CHECK(false);  // filter bytes are checked before
+  }
+}
+
+}  // namespace
+
+PngGrayDecoder::PngGrayDecoder() : inflater_(libdeflate_alloc_decompressor()) {
+  if (inflater_ == nullptr) throw std::bad_alloc();
+}
+
+PngGrayDecoder::~PngGrayDecoder() { libdeflate_free_decompressor(inflater_); }
+
+bool PngGrayDecoder::Decode(const uint8_t* data, size_t size, const std::string& name,
+                            Image8* out) {
+  if (size < sizeof(kSignature) || std::memcmp(data, kSignature, sizeof(kSignature)) != 0) {
+    return false;  // not a PNG: the fallback reports it (or reads another format)
+  }
+  // Walks the chunks: every length within the file, every CRC, IHDR first, IDATs
+  // consecutive, IEND last. Nothing is written to `out` until the image is known good.
+  size_t pos = sizeof(kSignature);
+  uint32_t width = 0, height = 0;
+  bool have_ihdr = false, seen_idat = false, idat_ended = false, have_iend = false;
+  idat_.clear();
+  while (pos < size && !have_iend) {
+    if (size - pos < 12) Bad("truncated chunk header", ToText(size - pos) + " bytes left", name);
+    const uint32_t length = Be32(data + pos);
+    const uint8_t* type = data + pos + 4;
+    const uint8_t* body = data + pos + 8;
+    if (length > 0x7fffffffu) Bad("chunk length above 2^31-1", ToText(length), name);
+    if (length > size - pos - 12) {
+      Bad("truncated file: chunk " + TypeText(type) + " runs past the end of the file",
+          ToText(length) + " bytes", name);
+    }
+    if (!std::all_of(type, type + 4, IsLetter)) Bad("invalid chunk type", TypeText(type), name);
+    const uint32_t crc = libdeflate_crc32(0, type, size_t{4} + length);
+    if (crc != Be32(body + length)) Bad("CRC mismatch in chunk " + TypeText(type), "", name);
+    pos += size_t{12} + length;
+
+    const bool is_idat = std::memcmp(type, "IDAT", 4) == 0;
+    if (!have_ihdr) {
+      if (std::memcmp(type, "IHDR", 4) != 0) Bad("first chunk is not IHDR", TypeText(type), name);
+      if (length != 13) Bad("IHDR length is not 13", ToText(length), name);
+      width = Be32(body);
+      height = Be32(body + 4);
+      const uint8_t depth = body[8], colour = body[9], compression = body[10], filter = body[11],
+                    interlace = body[12];
+      // Another flavour (or an invalid combination, which libpng then names) is not ours.
+      if (depth != 8 || colour != 0 || interlace != 0) return false;
+      if (width == 0 || height == 0 || width > 0x7fffffffu || height > 0x7fffffffu) {
+        Bad("image size must be 1..2^31-1 on each side", ToText(width) + "x" + ToText(height),
+            name);
+      }
+      if (compression != 0) Bad("unknown compression method", ToText(int{compression}), name);
+      if (filter != 0) Bad("unknown filter method", ToText(int{filter}), name);
+      have_ihdr = true;
+    } else if (is_idat) {
+      if (idat_ended) Bad("IDAT chunks are not consecutive", "", name);
+      seen_idat = true;
+      idat_.insert(idat_.end(), body, body + length);
+    } else {
+      idat_ended = seen_idat;
+      if (std::memcmp(type, "IEND", 4) == 0) {
+        if (length != 0) Bad("IEND chunk is not empty", ToText(length) + " bytes", name);
+        have_iend = true;
+      } else if (std::memcmp(type, "IHDR", 4) == 0) {
+        Bad("second IHDR chunk", "", name);
+      } else if (std::memcmp(type, "PLTE", 4) == 0) {
+        // Forbidden in a grey image; libpng ignores it with a warning. Its call.
+        return false;
+      } else if ((type[0] & 0x20) == 0) {
+        // libpng refuses unknown critical chunks too; we say which one.
+        Bad("unknown critical chunk", TypeText(type), name);
+      }
+      // Ancillary chunks (tEXt, gAMA, pHYs, tRNS, ...) change no pixel values as
+      // cv::imread returns them: skipped.
+    }
+  }
+  if (!have_iend) Bad("truncated file: no IEND chunk", "", name);
+  if (!seen_idat) Bad("no IDAT chunk", "", name);
+
+  const uint64_t raw_bytes = uint64_t{height} * (uint64_t{width} + 1);
+  if (raw_bytes > kPngGrayMaxRawBytes) {
+    Bad("image too large (at most " + ToText(kPngGrayMaxRawBytes) + " bytes of scanlines)",
+        ToText(width) + "x" + ToText(height), name);
+  }
+  if (raw_bytes > kMaxDeflateRatio * idat_.size()) {
+    Bad("IDAT data too short for the image size", ToText(width) + "x" + ToText(height), name);
+  }
+  if (raw_capacity_ < raw_bytes) {
+    raw_.reset(new uint8_t[raw_bytes]);
+    raw_capacity_ = raw_bytes;
+  }
+  // Without an actual-size pointer libdeflate demands exactly raw_bytes of output.
+  switch (libdeflate_zlib_decompress(inflater_, idat_.data(), idat_.size(), raw_.get(), raw_bytes,
+                                     nullptr)) {
+    case LIBDEFLATE_SUCCESS:
+      break;
+    case LIBDEFLATE_SHORT_OUTPUT:
+      Bad("image data ends early (expected " + ToText(raw_bytes) + " bytes of scanlines)", "",
+          name);
+    case LIBDEFLATE_INSUFFICIENT_SPACE:
+      Bad("more image data than the image size (expected " + ToText(raw_bytes) + " bytes)", "",
+          name);
+    default:
+      Bad("corrupt zlib stream in IDAT", "", name);
+  }
+
+  const int w = static_cast<int>(width), h = static_cast<int>(height);
+  const size_t stride = size_t{width} + 1;
+  for (int r = 0; r < h; ++r) {
+    const uint8_t filter = raw_[static_cast<size_t>(r) * stride];
+    if (filter > 4) Bad("bad filter type in row " + ToText(r), ToText(int{filter}), name);
+  }
+  if (zeros_.size() < width) zeros_.assign(width, 0);
+  if (!out->SameSize(w, h)) out->Resize(w, h);
+  for (int r = 0; r < h; ++r) {
+    const uint8_t* in = raw_.get() + static_cast<size_t>(r) * stride;
+    Unfilter(in[0], in + 1, r == 0 ? zeros_.data() : out->row(r - 1), w, out->row(r));
+  }
+  return true;
+}
+
+bool PngGrayDecoder::DecodeFile(const std::string& path, Image8* out) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return false;
+  bool ok = std::fseek(f, 0, SEEK_END) == 0;
+  const long size = ok ? std::ftell(f) : -1;
+  ok = ok && size >= 0 && std::fseek(f, 0, SEEK_SET) == 0;
+  if (ok) {
+    file_.resize(static_cast<size_t>(size));
+    ok = std::fread(file_.data(), 1, file_.size(), f) == file_.size();
+  }
+  std::fclose(f);
+  return ok && Decode(file_.data(), file_.size(), path, out);
+}
+
+}  // namespace daasim
