@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "daasim/core/error.h"
+#include "daasim/core/png_gray.h"
 
 namespace daasim::pipeline {
 namespace fs = std::filesystem;
@@ -16,10 +17,15 @@ namespace {
 
 const char* kImageExtensions[] = {".png", ".jpg", ".jpeg", ".tif", ".tiff"};
 
-bool HasImageExtension(const fs::path& p) {
+std::string LowerExtension(const fs::path& p) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+bool HasImageExtension(const fs::path& p) {
+  const std::string ext = LowerExtension(p);
   return std::any_of(std::begin(kImageExtensions), std::end(kImageExtensions),
                      [&](const char* e) { return ext == e; });
 }
@@ -81,7 +87,14 @@ class FolderSource : public FrameSource {
   explicit FolderSource(std::vector<fs::path> files) : files_(std::move(files)) {}
   bool Next(Image8* frame) override {
     if (next_ >= files_.size()) return false;
-    current_ = files_[next_++].string();
+    const fs::path& file = files_[next_++];
+    current_ = file.string();
+    // 8-bit grey PNG (what daasim writes) decodes ~2.5x faster without OpenCV; any other
+    // PNG flavour, and the other formats, go through cv::imread as before.
+    if (LowerExtension(file) == ".png" && png_.DecodeFile(current_, frame)) {
+      guard_.Check(*frame, current_);
+      return true;
+    }
     cv::Mat m = cv::imread(current_, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
     if (m.empty()) throw Error("cannot decode image", "", current_);
     ToGray8(m, current_, frame);
@@ -96,6 +109,7 @@ class FolderSource : public FrameSource {
   size_t next_ = 0;
   std::string current_;
   SizeGuard guard_;
+  PngGrayDecoder png_;
 };
 
 class VideoSource : public FrameSource {

@@ -5,8 +5,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <random>
 
 #include "daasim/core/error.h"
+#include "png_test_writer.h"
 #include "test_util.h"
 
 namespace daasim::pipeline {
@@ -95,6 +97,75 @@ TEST(FrameSourceTest, DifferingSizeIsAnErrorNamingTheFrame) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("b.png: frame size differs from the first frame's 16x16"));
+  }
+}
+
+void WriteBytes(const std::string& path, const std::vector<uint8_t>& bytes) {
+  testing::WriteFile(path, std::string(bytes.begin(), bytes.end()));
+}
+
+// The fast grey PNG path (core/png_gray.h) gives the pixels cv::imread gives, for
+// OpenCV's own files (its filter choice, each compression level) and each filter type.
+TEST(FrameSourceTest, GreyPngFramesDecodeAsCvImreadReadsThem) {
+  testing::ScratchDir dir("png8");
+  std::mt19937 rng(5);
+  Image8 src(61, 47);
+  for (int k = 0; k < 10; ++k) {
+    for (int r = 0; r < src.height(); ++r) {
+      for (int c = 0; c < src.width(); ++c) {
+        src.at(r, c) = static_cast<uint8_t>(k % 2 ? rng() : r * k + c + rng() % 4);
+      }
+    }
+    const std::string name = dir / ("f" + std::to_string(k) + ".png");
+    if (k < 5) {
+      const cv::Mat m(src.height(), src.width(), CV_8UC1, src.data());
+      ASSERT_TRUE(cv::imwrite(name, m, {cv::IMWRITE_PNG_COMPRESSION, 2 * k}));
+    } else {
+      WriteBytes(name, testing::GrayPng(src, {k - 5, (k - 4) % 5}, 100));
+    }
+  }
+  auto src_frames = OpenFrameSource(dir.str());
+  Image8 f;
+  int n = 0;
+  while (src_frames->Next(&f)) {
+    const cv::Mat want = cv::imread(src_frames->CurrentName(), cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(want.type(), CV_8UC1);
+    ASSERT_TRUE(f.SameSize(want.cols, want.rows));
+    EXPECT_EQ(0, std::memcmp(f.data(), want.data, f.size())) << src_frames->CurrentName();
+    ++n;
+  }
+  EXPECT_EQ(n, 10);
+}
+
+// Colour, 16-bit and interlaced PNGs are not the fast path's: they load through OpenCV.
+TEST(FrameSourceTest, OtherPngFlavoursStillLoad) {
+  testing::ScratchDir dir("pngother");
+  ASSERT_TRUE(cv::imwrite(dir / "a.png", cv::Mat(12, 16, CV_8UC3, cv::Scalar(50, 50, 50))));
+  ASSERT_TRUE(cv::imwrite(dir / "b.png", cv::Mat(12, 16, CV_16UC1, cv::Scalar(257 * 60))));
+  WriteBytes(dir / "c.png", testing::InterlacedGrayPng(Image8(16, 12, 70)));
+  WriteGray(dir / "d.PNG", 16, 12, 80);
+  auto src = OpenFrameSource(dir.str());
+  Image8 f;
+  std::vector<int> values;
+  while (src->Next(&f)) values.push_back(f.at(11, 15));
+  EXPECT_EQ(values, (std::vector<int>{50, 60, 70, 80}));
+}
+
+TEST(FrameSourceTest, ABrokenGreyPngIsAnErrorNamingTheFrame) {
+  testing::ScratchDir dir("pngbad");
+  std::vector<uint8_t> png = testing::GrayPng(Image8(16, 16, 3), {1});
+  WriteBytes(dir / "a.png", png);
+  png[png.size() - 20] ^= 1;  // inside the last IDAT
+  WriteBytes(dir / "b.png", png);
+  auto src = OpenFrameSource(dir.str());
+  Image8 f;
+  ASSERT_TRUE(src->Next(&f));
+  EXPECT_EQ(f, Image8(16, 16, 3));
+  try {
+    src->Next(&f);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("b.png: cannot decode image: CRC mismatch in chunk IDAT"));
   }
 }
 
