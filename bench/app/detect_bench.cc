@@ -2,7 +2,9 @@
 // (decode, CMO, HMM bank + Viterbi filter, detections.csv) against OpenCV's CMO alone
 // (morphologyEx close − open, one thread) on the same frames, timed in the same
 // iterations so that host drift falls on both. Counters: ms per frame of each and
-// `ratio` = whole detect / OpenCV CMO (issue goal ≤ 1.5 with two cores).
+// `ratio` = whole detect / OpenCV CMO (issue goal ≤ 1.5 with two cores). BM_DecodeFrames:
+// the frame decode alone, cv::imread against core's PngGrayDecoder (FolderSource's path
+// for 8-bit grey PNG), on the same files in the same iterations.
 // Rerun: detect_bench --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
@@ -14,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "bench_stats.h"
+#include "daasim/core/png_gray.h"
 #include "daasim/detector/cv_interop.h"
 #include "daasim/pipeline/detect.h"
 #include "daasim/pipeline/frame_maker.h"
@@ -113,6 +116,33 @@ BENCHMARK(BM_DetectBoth)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);
+
+void BM_DecodeFrames(benchmark::State& state) {
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(FrameFolder())) files.push_back(e.path().string());
+  using Clock = std::chrono::steady_clock;
+  double imread_s = 0, fast_s = 0;
+  long n = 0;
+  PngGrayDecoder decoder;
+  Image8 image;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    for (const std::string& f : files)
+      benchmark::DoNotOptimize(cv::imread(f, cv::IMREAD_UNCHANGED));
+    const auto t1 = Clock::now();
+    for (const std::string& f : files) {
+      if (!decoder.DecodeFile(f, &image)) state.SkipWithError("not an 8-bit grey PNG");
+      benchmark::DoNotOptimize(image.data());
+    }
+    const auto t2 = Clock::now();
+    imread_s += std::chrono::duration<double>(t1 - t0).count();
+    fast_s += std::chrono::duration<double>(t2 - t1).count();
+    n += static_cast<long>(files.size());
+  }
+  state.counters["imread_ms"] = 1e3 * imread_s / n;
+  state.counters["png_gray_ms"] = 1e3 * fast_s / n;
+}
+BENCHMARK(BM_DecodeFrames)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);
 
 }  // namespace
 }  // namespace daasim::pipeline
