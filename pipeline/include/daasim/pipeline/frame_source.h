@@ -27,7 +27,8 @@ class FrameSource {
 // what can be checked before any frame is processed: existence, readability, a
 // non-image file in the folder, zero frames, and the first frame's size (at least
 // kMinFrameSide_px on each side). Colour is converted to gray (OpenCV's BGR→gray
-// weights); 16-bit frames are scaled to 8 bits by 1/257.
+// weights); 16-bit frames are scaled to 8 bits by 1/257. 8-bit grey PNG frames are read
+// by core's PngGrayDecoder (the same pixels, ~2.5x faster), all others by OpenCV.
 std::unique_ptr<FrameSource> OpenFrameSource(const std::string& path);
 
 }  // namespace daasim::pipeline
