@@ -3,7 +3,9 @@
 // mutations then end at a CRC check), and with every chunk's CRC rewritten to match, so
 // that mutations reach the IHDR checks, the zlib stream and the filters. What the second
 // decodes must be what OpenCV's libpng decodes from the same bytes, pixel for pixel,
-// whenever libpng accepts the file too.
+// whenever libpng accepts the file too; and a file it rejects as broken must be one
+// libpng does not decode as 8-bit grey either (a stricter decoder would refuse footage
+// that `daasim detect` read before).
 
 #include <libdeflate.h>
 
@@ -35,6 +37,15 @@ void FixCrcs(std::vector<uint8_t>* png) {
   }
 }
 
+// OpenCV's decode, empty where it refuses: its size limit throws instead.
+cv::Mat Imdecode(const std::vector<uint8_t>& png) {
+  try {
+    return cv::imdecode(png, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  } catch (const cv::Exception&) {
+    return {};
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -47,12 +58,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   FixCrcs(&fixed);
   bool decoded = false;
   if (!fuzz::LoadsOrRejects(
-          [&] { decoded = decoder.Decode(fixed.data(), fixed.size(), "fuzz.png", &image); }) ||
-      !decoded) {
+          [&] { decoded = decoder.Decode(fixed.data(), fixed.size(), "fuzz.png", &image); })) {
+    const cv::Mat theirs = Imdecode(fixed);
+    if (!theirs.empty() && theirs.type() == CV_8UC1) {
+      fuzz::Finding("rejected a file libpng decodes as 8-bit grey");
+    }
     return 0;
   }
+  if (!decoded) return 0;
   if (image.width() < 1 || image.height() < 1) fuzz::Finding("decoded an empty image");
-  const cv::Mat theirs = cv::imdecode(fixed, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+  const cv::Mat theirs = Imdecode(fixed);
   if (theirs.empty()) return 0;  // libpng has limits of its own: nothing to compare
   if (theirs.type() != CV_8UC1 || theirs.cols != image.width() || theirs.rows != image.height() ||
       std::memcmp(theirs.data, image.data(), image.size()) != 0) {

@@ -1,6 +1,7 @@
 #include "daasim/core/png_gray.h"
 
 #include <libdeflate.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -18,6 +19,12 @@ constexpr uint8_t kSignature[8] = {137, 'P', 'N', 'G', '\r', '\n', 26, '\n'};
 // code), so no valid stream of n bytes inflates to more than 1032 n. Checking this before
 // allocating keeps a 60-byte file that claims 16k x 16k from costing 256 MiB.
 constexpr uint64_t kMaxDeflateRatio = 1032;
+// libpng's default limit on each side (PNG_USER_WIDTH_MAX, PNG_USER_HEIGHT_MAX): a larger
+// frame is cv::imread's to refuse, as it was before this decoder.
+constexpr uint32_t kLibpngMaxSide = 1000000;
+// A file larger than any handled frame's scanlines plus this much (chunk overhead, stored
+// blocks, ancillary chunks) is left to the fallback without being read.
+constexpr uint64_t kMaxFileSlackBytes = uint64_t{1} << 24;
 
 uint32_t Be32(const uint8_t* p) {
   return uint32_t{p[0]} << 24 | uint32_t{p[1]} << 16 | uint32_t{p[2]} << 8 | uint32_t{p[3]};
@@ -109,7 +116,11 @@ bool PngGrayDecoder::Decode(const uint8_t* data, size_t size, const std::string&
     }
     if (!std::all_of(type, type + 4, IsLetter)) Bad("invalid chunk type", TypeText(type), name);
     const uint32_t crc = libdeflate_crc32(0, type, size_t{4} + length);
-    if (crc != Be32(body + length)) Bad("CRC mismatch in chunk " + TypeText(type), "", name);
+    if (crc != Be32(body + length)) {
+      // libpng only warns on an ancillary chunk's bad CRC (its pixels are fine): its call.
+      if ((type[0] & 0x20) != 0) return false;
+      Bad("CRC mismatch in chunk " + TypeText(type), "", name);
+    }
     pos += size_t{12} + length;
 
     const bool is_idat = std::memcmp(type, "IDAT", 4) == 0;
@@ -126,6 +137,7 @@ bool PngGrayDecoder::Decode(const uint8_t* data, size_t size, const std::string&
         Bad("image size must be 1..2^31-1 on each side", ToText(width) + "x" + ToText(height),
             name);
       }
+      if (width > kLibpngMaxSide || height > kLibpngMaxSide) return false;
       if (compression != 0) Bad("unknown compression method", ToText(int{compression}), name);
       if (filter != 0) Bad("unknown filter method", ToText(int{filter}), name);
       have_ihdr = true;
@@ -175,10 +187,11 @@ bool PngGrayDecoder::Decode(const uint8_t* data, size_t size, const std::string&
       Bad("image data ends early (expected " + ToText(raw_bytes) + " bytes of scanlines)", "",
           name);
     case LIBDEFLATE_INSUFFICIENT_SPACE:
-      Bad("more image data than the image size (expected " + ToText(raw_bytes) + " bytes)", "",
-          name);
+      return false;  // more data than the image needs: libpng warns and decodes; its call
     default:
-      Bad("corrupt zlib stream in IDAT", "", name);
+      // libdeflate says BAD_DATA for a broken stream and for a wrong Adler-32 alike; libpng
+      // refuses the first and only warns on the second: its call.
+      return false;
   }
 
   const int w = static_cast<int>(width), h = static_cast<int>(height);
@@ -199,12 +212,20 @@ bool PngGrayDecoder::Decode(const uint8_t* data, size_t size, const std::string&
 bool PngGrayDecoder::DecodeFile(const std::string& path, Image8* out) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) return false;
-  bool ok = std::fseek(f, 0, SEEK_END) == 0;
-  const long size = ok ? std::ftell(f) : -1;
-  ok = ok && size >= 0 && std::fseek(f, 0, SEEK_SET) == 0;
+  // Only a regular file of a plausible size whose first bytes are a PNG's is read whole:
+  // anything else (a directory, a 100 GB file named .png) is the fallback's to name.
+  struct stat st;
+  uint8_t head[sizeof(kSignature)];
+  bool ok = ::fstat(::fileno(f), &st) == 0 && S_ISREG(st.st_mode) &&
+            static_cast<uint64_t>(st.st_size) <= kPngGrayMaxRawBytes + kMaxFileSlackBytes &&
+            std::fread(head, 1, sizeof(head), f) == sizeof(head) &&
+            std::memcmp(head, kSignature, sizeof(head)) == 0;
   if (ok) {
-    file_.resize(static_cast<size_t>(size));
-    ok = std::fread(file_.data(), 1, file_.size(), f) == file_.size();
+    file_.resize(static_cast<size_t>(st.st_size));
+    std::memcpy(file_.data(), head, sizeof(head));
+    const size_t rest = file_.size() - sizeof(head);
+    ok = std::fread(file_.data() + sizeof(head), 1, rest, f) == rest &&
+         std::fgetc(f) == EOF;  // the file did not grow while being read
   }
   std::fclose(f);
   return ok && Decode(file_.data(), file_.size(), path, out);

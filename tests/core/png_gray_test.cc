@@ -148,8 +148,9 @@ TEST(PngGrayTest, BrokenFilesAreErrorsThatSayWhat) {
               HasSubstr("second IHDR"));
   EXPECT_THAT(with([](auto* c) { c->back().data = {0}; }), HasSubstr("IEND chunk is not empty"));
   EXPECT_THAT(with([](auto* c) { c->erase(c->begin() + 1, c->end() - 1); }), HasSubstr("no IDAT"));
-  EXPECT_THAT(with([](auto* c) { (*c)[1].data[5] ^= 0xff; }),
-              HasSubstr("bad.png: cannot decode image"));
+  // A stream libdeflate cannot inflate is libpng's to refuse (or, for a bad Adler-32 only,
+  // to decode with a warning): not handled here.
+  EXPECT_EQ(with([](auto* c) { (*c)[1].data[5] ^= 0xff; }), "no error");
   EXPECT_THAT(with([](auto* c) { (*c)[0] = testing::Ihdr(0, 10); }), HasSubstr("1..2^31-1"));
   EXPECT_THAT(with([](auto* c) { (*c)[0] = testing::Ihdr(20000, 20000); }), HasSubstr("too large"));
   EXPECT_THAT(with([](auto* c) { (*c)[0] = testing::Ihdr(3000, 3000); }), HasSubstr("too short"));
@@ -158,7 +159,6 @@ TEST(PngGrayTest, BrokenFilesAreErrorsThatSayWhat) {
 
   // The zlib stream inflates to fewer or more bytes than 10 rows of 1 + 12.
   EXPECT_THAT(with([](auto* c) { (*c)[0] = testing::Ihdr(12, 11); }), HasSubstr("ends early"));
-  EXPECT_THAT(with([](auto* c) { (*c)[0] = testing::Ihdr(12, 9); }), HasSubstr("more image data"));
 
   std::vector<uint8_t> bad_filter = raw;
   bad_filter[13 * 4] = 5;  // row 4
@@ -203,6 +203,39 @@ TEST(PngGrayTest, OtherFlavoursAreNotHandledAndLeaveTheImageAlone) {
   EXPECT_EQ(0, std::memcmp(back.data, src.data(), src.size()));
 }
 
+// What libpng only warns about is not an error here: the fallback (cv::imread) decides,
+// as it did before this decoder, and it decodes these.
+TEST(PngGrayTest, FaultsLibpngOnlyWarnsAboutAreLeftToTheFallback) {
+  const Image8 src = RandomImage(12, 10, 4);
+  const std::vector<uint8_t> raw = testing::Scanlines(src, {2});
+  std::vector<std::vector<uint8_t>> files;  // each decoded by libpng, with a warning
+  std::vector<PngChunk> text = GrayChunks(12, 10, raw);
+  text.insert(text.begin() + 1, {"tEXt", {'k', 0, 'v'}});
+  text[1].bad_crc = true;  // an ancillary chunk's CRC
+  files.push_back(PngBytes(text));
+  std::vector<PngChunk> more = GrayChunks(12, 10, raw);
+  more[0] = testing::Ihdr(12, 9);  // ten rows of data for nine
+  files.push_back(PngBytes(more));
+  std::vector<PngChunk> adler = GrayChunks(12, 10, raw);
+  ASSERT_EQ(adler.size(), 3u);
+  adler[1].data.back() ^= 1;  // the zlib stream's Adler-32 (found by png_fuzz)
+  files.push_back(PngBytes(adler));
+  PngGrayDecoder d;
+  for (size_t i = 0; i < files.size(); ++i) {
+    Image8 out(3, 2, 7);
+    EXPECT_FALSE(d.Decode(files[i].data(), files[i].size(), "x.png", &out)) << i;
+    EXPECT_EQ(out, Image8(3, 2, 7)) << i;
+    const cv::Mat m = cv::imdecode(files[i], cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+    ASSERT_EQ(m.type(), CV_8UC1) << i;
+    EXPECT_EQ(0, std::memcmp(m.data, src.data(), static_cast<size_t>(m.total()))) << i;
+  }
+  // A side above libpng's 1 000 000: its refusal, not ours.
+  const std::vector<uint8_t> wide =
+      PngBytes(GrayChunks(1000001, 1, std::vector<uint8_t>(1000002, 0)));
+  Image8 out;
+  EXPECT_FALSE(d.Decode(wide.data(), wide.size(), "x.png", &out));
+}
+
 TEST(PngGrayTest, DecodeFileReadsTheFileAndAMissingOneIsNotHandled) {
   const std::string path = ::testing::TempDir() + "/daasim_png_gray_test.png";
   const Image8 src = SmoothImage(33, 21, 11);
@@ -217,6 +250,15 @@ TEST(PngGrayTest, DecodeFileReadsTheFileAndAMissingOneIsNotHandled) {
   EXPECT_EQ(out, src);
   std::remove(path.c_str());
   EXPECT_FALSE(d.DecodeFile(path, &out));
+  // A directory, and a file that is not a PNG, are not read as one.
+  EXPECT_FALSE(d.DecodeFile(::testing::TempDir(), &out));
+  f = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  std::fputs("GIF89a, not a png at all", f);
+  std::fclose(f);
+  EXPECT_FALSE(d.DecodeFile(path, &out));
+  std::remove(path.c_str());
+  EXPECT_EQ(out, src) << "untouched by the calls that returned false";
 }
 
 }  // namespace

@@ -29,15 +29,20 @@ class PngGrayDecoder {
   PngGrayDecoder& operator=(const PngGrayDecoder&) = delete;
 
   // Decodes the PNG in data[0, size) into `out` (its buffer kept when the size matches)
-  // and returns true; returns false, with `out` untouched, when the bytes are not a PNG
-  // or are a PNG of another flavour. A file that is the handled flavour but broken (bad
-  // CRC, truncated, chunk order, bad zlib stream, wrong data size, bad filter byte, an
-  // unknown critical chunk, too large) throws daasim::Error "cannot decode image: ..."
-  // with `where` = `name`.
+  // and returns true; returns false, with `out` untouched, when the bytes are not a PNG,
+  // are a PNG of another flavour, or have a fault libpng only warns about (a bad CRC on
+  // an ancillary chunk, more image data than the size needs, a wrong Adler-32, a side
+  // above libpng's 1 000 000; and any stream libdeflate cannot inflate): the caller's
+  // fallback then decides as before. A file that is the handled flavour but broken (a
+  // critical chunk's bad CRC, truncated, chunk order, too little data, bad filter byte,
+  // an unknown critical chunk, too large)
+  // throws daasim::Error "cannot decode image: ..." with `where` = `name`.
   bool Decode(const uint8_t* data, size_t size, const std::string& name, Image8* out);
 
   // Reads the file at `path` (into a buffer kept across calls) and decodes it as above.
-  // A file that cannot be read returns false: the caller's fallback names the problem.
+  // A file that cannot be read, is not a regular file, does not start with the PNG
+  // signature or is larger than any handled frame returns false without being read
+  // whole: the caller's fallback names the problem.
   bool DecodeFile(const std::string& path, Image8* out);
 
  private:
