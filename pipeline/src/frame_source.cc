@@ -95,7 +95,13 @@ class FolderSource : public FrameSource {
       guard_.Check(*frame, current_);
       return true;
     }
-    cv::Mat m = cv::imread(current_, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+    cv::Mat m;
+    try {
+      m = cv::imread(current_, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+    } catch (const cv::Exception& e) {
+      // imread's own size check (CV_IO_MAX_IMAGE_PIXELS) throws instead of failing.
+      throw Error("cannot decode image: OpenCV refused it", e.err, current_);
+    }
     if (m.empty()) throw Error("cannot decode image", "", current_);
     ToGray8(m, current_, frame);
     guard_.Check(*frame, current_);

@@ -169,6 +169,22 @@ TEST(FrameSourceTest, ABrokenGreyPngIsAnErrorNamingTheFrame) {
   }
 }
 
+// A colour PNG (cv::imread's to decode) claiming 300000 x 300000: imread's size check
+// throws cv::Exception, which must come out as the frame's one-line error.
+TEST(FrameSourceTest, AFrameBeyondOpenCvsSizeLimitIsAnErrorNamingTheFrame) {
+  testing::ScratchDir dir("pnghuge");
+  std::vector<testing::PngChunk> chunks = testing::GrayChunks(4, 4, std::vector<uint8_t>(20, 0));
+  chunks[0] = testing::Ihdr(300000, 300000, 8, 2);  // RGB
+  WriteBytes(dir / "a.png", testing::PngBytes(chunks));
+  try {
+    Image8 f;
+    OpenFrameSource(dir.str())->Next(&f);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("a.png: cannot decode image: OpenCV refused it"));
+  }
+}
+
 TEST(FrameSourceTest, BadFilesAreRejected) {
   testing::ScratchDir dir("files");
   testing::WriteFile(dir / "empty.mp4", "");
