@@ -446,6 +446,9 @@ std::string StabilizationText(const StabilizationSection& ss) {
 }
 
 namespace {
+// A breakdown column's heading: the value, "(unset)" for a part that does not set the key.
+std::string AxisValueLabel(const std::string& v) { return v.empty() ? "(unset)" : v; }
+
 // "median n/N" of one breakdown cell ("- 0/N" with no detection).
 std::string RangeCell(const RangeByValue& c) {
   return QuantileText(c.ranges, 0.5) + " " + std::to_string(c.ranges.size()) + "/" +
@@ -479,15 +482,42 @@ GeometrySection MakeGeometrySection(const ReportRows& r, const scenarios::SweepS
         key == "jitter.max_px") {
       continue;
     }
+    // An axis is a grid key (the spec says which; random draws and a part's own `set`
+    // are not), or without the spec a key with a few values each taken by several rows.
+    // Either way it must vary within some part, not only between parts.
+    bool in_grid = false;
+    if (spec) {
+      for (const auto& part : spec->parts) {
+        for (const auto& g : part.grid) in_grid |= g.key == key;
+      }
+      if (!in_grid) continue;
+    }
     GeometryAxis axis;
     axis.key = key;
+    std::vector<int> count;
+    std::vector<std::pair<std::string, std::string>> part_value;
+    bool varies_in_a_part = false;
     for (const auto& row : r.rows) {
       const std::string v = r.schema.Value(row, key).value_or("");
-      if (std::find(axis.values.begin(), axis.values.end(), v) == axis.values.end()) {
+      const auto at = std::find(axis.values.begin(), axis.values.end(), v);
+      if (at == axis.values.end()) {
         axis.values.push_back(v);
+        count.push_back(1);
+      } else {
+        ++count[static_cast<size_t>(at - axis.values.begin())];
+      }
+      const auto seen = std::find_if(part_value.begin(), part_value.end(),
+                                     [&](const auto& pv) { return pv.first == row.part; });
+      if (seen == part_value.end()) {
+        part_value.emplace_back(row.part, v);
+      } else {
+        varies_in_a_part |= seen->second != v;
       }
     }
-    if (axis.values.size() >= 2) s.axes.push_back(std::move(axis));
+    constexpr size_t kMaxUnlistedValues = 12;
+    const bool few = axis.values.size() <= kMaxUnlistedValues &&
+                     std::all_of(count.begin(), count.end(), [](int n) { return n >= 2; });
+    if (varies_in_a_part && (in_grid || few)) s.axes.push_back(std::move(axis));
   }
   for (const auto& [p, method] : keys) {
     for (int a = 0; a < static_cast<int>(std::size(kAlgorithms)); ++a) {
@@ -585,9 +615,21 @@ std::string GeometryText(const GeometrySection& gs) {
         "Detection range by " + axis.key + " (median of the detected runs [m], detected/runs)\n";
     std::snprintf(buf, sizeof(buf), "  %-*s %-8s", w, by_method ? "part method" : "part", "algo");
     by_axis += buf;
-    for (const std::string& v : axis.values) {
-      std::snprintf(buf, sizeof(buf), " %12.12s", v.c_str());
-      by_axis += buf;
+    // Each column as wide as its value (values are never cut: two that differ late must
+    // not look alike) and its cells.
+    std::vector<int> width(axis.values.size(), 12);
+    for (size_t j = 0; j < axis.values.size(); ++j) {
+      width[j] = std::max(width[j], static_cast<int>(AxisValueLabel(axis.values[j]).size()));
+      for (const auto& cells : axis.cells) {
+        width[j] = std::max(width[j], static_cast<int>(RangeCell(cells[j]).size()));
+      }
+    }
+    const auto right_aligned = [&](const std::string& text, int columns) {
+      by_axis.append(1 + static_cast<size_t>(columns) - text.size(), ' ');
+      by_axis += text;
+    };
+    for (size_t j = 0; j < axis.values.size(); ++j) {
+      right_aligned(AxisValueLabel(axis.values[j]), width[j]);
     }
     by_axis += "\n";
     for (size_t i = 0; i < gs.lines.size(); ++i) {
@@ -595,9 +637,8 @@ std::string GeometryText(const GeometrySection& gs) {
       std::snprintf(buf, sizeof(buf), "  %-*s %-8s", w, GeometryLabel(l).c_str(),
                     kAlgorithms[l.algorithm]);
       by_axis += buf;
-      for (const RangeByValue& c : axis.cells[i]) {
-        std::snprintf(buf, sizeof(buf), " %12s", RangeCell(c).c_str());
-        by_axis += buf;
+      for (size_t j = 0; j < axis.cells[i].size(); ++j) {
+        right_aligned(RangeCell(axis.cells[i][j]), width[j]);
       }
       by_axis += "\n";
     }
@@ -1442,7 +1483,7 @@ std::string GeometryHtml(const GeometrySection& gs) {
   for (const GeometryAxis& axis : gs.axes) {
     std::vector<std::string> ah = {"part", "algorithm"};
     if (by_method) ah.insert(ah.begin() + 1, "stabilization.method");
-    ah.insert(ah.end(), axis.values.begin(), axis.values.end());  // the caption names the key
+    for (const std::string& v : axis.values) ah.push_back(AxisValueLabel(v));  // key: caption
     h +=
         "<table class=\"by-axis\"><caption>Detection range by " + Html(axis.key) +
         " (columns: its values): median over the detected runs [m], and detected / runs</caption>" +

@@ -315,6 +315,21 @@ TEST(ReportTest, DetectionRangeIsSplitByAFurtherGridAxis) {
   // Two jitter levels: still no axis of its own.
   r.rows[0].values[1] = "extreme";
   EXPECT_EQ(MakeGeometrySection(r, nullptr).axes.size(), 1u);
+
+  // With the sweep's spec only its grid keys are axes, not a random draw of the same
+  // column; without it, not a key that takes a value in one row only (a random draw).
+  const scenarios::SweepSpec grid = scenarios::LoadSweepString(
+      "name: s\nparts:\n  - name: p\n    base: {}\n    grid: {scene.sun.azimuth_deg: [0, 90]}\n",
+      "s.yaml");
+  EXPECT_EQ(MakeGeometrySection(r, &grid).axes.size(), 1u);
+  const scenarios::SweepSpec drawn = scenarios::LoadSweepString(
+      "name: s\nparts:\n  - name: p\n    base: {}\n    random: {scene.sun.azimuth_deg: "
+      "{uniform: [0, 360]}}\n",
+      "s.yaml");
+  EXPECT_TRUE(MakeGeometrySection(r, &drawn).axes.empty());
+  for (size_t i = 0; i < r.rows.size(); ++i) r.rows[i].values[0] = std::to_string(17 * i);
+  EXPECT_TRUE(MakeGeometrySection(r, nullptr).axes.empty()) << "every value once: a draw";
+
   // One azimuth only: nothing to split.
   for (ResultRow& row : r.rows) row.values[0] = "45";
   EXPECT_TRUE(MakeGeometrySection(r, nullptr).axes.empty());
