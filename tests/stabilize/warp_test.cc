@@ -155,6 +155,9 @@ TEST(WarpHomography, FixedPointRunsMatchBilinearReferenceAtEveryRollAndScale) {
 // value; on noise the linear map between exact points (a perspective term) moves a tap's
 // weight enough for up to ~1.5 DN there, in both paths alike.
 TEST(WarpHomography, TheScalarPathGivesTheSamePixelsAsTheSimdOne) {
+#if !defined(__AVX2__)
+  GTEST_SKIP() << "built without AVX2: WarpHomography is the scalar path itself";
+#endif
   struct Size {
     int w, h;
   };
@@ -206,7 +209,7 @@ TEST(WarpHomography, TheScalarPathGivesTheSamePixelsAsTheSimdOne) {
               ASSERT_EQ(differing, 0) << z.w << " roll " << roll << " scale " << scale << " g " << g
                                       << " t " << t.transpose();
               ASSERT_LE(worst, 1.01) << z.w << " roll " << roll << " scale " << scale << " g " << g
-                                     << " t " << t.transpose() << (src == &noise ? " noise" : "");
+                                     << " t " << t.transpose();
             }
           }
         }
