@@ -3,9 +3,8 @@
 // mutations then end at a CRC check), and with every chunk's CRC rewritten to match, so
 // that mutations reach the IHDR checks, the zlib stream and the filters. What the second
 // decodes must be what OpenCV's libpng decodes from the same bytes, pixel for pixel,
-// whenever libpng accepts the file too; and a file it rejects as broken must be one
-// libpng does not decode as 8-bit grey either (a stricter decoder would refuse footage
-// that `daasim detect` read before).
+// whenever libpng accepts the file too. (Where it calls a file broken that libpng still
+// decodes, FolderSource gives the file to libpng: that direction is not a finding.)
 
 #include <libdeflate.h>
 
@@ -58,14 +57,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   FixCrcs(&fixed);
   bool decoded = false;
   if (!fuzz::LoadsOrRejects(
-          [&] { decoded = decoder.Decode(fixed.data(), fixed.size(), "fuzz.png", &image); })) {
-    const cv::Mat theirs = Imdecode(fixed);
-    if (!theirs.empty() && theirs.type() == CV_8UC1) {
-      fuzz::Finding("rejected a file libpng decodes as 8-bit grey");
-    }
+          [&] { decoded = decoder.Decode(fixed.data(), fixed.size(), "fuzz.png", &image); }) ||
+      !decoded) {
     return 0;
   }
-  if (!decoded) return 0;
   if (image.width() < 1 || image.height() < 1) fuzz::Finding("decoded an empty image");
   const cv::Mat theirs = Imdecode(fixed);
   if (theirs.empty()) return 0;  // libpng has limits of its own: nothing to compare

@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <optional>
 #include <vector>
 
 #include "daasim/core/error.h"
@@ -90,19 +91,33 @@ class FolderSource : public FrameSource {
     const fs::path& file = files_[next_++];
     current_ = file.string();
     // 8-bit grey PNG (what daasim writes) decodes ~2.5x faster without OpenCV; any other
-    // PNG flavour, and the other formats, go through cv::imread as before.
-    if (LowerExtension(file) == ".png" && png_.DecodeFile(current_, frame)) {
-      guard_.Check(*frame, current_);
-      return true;
+    // PNG flavour, and the other formats, go through cv::imread as before. A grey PNG the
+    // fast path finds broken is still given to libpng, which tolerates more (a malformed
+    // IEND, chunks after the image data): only when it refuses too is the file an error,
+    // named by the fast path's more precise reason.
+    std::optional<Error> broken;
+    if (LowerExtension(file) == ".png") {
+      try {
+        if (png_.DecodeFile(current_, frame)) {
+          guard_.Check(*frame, current_);
+          return true;
+        }
+      } catch (const Error& e) {
+        broken = e;
+      }
     }
     cv::Mat m;
     try {
       m = cv::imread(current_, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
     } catch (const cv::Exception& e) {
       // imread's own size check (CV_IO_MAX_IMAGE_PIXELS) throws instead of failing.
+      if (broken) throw *broken;
       throw Error("cannot decode image: OpenCV refused it", e.err, current_);
     }
-    if (m.empty()) throw Error("cannot decode image", "", current_);
+    if (m.empty()) {
+      if (broken) throw *broken;
+      throw Error("cannot decode image", "", current_);
+    }
     ToGray8(m, current_, frame);
     guard_.Check(*frame, current_);
     return true;

@@ -169,6 +169,20 @@ TEST(FrameSourceTest, ABrokenGreyPngIsAnErrorNamingTheFrame) {
   }
 }
 
+// A grey PNG the fast path calls broken but libpng decodes (a non-empty IEND, found by
+// png_fuzz) still loads, as it did through cv::imread alone.
+TEST(FrameSourceTest, AGreyPngOnlyLibpngToleratesStillLoads) {
+  testing::ScratchDir dir("pnglenient");
+  std::vector<testing::PngChunk> chunks =
+      testing::GrayChunks(16, 12, testing::Scanlines(Image8(16, 12, 90), {0}));
+  chunks.back().data = {1, 2, 3};  // IEND with data
+  WriteBytes(dir / "a.png", testing::PngBytes(chunks));
+  auto src = OpenFrameSource(dir.str());
+  Image8 f;
+  ASSERT_TRUE(src->Next(&f));
+  EXPECT_EQ(f, Image8(16, 12, 90));
+}
+
 // A colour PNG (cv::imread's to decode) claiming 300000 x 300000: imread's size check
 // throws cv::Exception, which must come out as the frame's one-line error.
 TEST(FrameSourceTest, AFrameBeyondOpenCvsSizeLimitIsAnErrorNamingTheFrame) {

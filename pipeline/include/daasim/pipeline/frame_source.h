@@ -28,7 +28,8 @@ class FrameSource {
 // non-image file in the folder, zero frames, and the first frame's size (at least
 // kMinFrameSide_px on each side). Colour is converted to gray (OpenCV's BGR→gray
 // weights); 16-bit frames are scaled to 8 bits by 1/257. 8-bit grey PNG frames are read
-// by core's PngGrayDecoder (the same pixels, ~2.5x faster), all others by OpenCV.
+// by core's PngGrayDecoder (the same pixels, ~2.5x faster), all others by OpenCV; a grey
+// PNG it calls broken is given to OpenCV too, and is an error only if OpenCV refuses it.
 std::unique_ptr<FrameSource> OpenFrameSource(const std::string& path);
 
 }  // namespace daasim::pipeline
