@@ -216,9 +216,15 @@ TEST(PngGrayTest, FaultsLibpngOnlyWarnsAboutAreLeftToTheFallback) {
   std::vector<PngChunk> more = GrayChunks(12, 10, raw);
   more[0] = testing::Ihdr(12, 9);  // ten rows of data for nine
   files.push_back(PngBytes(more));
+  // The zlib stream's Adler-32 wrong, in an IDAT of its own after the rows' data (found by
+  // png_fuzz): libpng has every row by then and only warns. (In the rows' own chunk it
+  // would be an error for libpng too; either way it is libpng's call.)
   std::vector<PngChunk> adler = GrayChunks(12, 10, raw);
   ASSERT_EQ(adler.size(), 3u);
-  adler[1].data.back() ^= 1;  // the zlib stream's Adler-32 (found by png_fuzz)
+  std::vector<uint8_t> stream = adler[1].data;
+  adler[1].data.assign(stream.begin(), stream.end() - 4);
+  adler.insert(adler.begin() + 2, {"IDAT", {stream.end() - 4, stream.end()}});
+  adler[2].data.back() ^= 1;
   files.push_back(PngBytes(adler));
   PngGrayDecoder d;
   for (size_t i = 0; i < files.size(); ++i) {
@@ -226,7 +232,10 @@ TEST(PngGrayTest, FaultsLibpngOnlyWarnsAboutAreLeftToTheFallback) {
     EXPECT_FALSE(d.Decode(files[i].data(), files[i].size(), "x.png", &out)) << i;
     EXPECT_EQ(out, Image8(3, 2, 7)) << i;
     const cv::Mat m = cv::imdecode(files[i], cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+    ASSERT_FALSE(m.empty()) << i;
     ASSERT_EQ(m.type(), CV_8UC1) << i;
+    ASSERT_EQ(m.cols, src.width()) << i;
+    ASSERT_GE(m.rows, 9) << i;  // the too-much-data file declares nine rows
     EXPECT_EQ(0, std::memcmp(m.data, src.data(), static_cast<size_t>(m.total()))) << i;
   }
   // A side above libpng's 1 000 000: its refusal, not ours.
