@@ -107,16 +107,17 @@ class FolderSource : public FrameSource {
       }
     }
     cv::Mat m;
+    std::string refused;  // imread's own size check (CV_IO_MAX_IMAGE_PIXELS) throws
     try {
       m = cv::imread(current_, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
     } catch (const cv::Exception& e) {
-      // imread's own size check (CV_IO_MAX_IMAGE_PIXELS) throws instead of failing.
-      if (broken) throw *broken;
-      throw Error("cannot decode image: OpenCV refused it", e.err, current_);
+      refused = e.err;
     }
     if (m.empty()) {
       if (broken) throw *broken;
-      throw Error("cannot decode image", "", current_);
+      throw Error(
+          refused.empty() ? "cannot decode image" : "cannot decode image: OpenCV refused it",
+          refused, current_);
     }
     ToGray8(m, current_, frame);
     guard_.Check(*frame, current_);

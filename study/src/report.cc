@@ -460,23 +460,10 @@ std::string GeometryLabel(const GeometryLine& l) {
   return l.method.empty() ? l.part : l.part + " " + l.method;
 }
 
-GeometrySection MakeGeometrySection(const ReportRows& r, const scenarios::SweepSpec* spec) {
-  GeometrySection s;
-  // Per part, and per method where the sweep varies stabilization.method (the methods
-  // pooled would mix compensated and raw detections).
-  std::vector<std::pair<std::string, std::string>> keys;
-  for (const auto& row : r.rows) {
-    const std::pair<std::string, std::string> k{row.part, Method(r.schema, row)};
-    if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
-  }
-  std::vector<std::string> parts;
-  for (const auto& k : keys) {
-    if (std::find(parts.begin(), parts.end(), k.first) == parts.end()) parts.push_back(k.first);
-  }
-  std::stable_sort(keys.begin(), keys.end(), [&](const auto& x, const auto& y) {
-    return std::find(parts.begin(), parts.end(), x.first) <
-           std::find(parts.begin(), parts.end(), y.first);
-  });
+namespace {
+// The further keys a detection table is split by (GeometryAxis), with their values.
+std::vector<GeometryAxis> BreakdownAxes(const ReportRows& r, const scenarios::SweepSpec* spec) {
+  std::vector<GeometryAxis> axes;
   for (const std::string& key : r.schema.varied()) {
     if (key == kMethodKey || key == kTargetValueKey || key == "jitter.level" ||
         key == "jitter.max_px") {
@@ -517,8 +504,30 @@ GeometrySection MakeGeometrySection(const ReportRows& r, const scenarios::SweepS
     constexpr size_t kMaxUnlistedValues = 12;
     const bool few = axis.values.size() <= kMaxUnlistedValues &&
                      std::all_of(count.begin(), count.end(), [](int n) { return n >= 2; });
-    if (varies_in_a_part && (in_grid || few)) s.axes.push_back(std::move(axis));
+    if (varies_in_a_part && (in_grid || few)) axes.push_back(std::move(axis));
   }
+  return axes;
+}
+}  // namespace
+
+GeometrySection MakeGeometrySection(const ReportRows& r, const scenarios::SweepSpec* spec) {
+  GeometrySection s;
+  // Per part, and per method where the sweep varies stabilization.method (the methods
+  // pooled would mix compensated and raw detections).
+  std::vector<std::pair<std::string, std::string>> keys;
+  for (const auto& row : r.rows) {
+    const std::pair<std::string, std::string> k{row.part, Method(r.schema, row)};
+    if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+  }
+  std::vector<std::string> parts;
+  for (const auto& k : keys) {
+    if (std::find(parts.begin(), parts.end(), k.first) == parts.end()) parts.push_back(k.first);
+  }
+  std::stable_sort(keys.begin(), keys.end(), [&](const auto& x, const auto& y) {
+    return std::find(parts.begin(), parts.end(), x.first) <
+           std::find(parts.begin(), parts.end(), y.first);
+  });
+  s.axes = BreakdownAxes(r, spec);
   for (const auto& [p, method] : keys) {
     for (int a = 0; a < static_cast<int>(std::size(kAlgorithms)); ++a) {
       GeometryLine l;
@@ -528,27 +537,28 @@ GeometrySection MakeGeometrySection(const ReportRows& r, const scenarios::SweepS
       auto in_line = [&](const ResultRow& row) {
         return row.part == p && Method(r.schema, row) == method && Algo(row, a);
       };
+      std::vector<std::vector<RangeByValue>> cells;  // [axis][value]
+      for (const GeometryAxis& axis : s.axes) cells.emplace_back(axis.values.size());
       for (const auto& row : r.rows) {
         if (!in_line(row)) continue;
+        const auto& range = Algo(row, a)->detection_range_m;
         ++l.n;
-        if (Algo(row, a)->detection_range_m) l.ranges.push_back(*Algo(row, a)->detection_range_m);
+        if (range) l.ranges.push_back(*range);
         if (Algo(row, a)->operational_range_m) {
           l.operational_ranges.push_back(*Algo(row, a)->operational_range_m);
         }
         if (Algo(row, a)->meets_12_5s_rule) ++l.meets_12_5s;
-      }
-      if (l.n == 0) continue;
-      for (GeometryAxis& axis : s.axes) {
-        std::vector<RangeByValue>& cells = axis.cells.emplace_back(axis.values.size());
-        for (const auto& row : r.rows) {
-          if (!in_line(row)) continue;
-          const std::string v = r.schema.Value(row, axis.key).value_or("");
-          RangeByValue& c = cells[static_cast<size_t>(
-              std::find(axis.values.begin(), axis.values.end(), v) - axis.values.begin())];
+        for (size_t i = 0; i < s.axes.size(); ++i) {
+          const std::vector<std::string>& values = s.axes[i].values;
+          const std::string v = r.schema.Value(row, s.axes[i].key).value_or("");
+          RangeByValue& c = cells[i][static_cast<size_t>(
+              std::find(values.begin(), values.end(), v) - values.begin())];
           ++c.n;
-          if (Algo(row, a)->detection_range_m) c.ranges.push_back(*Algo(row, a)->detection_range_m);
+          if (range) c.ranges.push_back(*range);
         }
       }
+      if (l.n == 0) continue;
+      for (size_t i = 0; i < s.axes.size(); ++i) s.axes[i].cells.push_back(std::move(cells[i]));
       for (double R : {250.0, 500.0, 750.0, 1000.0, 1500.0, 2000.0, 3000.0}) {
         const auto k =
             std::count_if(l.ranges.begin(), l.ranges.end(), [R](double x) { return x >= R; });
