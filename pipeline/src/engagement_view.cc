@@ -135,24 +135,31 @@ double HalfExtentPx(const sim::ObjectImage& o) {
 
 eval::TruthSample ToTruthSample(const sim::FrameTruth& t) {
   eval::TruthSample s;
-  s.frame = t.frame;
-  s.t_s = t.t_s;
-  s.centre = t.centre_px;
-  s.half_extent_px = HalfExtentPx(t);
-  s.in_view = t.in_view;
-  s.range_m = t.range_m;
-  s.time_to_impact_s = t.tti_s;
-  for (const sim::ObjectTruth& o : t.objects) {
-    eval::ObjectSample x;
+  ToTruthSample(t, &s);
+  return s;
+}
+
+void ToTruthSample(const sim::FrameTruth& t, eval::TruthSample* s) {
+  s->frame = t.frame;
+  s->t_s = t.t_s;
+  s->centre = t.centre_px;
+  s->half_extent_px = HalfExtentPx(t);
+  s->in_view = t.in_view;
+  s->range_m = t.range_m;
+  s->time_to_impact_s = t.tti_s;
+  s->id = sim::kMainIntruderId;
+  s->others.resize(t.objects.size());  // keeps its capacity: no allocation once grown
+  for (size_t i = 0; i < t.objects.size(); ++i) {
+    const sim::ObjectTruth& o = t.objects[i];
+    eval::ObjectSample& x = s->others[i];
     x.id = o.id;
     x.bird = o.object_class == sim::ObjectClass::kBird;
     x.centre = o.centre_px;
     x.half_extent_px = HalfExtentPx(o);
     x.in_view = o.in_view;
     x.range_m = o.range_m;
-    s.others.push_back(x);
   }
-  return s;
+  s->horizon = eval::HorizonGeometry{};
 }
 
 eval::HorizonGeometry HorizonGeometryOf(const sim::CameraIntrinsics& k,

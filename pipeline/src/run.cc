@@ -187,6 +187,7 @@ struct EngagementRun::Impl {
   std::vector<daa::TrajectorySample> daa_samples;
   std::vector<Declaration> daa_declarations;  // per-frame buffers, reused
   std::string daa_rows;
+  eval::TruthSample truth_sample;  // the frame's truth for scoring, reused
   RunResult result;
   FrameRecord record;
   int done = 0;
@@ -395,7 +396,8 @@ struct EngagementRun::Impl {
     record.stabilization =
         stabilization_scorer.Score(p.truth, p.stage.applied ? &p.stage.result : nullptr);
     record.detections.resize(static_cast<size_t>(detectors.size()));
-    const eval::TruthSample ts = DetectorFrameTruth(p);
+    DetectorFrameTruth(p, &truth_sample);
+    const eval::TruthSample& ts = truth_sample;
     for (int i = 0; i < detectors.size(); ++i) {
       const Detector& d = detectors.at(i);
       FrameRecord::Detection& out = record.detections[static_cast<size_t>(i)];
@@ -409,10 +411,11 @@ struct EngagementRun::Impl {
   // The truth in the frame the detectors see: carried through the stabiliser's warp, and
   // out of view where the warp left no data. The horizon test looks at the rendered
   // frame's pixel a detector-frame position came from.
-  eval::TruthSample DetectorFrameTruth(const FramePacket& p) const {
-    eval::TruthSample ts = ToTruthSample(p.truth);
+  void DetectorFrameTruth(const FramePacket& p, eval::TruthSample* out) const {
+    eval::TruthSample& ts = *out;
+    ToTruthSample(p.truth, &ts);
     ts.horizon = HorizonGeometryOf(maker.intrinsics(), p.truth.camera, config.sim.horizon);
-    if (!p.stage.applied) return ts;
+    if (!p.stage.applied) return;
     ts.horizon.H_rendered_from_scored = p.stage.result.H_out_from_raw.inverse();
     const Image8& mask = p.stage.detect_mask;
     const auto warp = [&](PixelPos* centre, bool* in_view) {
@@ -425,7 +428,6 @@ struct EngagementRun::Impl {
     };
     warp(&ts.centre, &ts.in_view);
     for (eval::ObjectSample& o : ts.others) warp(&o.centre, &o.in_view);
-    return ts;
   }
 
   // A detector's estimate, from the stabilised frame back to the rendered one.

@@ -64,7 +64,8 @@ void SimConfig::Validate(std::string_view where) const {
     // A vibration near a multiple of the frame rate barely moves between frames.
     const double chord = std::abs(std::sin(kPi * jitter.vibration_hz / frame_rate_hz));
     DAASIM_REQUIRE(chord >= 0.2, Field(where, "jitter.vibration_hz"), jitter.vibration_hz,
-                   "aliases with frame_rate_hz (too close to a multiple of it)");
+                   "aliases with " + Field(where, "frame_rate_hz") + " = " + ToText(frame_rate_hz) +
+                       " (too close to a multiple of it)");
   }
 }
 

@@ -1,6 +1,7 @@
 // The horizon split costs no heap allocation per scored frame: its geometry is plain data
 // (it was a std::function whose captures outgrew the small buffer, one or two allocations
-// a frame). Counts every operator new of this binary.
+// a frame); nor does refilling one truth sample with a scene's further objects. Counts
+// every operator new of this binary.
 #include <gtest/gtest.h>
 
 #include <Eigen/LU>
@@ -63,6 +64,40 @@ TEST(HorizonGeometry, AScoredFramesHorizonAllocatesNothing) {
   g_kept = [k, R = t.camera.R_WC](double u, double) { return u < R(0, 0) * k.fx; };
   EXPECT_GT(g_allocations.load() - probe, 0);
   g_kept = nullptr;
+}
+
+TEST(TruthSample, RefillingOneWithFurtherObjectsAllocatesNothingOnceGrown) {
+  sim::Simulation s(sim::PresetEngagement("paper1_head_on"), 5);
+  sim::FrameTruth t = s.Frame(40);
+  t.objects.resize(3);
+  for (int i = 0; i < 3; ++i) {
+    t.objects[i].id = 2 + i;
+    t.objects[i].object_class = i == 1 ? sim::ObjectClass::kBird : sim::ObjectClass::kAircraft;
+    t.objects[i].centre_px = {100.0 + i, 200.0};
+    t.objects[i].in_view = true;
+    t.objects[i].range_m = 300.0 + i;
+  }
+  eval::TruthSample ts;
+  ToTruthSample(t, &ts);  // grows `others` once
+
+  const long before = g_allocations.load();
+  for (int frame = 0; frame < 10; ++frame) ToTruthSample(t, &ts);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+
+  const eval::TruthSample fresh = ToTruthSample(t);
+  ASSERT_EQ(ts.others.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(ts.others[i].id, fresh.others[i].id);
+    EXPECT_EQ(ts.others[i].bird, i == 1);
+    EXPECT_EQ(ts.others[i].centre.u, fresh.others[i].centre.u);
+    EXPECT_EQ(ts.others[i].range_m, fresh.others[i].range_m);
+  }
+  EXPECT_EQ(ts.centre.u, fresh.centre.u);
+  EXPECT_EQ(ts.frame, 40);
+  // A frame with fewer objects leaves none of the earlier ones behind.
+  t.objects.resize(1);
+  ToTruthSample(t, &ts);
+  EXPECT_EQ(ts.others.size(), 1u);
 }
 
 }  // namespace

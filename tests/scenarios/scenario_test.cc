@@ -117,6 +117,10 @@ TEST(ScenarioTest, TopLevelEngagementKeysAreCheckedOnceUnderTheirOwnNames) {
   EXPECT_EQ(ErrorOf("engagement: {tti_window_s: 1.0e+9}\n"),
             "s.yaml: engagement.tti_window_s: needs more than 1e6 history steps; use a larger step "
             "(got 1000000000)");
+  // A top-level key checked against an engagement key names both as written.
+  EXPECT_EQ(ErrorOf("jitter: {level: extreme, model: band_limited, vibration_hz: 15}\n"),
+            "s.yaml: jitter.vibration_hz: aliases with engagement.frame_rate_hz = 15 (too close "
+            "to a multiple of it) (got 15)");
 }
 
 TEST(ScenarioTest, BadCameraInputIsOneLine) {

@@ -38,6 +38,9 @@ render::View SceneView(const scenarios::ScenarioConfig& config,
                        const sim::CameraIntrinsics& intrinsics);
 
 eval::TruthSample ToTruthSample(const sim::FrameTruth& truth);
+// The same into `out`, whose `others` keeps its capacity: a loop that reuses one sample
+// allocates nothing per frame once it has seen its largest object count.
+void ToTruthSample(const sim::FrameTruth& truth, eval::TruthSample* out);
 
 // eval::TruthSample::horizon for one rendered frame (known, no homography): with it,
 // eval::AboveHorizon says whether the ray through a pixel (lens distortion undone), turned
