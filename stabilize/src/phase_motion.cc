@@ -1,20 +1,111 @@
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
 #include "cv_view.h"
+#include "daasim/core/error.h"
 #include "daasim/stabilize/motion.h"
 
 namespace daasim::stabilize {
 
-PhaseMotion::PhaseMotion(const PhaseMethodConfig& config) : config_(config) {
-  config_.Validate();
-  cv::createHanningWindow(window_, cv::Size(config_.patch_px, config_.patch_px), CV_32F);
+PhaseCorrelator::PhaseCorrelator(int n) : n_(n) {
+  DAASIM_CHECK(n >= 2 && (n & (n - 1)) == 0);  // even, and its own optimal DFT size
+  cv::createHanningWindow(window_, cv::Size(n, n), CV_32F);
 }
 
+void PhaseCorrelator::Spectrum(cv::Mat* patch, cv::Mat* spectrum) const {
+  DAASIM_CHECK(patch->type() == CV_32FC1 && patch->rows == n_ && patch->cols == n_);
+  cv::multiply(window_, *patch, *patch);  // phaseCorrelate's order of operands
+  cv::dft(*patch, *spectrum, cv::DFT_REAL_OUTPUT);
+}
+
+cv::Point2d PhaseCorrelator::Correlate(const cv::Mat& spectrum_a, const cv::Mat& spectrum_b,
+                                       double* response) {
+  const int n = n_;
+  cv::mulSpectrums(spectrum_a, spectrum_b, cross_, 0, true);
+  // The magnitude OpenCV divides by (phasecorr.cpp's magSpectrums): per CCS pair (re, im)
+  // the modulus in double rounded to float at the real slot, 0 at the imaginary one; the
+  // purely real bins (first/last column's first/last row) their absolute value.
+  magnitude_.create(n, n, CV_32FC1);
+  magnitude_.setTo(0);
+  const auto modulus = [](float re, float im) {
+    return static_cast<float>(
+        std::sqrt(static_cast<double>(re) * re + static_cast<double>(im) * im));
+  };
+  for (const int col : {0, n - 1}) {
+    magnitude_.at<float>(0, col) = std::abs(cross_.at<float>(0, col));
+    magnitude_.at<float>(n - 1, col) = std::abs(cross_.at<float>(n - 1, col));
+    for (int j = 1; j <= n - 2; j += 2)
+      magnitude_.at<float>(j, col) =
+          modulus(cross_.at<float>(j, col), cross_.at<float>(j + 1, col));
+  }
+  for (int r = 0; r < n; ++r) {
+    const float* s = cross_.ptr<float>(r);
+    float* d = magnitude_.ptr<float>(r);
+    for (int j = 1; j < n - 1; j += 2) d[j] = modulus(s[j], s[j + 1]);
+  }
+  cv::divSpectrums(cross_, magnitude_, whitened_, 0, false);
+  cv::idft(whitened_, whitened_);
+  // Quadrant swap (zero shift at the centre), then the first maximum in row order.
+  const int h = n / 2;
+  shifted_.create(n, n, CV_32FC1);
+  for (int r = 0; r < n; ++r) {
+    const float* s = whitened_.ptr<float>((r + h) % n);
+    float* d = shifted_.ptr<float>(r);
+    std::copy(s + h, s + n, d);
+    std::copy(s, s + h, d + h);
+  }
+  cv::Point peak;
+  cv::minMaxLoc(shifted_, nullptr, nullptr, nullptr, &peak);
+  // The weighted centroid of the 5x5 box around the peak (clipped to the matrix).
+  double sx = 0, sy = 0, sum = 0;
+  for (int y = std::max(peak.y - 2, 0); y <= std::min(peak.y + 2, n - 1); ++y) {
+    const float* row = shifted_.ptr<float>(y);
+    for (int x = std::max(peak.x - 2, 0); x <= std::min(peak.x + 2, n - 1); ++x) {
+      sx += static_cast<double>(x) * row[x];
+      sy += static_cast<double>(y) * row[x];
+      sum += static_cast<double>(row[x]);
+    }
+  }
+  if (response != nullptr) *response = sum / (n * n);
+  sum += DBL_EPSILON;
+  return cv::Point2d(n / 2.0 - sx / sum, n / 2.0 - sy / sum);
+}
+
+namespace {
+const PhaseMethodConfig& Validated(const PhaseMethodConfig& c) {
+  c.Validate();
+  return c;
+}
+}  // namespace
+
+// Validated before the correlator sees patch_px, so bad input throws rather than aborts.
+PhaseMotion::PhaseMotion(const PhaseMethodConfig& config)
+    : config_(Validated(config)), correlator_(config_.patch_px) {}
+
 MotionEstimate PhaseMotion::Estimate(const Image8& cur) {
+  ++serial_;
   return history_.Step(cur, config_.patch_px, [&] { return EstimateFromPrev(cur); });
+}
+
+const cv::Mat& PhaseMotion::SpectrumAt(const cv::Mat& frame_px, long frame, const Tile& t) {
+  CachedSpectrum* slot = nullptr;
+  for (CachedSpectrum& s : cache_) {
+    if (s.frame == frame && s.x == t.x && s.y == t.y) return s.spectrum;
+    // Entries older than the previous frame are free.
+    if (slot == nullptr && s.frame < serial_ - 1) slot = &s;
+  }
+  DAASIM_CHECK(slot != nullptr);
+  frame_px(cv::Rect(t.x, t.y, config_.patch_px, config_.patch_px)).convertTo(patch_, CV_32F);
+  if (config_.presmooth_sigma_px > 0)
+    cv::GaussianBlur(patch_, patch_, cv::Size(0, 0), config_.presmooth_sigma_px);
+  correlator_.Spectrum(&patch_, &slot->spectrum);
+  slot->frame = frame;
+  slot->x = t.x;
+  slot->y = t.y;
+  return slot->spectrum;
 }
 
 MotionEstimate PhaseMotion::EstimateFromPrev(const Image8& cur) {
@@ -30,15 +121,10 @@ MotionEstimate PhaseMotion::EstimateFromPrev(const Image8& cur) {
   ys_.clear();
   double response_sum = 0;
   for (const Tile& t : tiles_) {
-    const cv::Rect r(t.x, t.y, c.patch_px, c.patch_px);
-    prev(r).convertTo(a_, CV_32F);
-    now(r).convertTo(b_, CV_32F);
-    if (c.presmooth_sigma_px > 0) {
-      cv::GaussianBlur(a_, a_, cv::Size(0, 0), c.presmooth_sigma_px);
-      cv::GaussianBlur(b_, b_, cv::Size(0, 0), c.presmooth_sigma_px);
-    }
     double response = 0;
-    const cv::Point2d s = cv::phaseCorrelate(a_, b_, window_, &response);
+    const cv::Mat& spectrum_prev = SpectrumAt(prev, serial_ - 1, t);
+    const cv::Mat& spectrum_now = SpectrumAt(now, serial_, t);
+    const cv::Point2d s = correlator_.Correlate(spectrum_prev, spectrum_now, &response);
     if (response < c.min_response) continue;
     cv::Point2d d = s;
     if (c.refine) {

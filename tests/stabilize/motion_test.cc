@@ -106,6 +106,83 @@ TEST(ImageMotion, RecoversKnownShiftsOnARenderedTerrainFrame) {
   EXPECT_LE(testing::ShiftRms(&est, frame, "image method, rendered terrain"), 0.1);
 }
 
+// The split phase correlation (each patch's spectrum once) is cv::phaseCorrelate to the
+// bit: shifted textured patches with noise, pure noise, and two patch sizes.
+TEST(PhaseCorrelator, MatchesOpenCvsPhaseCorrelateExactly) {
+  const Texture tex(5);
+  Rng noise(55);
+  const double shifts[][2] = {{0, 0}, {1.3, -0.4}, {-3.7, 2.2}, {6.0, 5.5}};
+  for (int n : {64, 128}) {
+    PhaseCorrelator pc(n);
+    cv::Mat window;
+    cv::createHanningWindow(window, cv::Size(n, n), CV_32F);
+    for (int k = 0; k < 5; ++k) {
+      cv::Mat a(n, n, CV_32F), b(n, n, CV_32F);
+      if (k < 4) {
+        const Image8 fa = Shifted(tex, 0, 0, &noise),
+                     fb = Shifted(tex, shifts[k][0], shifts[k][1], &noise);
+        for (int r = 0; r < n; ++r)
+          for (int c = 0; c < n; ++c) {
+            a.at<float>(r, c) = fa.at(200 + r, 300 + c);
+            b.at<float>(r, c) = fb.at(200 + r, 300 + c);
+          }
+        cv::GaussianBlur(a, a, cv::Size(0, 0), 1.0);
+        cv::GaussianBlur(b, b, cv::Size(0, 0), 1.0);
+      } else {
+        for (int r = 0; r < n; ++r)
+          for (int c = 0; c < n; ++c) {
+            a.at<float>(r, c) = static_cast<float>(noise.Normal(100, 10));
+            b.at<float>(r, c) = static_cast<float>(noise.Normal(100, 10));
+          }
+      }
+      double want_response = 0;
+      const cv::Point2d want = cv::phaseCorrelate(a.clone(), b.clone(), window, &want_response);
+      cv::Mat sa, sb;
+      pc.Spectrum(&a, &sa);
+      pc.Spectrum(&b, &sb);
+      double response = 0;
+      const cv::Point2d got = pc.Correlate(sa, sb, &response);
+      EXPECT_EQ(got.x, want.x) << "n " << n << " case " << k;
+      EXPECT_EQ(got.y, want.y) << "n " << n << " case " << k;
+      EXPECT_EQ(response, want_response) << "n " << n << " case " << k;
+      if (k > 0 && k < 4) {
+        EXPECT_GT(response, 0.15);  // a real peak, not a degenerate one
+      }
+    }
+  }
+}
+
+// PhaseMotion keeps each frame's patch spectra for the next pair: every estimate of a
+// sequence equals that of a fresh estimator given only the pair, also when the patches
+// move to other tiles (a frame of another texture in between) and after Reset.
+TEST(PhaseMotion, CachedSpectraGiveTheEstimatesOfAFreshPair) {
+  const Texture tex(6), other(7);
+  Rng noise(66);
+  std::vector<Image8> frames;
+  const double offsets[][2] = {{0, 0}, {1.5, -2.25}, {-0.7, 0.3}, {3.1, 1.9}, {2.0, 2.0}};
+  for (const auto& o : offsets) frames.push_back(Shifted(tex, o[0], o[1], &noise));
+  frames.insert(frames.begin() + 3, Shifted(other, 0.5, 0.5, &noise));
+  PhaseMotion seq{PhaseMethodConfig{}};
+  int valid = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    seq.Reset();
+    EXPECT_FALSE(seq.Estimate(frames[0]).valid);
+    for (size_t k = 1; k < frames.size(); ++k) {
+      const MotionEstimate got = seq.Estimate(frames[k]);
+      PhaseMotion fresh{PhaseMethodConfig{}};
+      fresh.Estimate(frames[k - 1]);
+      const MotionEstimate want = fresh.Estimate(frames[k]);
+      EXPECT_EQ(got.valid, want.valid) << k;
+      EXPECT_EQ(got.dx_px, want.dx_px) << k;
+      EXPECT_EQ(got.dy_px, want.dy_px) << k;
+      EXPECT_EQ(got.confidence, want.confidence) << k;
+      EXPECT_EQ(got.reason, want.reason) << k;
+      valid += got.valid ? 1 : 0;
+    }
+  }
+  EXPECT_GE(valid, 6);  // the pairs within one texture are estimated
+}
+
 TEST(CombineVotes, NeedsAgreementAndSupport) {
   ImageMethodConfig c;
   std::vector<ShiftVote> votes;

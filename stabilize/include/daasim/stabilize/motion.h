@@ -78,6 +78,24 @@ class ImageMotion {
   cv::Mat ncc_, corners_;
 };
 
+// cv::phaseCorrelate(a, b, hann window) in two steps, with the same result to the bit (a
+// test holds it to OpenCV's): each patch's windowed spectrum once (so a frame's spectra can
+// serve two frame pairs), then the whitened cross-power spectrum of two of them, its inverse
+// transform, the peak and its 5x5 weighted centroid. n: the patch side, a power of two.
+class PhaseCorrelator {
+ public:
+  explicit PhaseCorrelator(int n);
+  // The DFT (CCS-packed, CV_32F) of the patch (CV_32F, n x n) times the Hann window; the
+  // patch is overwritten with its windowed values.
+  void Spectrum(cv::Mat* patch, cv::Mat* spectrum) const;
+  // The shift of b relative to a (cv::phaseCorrelate(a, b)), response as there.
+  cv::Point2d Correlate(const cv::Mat& spectrum_a, const cv::Mat& spectrum_b, double* response);
+
+ private:
+  int n_;
+  cv::Mat window_, cross_, magnitude_, whitened_, shifted_;
+};
+
 class PhaseMotion {
  public:
   explicit PhaseMotion(const PhaseMethodConfig& config);
@@ -85,15 +103,28 @@ class PhaseMotion {
   void Reset() { history_.has_prev = false; }
 
  private:
+  // A patch's spectrum, kept for the next frame pair (its patches usually sit on the same
+  // tiles, so each frame's patch is transformed once).
+  struct CachedSpectrum {
+    long frame = -1;  // serial_ of the frame it came from; -1: empty
+    int x = 0, y = 0;
+    cv::Mat spectrum;
+  };
   MotionEstimate EstimateFromPrev(const Image8& cur);
+  // The spectrum of `frame_px`'s patch at t (serial `frame`), from the cache or computed.
+  const cv::Mat& SpectrumAt(const cv::Mat& frame_px, long frame, const Tile& t);
   PhaseMethodConfig config_;
+  PhaseCorrelator correlator_;
   FrameHistory history_;
+  long serial_ = 0;  // counts Estimate calls
+  // Two frames' patches (patches <= 4 each).
+  CachedSpectrum cache_[8];
   std::vector<Tile> tiles_;
   std::vector<double> xs_, ys_;
   std::vector<cv::Point2f> pts_prev_, pts_cur_;
   std::vector<uchar> status_;
   std::vector<float> err_;
-  cv::Mat window_, a_, b_;
+  cv::Mat patch_;
 };
 
 }  // namespace daasim::stabilize
