@@ -50,6 +50,21 @@ void Reduce4(const Image8& frame, cv::Mat* reduced) {
   }
 }
 
+// One reduced row's Sobel products at columns [1, c_last). The pointers do not alias
+// (restrict), so the loop vectorises; the products are exact integers.
+void GradientProducts(const uint8_t* __restrict up, const uint8_t* __restrict mid,
+                      const uint8_t* __restrict dn, int c_last, int32_t* __restrict pxx,
+                      int32_t* __restrict pyy, int32_t* __restrict pxy) {
+  for (int c = 1; c < c_last; ++c) {
+    const int32_t gx =
+        (up[c + 1] - up[c - 1]) + 2 * (mid[c + 1] - mid[c - 1]) + (dn[c + 1] - dn[c - 1]);
+    const int32_t gy = (dn[c - 1] - up[c - 1]) + 2 * (dn[c] - up[c]) + (dn[c + 1] - up[c + 1]);
+    pxx[c] = gx * gx;
+    pyy[c] = gy * gy;
+    pxy[c] = gx * gy;
+  }
+}
+
 }  // namespace
 
 void TextureMap::Compute(const Image8& frame, int tile_px) {
@@ -79,22 +94,13 @@ void TextureMap::Compute(const Image8& frame, int tile_px) {
   gxx_.resize(rw);
   gyy_.resize(rw);
   gxy_.resize(rw);
-  int32_t* pxx = gxx_.data();
-  int32_t* pyy = gyy_.data();
-  int32_t* pxy = gxy_.data();
   const int c_last = std::min(rw - 1, tiles_x_ * rt);  // columns [1, c_last)
   for (int r = 1; r < std::min(rh - 1, tiles_y_ * rt); ++r) {
-    const uint8_t* up = reduced_.ptr<uint8_t>(r - 1);
-    const uint8_t* mid = reduced_.ptr<uint8_t>(r);
-    const uint8_t* dn = reduced_.ptr<uint8_t>(r + 1);
-    for (int c = 1; c < c_last; ++c) {
-      const int32_t gx =
-          (up[c + 1] - up[c - 1]) + 2 * (mid[c + 1] - mid[c - 1]) + (dn[c + 1] - dn[c - 1]);
-      const int32_t gy = (dn[c - 1] - up[c - 1]) + 2 * (dn[c] - up[c]) + (dn[c + 1] - up[c + 1]);
-      pxx[c] = gx * gx;
-      pyy[c] = gy * gy;
-      pxy[c] = gx * gy;
-    }
+    GradientProducts(reduced_.ptr<uint8_t>(r - 1), reduced_.ptr<uint8_t>(r),
+                     reduced_.ptr<uint8_t>(r + 1), c_last, gxx_.data(), gyy_.data(), gxy_.data());
+    const int32_t* pxx = gxx_.data();
+    const int32_t* pyy = gyy_.data();
+    const int32_t* pxy = gxy_.data();
     const size_t trow = static_cast<size_t>(r / rt) * tiles_x_;
     for (int t = 0; t < tiles_x_; ++t) {
       int xx = 0, yy = 0, xy = 0;
