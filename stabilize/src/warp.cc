@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #if defined(__AVX2__)
 #include <immintrin.h>
 #endif
@@ -61,39 +62,90 @@ int WarpTranslate(const Image8& src, double tx, double ty, Image8* out, Image8* 
   int ox, ax, oy, ay;
   SplitShift(-tx, &ox, &ax);
   SplitShift(-ty, &oy, &ay);
-  // Columns whose taps (c + ox, and c + ox + 1 when ax > 0) are inside: [clo, chi).
+  // Columns whose taps (c + ox, and c + ox + 1 when ax > 0) are inside: [clo, chi). The
+  // others clamp to column 0 (left) or w - 1 (right), where the horizontal weight is 0.
   const int clo = std::clamp(-ox, 0, w);
   const int chi = std::clamp(w - ox - (ax > 0 ? 1 : 0), clo, w);
-  const uint32_t wx1 = ax, wx0 = 256 - ax, wy1 = ay, wy0 = 256 - ay;
-  int invalid = 0;
-  for (int r = 0; r < h; ++r) {
-    const int y0 = r + oy;
-    const bool row_inside = y0 >= 0 && y0 + (ay > 0 ? 1 : 0) <= h - 1;
-    uint8_t* o = out->row(r);
-    uint8_t* m = valid->row(r);
-    if (!row_inside || clo >= chi) {
-      for (int c = 0; c < w; ++c) o[c] = SampleClamped(src, c + ox + ax / 256.0, y0 + ay / 256.0);
-      std::fill(m, m + w, uint8_t{0});
-      invalid += w;
-      continue;
+  // The taps at c + 1 are read only with a nonzero weight: keep the last interior
+  // column's read inside the row when ax == 0.
+  const int xs = ax > 0 ? 1 : 0;
+  // o[c] for c in [0, n): the four-tap blend (exact integers) of a[c], a[c + xs] and
+  // b[c], b[c + xs] with weights (256 - ax, ax) x (256 - wy, wy), rounded half up.
+  const auto blend = [ax, xs](const uint8_t* __restrict a, const uint8_t* __restrict b,
+                              uint8_t* __restrict o, int n, int wy) {
+    const uint32_t wx1 = ax, wx0 = 256 - ax, wy1 = wy, wy0 = 256 - wy;
+    int c = 0;
+#if defined(__AVX2__)
+    if (n >= 16) {
+      // 16-bit lanes: top = wx0 * a + wx1 * a1 <= 65280 is exact; biased by -32768 it is a
+      // signed 16-bit value, so the vertical blend is one madd of (top, bot) pairs, the
+      // bias added back as 32768 * 256.
+      const __m256i vx0 = _mm256_set1_epi16(static_cast<int16_t>(wx0));
+      const __m256i vx1 = _mm256_set1_epi16(static_cast<int16_t>(wx1));
+      const __m256i vy = _mm256_set1_epi32(static_cast<int32_t>((wy1 << 16) | wy0));
+      const __m256i bias = _mm256_set1_epi16(INT16_MIN);
+      const __m256i round = _mm256_set1_epi32(32768 * 256 + 32768);
+      const auto load = [](const uint8_t* p) {
+        return _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+      };
+      const auto block = [&](int at) {
+        const __m256i top =
+            _mm256_xor_si256(_mm256_add_epi16(_mm256_mullo_epi16(load(a + at), vx0),
+                                              _mm256_mullo_epi16(load(a + at + xs), vx1)),
+                             bias);
+        const __m256i bot =
+            _mm256_xor_si256(_mm256_add_epi16(_mm256_mullo_epi16(load(b + at), vx0),
+                                              _mm256_mullo_epi16(load(b + at + xs), vx1)),
+                             bias);
+        const __m256i lo = _mm256_srli_epi32(
+            _mm256_add_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(top, bot), vy), round), 16);
+        const __m256i hi = _mm256_srli_epi32(
+            _mm256_add_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(top, bot), vy), round), 16);
+        const __m256i r = _mm256_packus_epi32(lo, hi);  // back in pixel order per lane
+        _mm_storeu_si128(
+            reinterpret_cast<__m128i*>(o + at),
+            _mm_packus_epi16(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1)));
+      };
+      for (; c + 16 <= n; c += 16) block(c);
+      // The tail as one more block ending at n (its overlap recomputes the same values).
+      if (c < n) block(n - 16);
+      return;
     }
-    const uint8_t* a = src.row(y0) + ox;
-    const uint8_t* b = src.row(std::min(y0 + 1, h - 1)) + ox;
-    // The taps at c + 1 are read only with a nonzero weight: keep the last interior
-    // column's read inside the row when ax == 0.
-    const int xs = ax > 0 ? 1 : 0;
-#pragma omp simd
-    for (int c = clo; c < chi; ++c) {
+#endif
+    for (; c < n; ++c) {
       const uint32_t top = wx0 * a[c] + wx1 * a[c + xs];
       const uint32_t bot = wx0 * b[c] + wx1 * b[c + xs];
       o[c] = static_cast<uint8_t>((wy0 * top + wy1 * bot + 32768u) >> 16);
     }
-    std::fill(m + clo, m + chi, uint8_t{255});
-    for (int c = 0; c < clo; ++c) o[c] = SampleClamped(src, c + ox + ax / 256.0, y0 + ay / 256.0);
-    for (int c = chi; c < w; ++c) o[c] = SampleClamped(src, c + ox + ax / 256.0, y0 + ay / 256.0);
-    std::fill(m, m + clo, uint8_t{0});
-    std::fill(m + chi, m + w, uint8_t{0});
-    invalid += w - (chi - clo);
+  };
+  int invalid = 0;
+  for (int r = 0; r < h; ++r) {
+    const int y0 = r + oy;
+    const bool row_inside = y0 >= 0 && y0 + (ay > 0 ? 1 : 0) <= h - 1;
+    // A row outside clamps to row 0 or h - 1, where the vertical weight is 0.
+    const int ya = row_inside ? y0 : (y0 < 0 ? 0 : h - 1);
+    const int yb = row_inside ? std::min(y0 + 1, h - 1) : ya;
+    const int wy = row_inside ? ay : 0;
+    const uint8_t* a = src.row(ya);
+    const uint8_t* b = src.row(yb);
+    uint8_t* o = out->row(r);
+    uint8_t* m = valid->row(r);
+    if (clo < chi) blend(a + ox + clo, b + ox + clo, o + clo, chi - clo, wy);
+    // The clamped columns all hold one value per side.
+    const auto edge = [&](int x) {
+      return static_cast<uint8_t>(((256 - wy) * a[x] + wy * b[x] + 128) >> 8);
+    };
+    if (clo > 0) std::memset(o, edge(0), clo);
+    if (chi < w) std::memset(o + chi, edge(w - 1), w - chi);
+    if (row_inside && clo < chi) {
+      std::memset(m, 0, clo);
+      std::memset(m + clo, 255, chi - clo);
+      std::memset(m + chi, 0, w - chi);
+      invalid += w - (chi - clo);
+    } else {
+      std::memset(m, 0, w);
+      invalid += w;
+    }
   }
   return invalid;
 }

@@ -70,6 +70,44 @@ TEST(WarpTranslate, ZeroShiftIsACopy) {
   EXPECT_EQ(out, src);
 }
 
+// WarpTranslate pixel by pixel, by its definition: the shift rounded to 1/256 px, bilinear
+// with clamped taps (double), rounded half up; valid where both taps of each axis are inside.
+TEST(WarpTranslate, EveryPixelIsTheClampedBilinearSampleOfTheQuantisedShift) {
+  const double shifts[][2] = {{2.3, -1.7},  {-4.6, 3.9},     {0.5, -0.5},    {7, 0.25},
+                              {0, -3.75},   {-0.999, 0.999}, {0.001, 0},     {250, 10},
+                              {-1000, 300}, {-12.5, -7.25},  {3.998, -2.002}};
+  for (const auto& size :
+       {std::pair{200, 150}, std::pair{13, 9}, std::pair{17, 5}, std::pair{1, 1}}) {
+    const Image8 src = Frame(size.first, size.second);
+    const int w = src.width(), h = src.height();
+    for (const auto& t : shifts) {
+      Image8 out, valid;
+      const int invalid = WarpTranslate(src, t[0], t[1], &out, &valid);
+      const double qx = std::floor(-t[0] * 256 + 0.5) / 256,
+                   qy = std::floor(-t[1] * 256 + 0.5) / 256;
+      int want_invalid = 0;
+      for (int r = 0; r < h; ++r) {
+        for (int c = 0; c < w; ++c) {
+          const double x = c + qx, y = r + qy;
+          const bool inside = x >= 0 && x <= w - 1 && y >= 0 && y <= h - 1;
+          want_invalid += inside ? 0 : 1;
+          const double sx = std::clamp(x, 0.0, w - 1.0), sy = std::clamp(y, 0.0, h - 1.0);
+          const int x0 = static_cast<int>(sx), y0 = static_cast<int>(sy);
+          const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
+          const double fx = sx - x0, fy = sy - y0;
+          const double top = src.at(y0, x0) + fx * (src.at(y0, x1) - src.at(y0, x0));
+          const double bot = src.at(y1, x0) + fx * (src.at(y1, x1) - src.at(y1, x0));
+          const int want = static_cast<int>(std::floor(top + fy * (bot - top) + 0.5));
+          ASSERT_EQ(out.at(r, c), want)
+              << w << "x" << h << " shift " << t[0] << "," << t[1] << " at " << r << "," << c;
+          ASSERT_EQ(valid.at(r, c), inside ? 255 : 0) << r << "," << c;
+        }
+      }
+      EXPECT_EQ(invalid, want_invalid);
+    }
+  }
+}
+
 TEST(WarpHomography, IdentityIsACopyAndTranslationMatchesWarpTranslate) {
   const Image8 src = Frame(301, 120);
   Image8 out, valid, out2, valid2;
