@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 #if defined(__AVX2__)
@@ -15,13 +16,19 @@ namespace daasim::stabilize {
 namespace {
 
 // cv::resize INTER_AREA by 4 in both directions, bit for bit (its integer-scale path: the
-// 16-pixel sum times 1/16f, rounded half to even), in one pass over the frame.
-void Reduce4(const Image8& frame, cv::Mat* reduced) {
+// 16-pixel sum times 1/16f, rounded half to even), in one pass over the frame that also
+// copies it to `copy` (the same size) when kCopy.
+template <bool kCopy>
+void Reduce4(const Image8& frame, cv::Mat* reduced, Image8* copy) {
   const int w = frame.width(), rw = w / 4, rh = frame.height() / 4;
   reduced->create(rh, rw, CV_8UC1);
   for (int r = 0; r < rh; ++r) {
     const uint8_t* p[4] = {frame.row(4 * r), frame.row(4 * r + 1), frame.row(4 * r + 2),
                            frame.row(4 * r + 3)};
+    uint8_t* q[4] = {};
+    if constexpr (kCopy) {
+      for (int k = 0; k < 4; ++k) q[k] = copy->row(4 * r + k);
+    }
     uint8_t* d = reduced->ptr<uint8_t>(r);
     int c = 0;
 #if defined(__AVX2__)
@@ -30,8 +37,9 @@ void Reduce4(const Image8& frame, cv::Mat* reduced) {
     const __m256 sixteenth = _mm256_set1_ps(1.0f / 16);
     for (; c + 32 <= w; c += 32) {
       __m256i sum = _mm256_setzero_si256();
-      for (const uint8_t* q : p) {
-        const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + c));
+      for (int k = 0; k < 4; ++k) {
+        const __m256i b = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p[k] + c));
+        if constexpr (kCopy) _mm256_storeu_si256(reinterpret_cast<__m256i*>(q[k] + c), b);
         sum = _mm256_add_epi32(sum, _mm256_madd_epi16(_mm256_maddubs_epi16(b, ones8), ones16));
       }
       // The default rounding mode is OpenCV's cvRound: to nearest, ties to even.
@@ -43,7 +51,10 @@ void Reduce4(const Image8& frame, cv::Mat* reduced) {
 #endif
     for (; c / 4 < rw; c += 4) {
       int s = 0;
-      for (const uint8_t* q : p) s += q[c] + q[c + 1] + q[c + 2] + q[c + 3];
+      for (int k = 0; k < 4; ++k) {
+        s += p[k][c] + p[k][c + 1] + p[k][c + 2] + p[k][c + 3];
+        if constexpr (kCopy) std::memcpy(q[k] + c, p[k] + c, 4);
+      }
       const int quotient = s >> 4, rem = s & 15;
       d[c / 4] = static_cast<uint8_t>(quotient + (rem > 8 || (rem == 8 && (quotient & 1))));
     }
@@ -67,17 +78,21 @@ void GradientProducts(const uint8_t* __restrict up, const uint8_t* __restrict mi
 
 }  // namespace
 
-void TextureMap::Compute(const Image8& frame, int tile_px) {
-  DAASIM_CHECK(tile_px % (2 * kReduce) == 0 && tile_px > 0);
+void TextureMap::Compute(const Image8& frame, int tile_px, Image8* copy) {
+  DAASIM_CHECK(tile_px % (2 * kReduce) == 0 && tile_px > 0 && copy != &frame);
   width_ = frame.width();
   height_ = frame.height();
   tile_px_ = tile_px;
   static_assert(kReduce == 4);
-  if (width_ % kReduce == 0 && height_ % kReduce == 0) {
-    Reduce4(frame, &reduced_);
+  if (copy != nullptr && width_ % kReduce == 0 && height_ % kReduce == 0) {
+    if (!copy->SameSize(frame)) copy->Resize(width_, height_);
+    Reduce4<true>(frame, &reduced_, copy);
+  } else if (width_ % kReduce == 0 && height_ % kReduce == 0) {
+    Reduce4<false>(frame, &reduced_, nullptr);
   } else {
     cv::resize(internal::View(frame), reduced_, cv::Size(width_ / kReduce, height_ / kReduce), 0, 0,
                cv::INTER_AREA);
+    if (copy != nullptr) *copy = frame;
   }
   tiles_x_ = width_ / tile_px;
   tiles_y_ = height_ / tile_px;

@@ -24,6 +24,16 @@ TEST(TextureMap, ReducedFrameIsOpenCvsAreaResizeExactly) {
                cv::INTER_AREA);
     ASSERT_EQ(map.reduced().size(), expected.size()) << w << "x" << h;
     EXPECT_EQ(cv::countNonZero(map.reduced() != expected), 0) << w << "x" << h;
+    // With a copy (written in the same pass): the same map, and the frame's exact copy,
+    // also into a buffer of another size.
+    TextureMap with_copy;
+    Image8 copy(17, 3, 9);
+    with_copy.Compute(frame, 64, &copy);
+    EXPECT_EQ(copy, frame) << w << "x" << h;
+    EXPECT_EQ(cv::countNonZero(with_copy.reduced() != expected), 0) << w << "x" << h;
+    for (int ty = 0; ty < map.tiles_y(); ++ty)
+      for (int tx = 0; tx < map.tiles_x(); ++tx)
+        EXPECT_EQ(with_copy.score(tx, ty), map.score(tx, ty)) << w << "x" << h;
   }
 }
 

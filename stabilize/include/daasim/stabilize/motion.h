@@ -38,7 +38,7 @@ struct FrameHistory {
   // frame"), then keeps cur as the previous frame.
   template <class F>
   MotionEstimate Step(const Image8& cur, int tile_px, F&& estimate) {
-    cur_tex.Compute(cur, tile_px);
+    cur_tex.Compute(cur, tile_px, &next);  // copies cur into next in the same pass
     MotionEstimate e;
     if (has_prev) {
       e = estimate();
@@ -46,12 +46,12 @@ struct FrameHistory {
       e.reason = "first frame";
     }
     std::swap(prev_tex, cur_tex);
-    prev = cur;
+    std::swap(prev, next);
     has_prev = true;
     return e;
   }
   bool has_prev = false;
-  Image8 prev;
+  Image8 prev, next;  // next: cur's copy until the swap
   TextureMap prev_tex, cur_tex;
 };
 

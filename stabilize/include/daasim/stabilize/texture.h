@@ -20,8 +20,9 @@ struct Tile {
 class TextureMap {
  public:
   static constexpr int kReduce = 4;
-  // tile_px: a multiple of 8. Reuses its buffers across frames of one size.
-  void Compute(const Image8& frame, int tile_px);
+  // tile_px: a multiple of 8. Reuses its buffers across frames of one size. copy: when
+  // given, receives the frame, written in the same pass that reads it for the reduction.
+  void Compute(const Image8& frame, int tile_px, Image8* copy = nullptr);
   // The reduced frame (width/4 x height/4, CV_8UC1).
   const cv::Mat& reduced() const { return reduced_; }
   int tile_px() const { return tile_px_; }
