@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 #if defined(__AVX2__)
 #include <immintrin.h>
 #endif
@@ -242,9 +243,10 @@ void BlendSegment(const uint8_t* p0, ptrdiff_t stride, uint8_t* __restrict o, in
   }
 }
 
-// WarpHomography with the SIMD blends (kSimd, where the build has AVX2) or without.
+// The general homography warp (any roll, scale, perspective): one pass of 2-D bilinear
+// blends, with the SIMD blends (kSimd, where the build has AVX2) or without.
 template <bool kSimd>
-int WarpHomographyOn(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Image8* valid) {
+int WarpHomographyGeneral(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Image8* valid) {
   PrepareOutputs(src, out, valid);
   const int w = src.width(), h = src.height();
   if (src.empty()) return 0;
@@ -348,6 +350,400 @@ int WarpHomographyOn(const Image8& src, const Eigen::Matrix3d& H, Image8* out, I
     }
   }
   return invalid;
+}
+
+// The two-pass warp of a near-identity homography. Output row v's preimage is a line in
+// the source, y = alpha + beta * x. Pass A resamples every source column x vertically at
+// that line's y (two rows, weights linear in x): I_v(x) = src(x, alpha + beta * x). Pass B
+// resamples I_v horizontally at x = X(u, v), the homography's column, so out(u, v) =
+// src(X, Y) exactly in position. It differs from the 2-D bilinear value only in where the
+// two columns are sampled vertically (on the line, beta * (x0 - X) and beta * (x0 + 1 - X)
+// off Y): at most |beta| / 4 times the change of the vertical slope between the columns.
+// Both passes are contiguous two-tap blends; a clamped position (outside the frame)
+// samples the edge row or column, which the row buffer's padding gives for free.
+
+// Largest |beta| (the roll, px per px) the two-pass scheme takes: a 64-pixel block then
+// crosses at most one source row; larger rolls take the general path.
+constexpr double kMaxLineSlope = 1.0 / 64;
+// Pixels per block: two vectors of 32 lanes with AVX-512BW, four of 16 with AVX2, one by
+// one without (the same values in every build: the blocks and their lanes' positions do
+// not change). A block's keys and positions are set up once (the scalar work).
+constexpr int kBlock = 64;
+#if defined(__AVX512BW__)
+constexpr int kSimdLanes = 32;
+#else
+constexpr int kSimdLanes = 16;
+#endif
+// Clamp padding of the row buffer (each side): shifts up to kPad - kBlock - 2 px are
+// blended a block at a time (the stabiliser's corrections stay within 64 px).
+constexpr int kPad = 144;
+// Source rows prefetched ahead of pass A's (see WarpHomographyTwoPass).
+constexpr int kPrefetchRows = 4;
+
+// One block's keys: lane j's fixed-point position is L0 + j * step (1/65536 px, rounding
+// offset included), its key (L0 + j * step) >> 16. simple: the keys take at most two
+// values, kmin and kmin + 1, and the step is small enough (|63 step| < 65536) that the
+// upper ones are the lanes whose low 16 bits wrapped (see UpperLanes).
+struct BlockKeys {
+  int64_t kmin, kmax;
+  bool simple;
+};
+
+inline BlockKeys KeysOf(int64_t L0, int64_t step) {
+  const int64_t k0 = L0 >> 16, k1 = (L0 + (kBlock - 1) * step) >> 16;
+  const int64_t lo = std::min(k0, k1), hi = std::max(k0, k1);
+  return {lo, hi, hi - lo <= 1 && std::abs(step) <= 1024};
+}
+
+// Pass A for one lane: source column x, position L (rows clamped to the frame), the value
+// in 1/128 DN ([0, 32640]).
+inline int16_t VerticalOne(const Image8& src, int x, int64_t L) {
+  const int h = src.height();
+  const int64_t k = L >> 16;
+  if (k < 0) return static_cast<int16_t>(src.at(0, x) << 7);
+  if (k >= h - 1) return static_cast<int16_t>(src.at(h - 1, x) << 7);
+  const int wy = static_cast<int>((L >> 8) & 255);
+  const int a = src.at(static_cast<int>(k), x), b = src.at(static_cast<int>(k) + 1, x);
+  return static_cast<int16_t>(((a << 8) + wy * (b - a)) >> 1);
+}
+
+// Pass B for one lane: row buffer I (I[0] is column 0, valid for [0, w)), tap column c,
+// weight wx: columns clamped to the frame, rounded to DN. The 16-bit arithmetic of the
+// SIMD lanes (mulhrs).
+inline uint8_t HorizontalOne(const int16_t* I, int w, int64_t c, int wx) {
+  int a0, a1;
+  if (c < 0) {
+    a0 = a1 = I[0];
+  } else if (c >= w - 1) {
+    a0 = a1 = I[w - 1];
+  } else {
+    a0 = I[c];
+    a1 = I[c + 1];
+  }
+  const int m = ((a1 - a0) * (wx << 7) + 16384) >> 15;
+  return static_cast<uint8_t>((a0 + m + 64) >> 7);
+}
+
+#if defined(__AVX512BW__)
+const __m512i kIota32 = _mm512_set_epi16(31, 30, 29, 28, 27, 26, 25, 24, 23, 22, 21, 20, 19, 18, 17,
+                                         16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+
+// Lanes q + j of a block (j < 32): positions p0 + (q + j) * step (mod 2^16), and those
+// whose key is kmin + 1 in a simple block with two keys: for step > 0 the lanes that
+// wrapped past p0 (pos < p0 unsigned), for step < 0 those that did not (pos <= p0).
+inline __m512i Positions32(int q, uint16_t p0, int64_t step) {
+  const auto s = static_cast<uint16_t>(step);
+  return _mm512_add_epi16(_mm512_set1_epi16(static_cast<int16_t>(p0 + q * s)),
+                          _mm512_mullo_epi16(kIota32, _mm512_set1_epi16(static_cast<int16_t>(s))));
+}
+inline __mmask32 UpperLanes32(__m512i pos, uint16_t p0, int64_t step) {
+  const __m512i q = _mm512_set1_epi16(static_cast<int16_t>(p0));
+  return step > 0 ? _mm512_cmp_epu16_mask(pos, q, _MM_CMPINT_LT)
+                  : _mm512_cmp_epu16_mask(pos, q, _MM_CMPINT_LE);
+}
+inline __m512i Load32x8(const uint8_t* p) {
+  return _mm512_cvtepu8_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(p)));
+}
+#elif defined(__AVX2__)
+// As above, for 16 lanes q + j, j < 16.
+inline __m256i UpperLanes16(__m256i pos, uint16_t p0, int64_t step) {
+  const __m256i q = _mm256_set1_epi16(static_cast<int16_t>(p0));
+  if (step > 0) {
+    const __m256i ge = _mm256_cmpeq_epi16(_mm256_max_epu16(pos, q), pos);
+    return _mm256_xor_si256(ge, _mm256_set1_epi16(-1));
+  }
+  return _mm256_cmpeq_epi16(_mm256_min_epu16(pos, q), pos);
+}
+inline __m256i Load16x16(const int16_t* p) {
+  return _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+}
+#endif
+
+// Pass A over source columns [at, at + n) of output row v's line: I[x] for those x.
+template <bool kSimd>
+void VerticalBlock(const Image8& src, int at, int n, int64_t L0, int64_t step, int16_t* I) {
+#if defined(__AVX2__)
+  const int h = src.height(), w = src.width();
+  if (kSimd && n == kBlock) {
+    const BlockKeys b = KeysOf(L0, step);
+    const bool clamped = b.kmax < 0 || b.kmin >= h - 1;  // every lane the first or last row
+    if (clamped || (b.simple && b.kmin >= 0 && b.kmax <= h - 2)) {
+      const uint8_t* r0 =
+          clamped ? src.row(b.kmax < 0 ? 0 : h - 1) + at : src.row(static_cast<int>(b.kmin)) + at;
+      // Row kmin + 2 where the block has two keys (else never read).
+      const uint8_t* r2 = b.kmax != b.kmin && !clamped ? r0 + 2 * w : r0;
+      const auto p0 = static_cast<uint16_t>(L0);
+      for (int q = 0; q < kBlock; q += kSimdLanes) {
+#if defined(__AVX512BW__)
+        __m512i v;
+        if (clamped) {
+          v = _mm512_slli_epi16(Load32x8(r0 + q), 7);
+        } else {
+          __m512i top = Load32x8(r0 + q), bot = Load32x8(r0 + q + w);
+          const __m512i pos = Positions32(q, p0, step);
+          // Branch-free: a block with two keys is common and unpredictable.
+          const __mmask32 up = b.kmax != b.kmin ? UpperLanes32(pos, p0, step) : 0;
+          top = _mm512_mask_blend_epi16(up, top, bot);
+          bot = _mm512_mask_blend_epi16(up, bot, Load32x8(r2 + q));
+          const __m512i wy = _mm512_srli_epi16(pos, 8);
+          v = _mm512_srli_epi16(
+              _mm512_add_epi16(_mm512_slli_epi16(top, 8),
+                               _mm512_mullo_epi16(wy, _mm512_sub_epi16(bot, top))),
+              1);
+        }
+        _mm512_storeu_si512(I + at + q, v);
+#else
+        __m256i v;
+        if (clamped) {
+          v = _mm256_slli_epi16(_mm256_cvtepu8_epi16(Load16(r0 + q)), 7);
+        } else {
+          __m256i top = _mm256_cvtepu8_epi16(Load16(r0 + q));
+          __m256i bot = _mm256_cvtepu8_epi16(Load16(r0 + q + w));
+          const __m256i pos = Positions16(q, p0, static_cast<uint16_t>(step));
+          const __m256i up =
+              b.kmax != b.kmin ? UpperLanes16(pos, p0, step) : _mm256_setzero_si256();
+          top = _mm256_blendv_epi8(top, bot, up);
+          bot = _mm256_blendv_epi8(bot, _mm256_cvtepu8_epi16(Load16(r2 + q)), up);
+          const __m256i wy = _mm256_srli_epi16(pos, 8);
+          v = _mm256_srli_epi16(
+              _mm256_add_epi16(_mm256_slli_epi16(top, 8),
+                               _mm256_mullo_epi16(wy, _mm256_sub_epi16(bot, top))),
+              1);
+        }
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(I + at + q), v);
+#endif
+      }
+      return;
+    }
+  }
+#endif
+  for (int j = 0; j < n; ++j) I[at + j] = VerticalOne(src, at + j, L0 + j * step);
+}
+
+// Pass B over output columns [at, at + n): lane j's tap column is at + j + key, with
+// L0 + j * step its position relative to at + j (see BlockKeys). I is padded by kPad.
+template <bool kSimd>
+void HorizontalBlock(const int16_t* I, int w, int at, int n, int64_t L0, int64_t step, uint8_t* o) {
+#if defined(__AVX2__)
+  if (kSimd && n == kBlock) {
+    const BlockKeys b = KeysOf(L0, step);
+    if (b.simple && b.kmin + at >= -kPad && b.kmin + at + kBlock + 1 <= w - 1 + kPad) {
+      const int16_t* p = I + at + b.kmin;
+      const auto p0 = static_cast<uint16_t>(L0);
+      for (int q = 0; q < kBlock; q += kSimdLanes) {
+#if defined(__AVX512BW__)
+        __m512i a0 = _mm512_loadu_si512(p + q), a1 = _mm512_loadu_si512(p + q + 1);
+        const __m512i pos = Positions32(q, p0, step);
+        const __mmask32 up = b.kmax != b.kmin ? UpperLanes32(pos, p0, step) : 0;  // as above
+        a0 = _mm512_mask_blend_epi16(up, a0, a1);
+        a1 = _mm512_mask_loadu_epi16(a1, up, p + q + 2);
+        const __m512i w7 = _mm512_and_si512(_mm512_srli_epi16(pos, 1), _mm512_set1_epi16(0x7F80));
+        const __m512i m = _mm512_mulhrs_epi16(_mm512_sub_epi16(a1, a0), w7);
+        const __m512i r =
+            _mm512_srli_epi16(_mm512_add_epi16(_mm512_add_epi16(a0, m), _mm512_set1_epi16(64)), 7);
+        // (The masked store: gcc 12 warns about _mm512_cvtepi16_epi8's undefined source.)
+        _mm512_mask_cvtepi16_storeu_epi8(o + at + q, ~__mmask32{0}, r);
+#else
+        __m256i a0 = Load16x16(p + q), a1 = Load16x16(p + q + 1);
+        const __m256i pos = Positions16(q, p0, static_cast<uint16_t>(step));
+        const __m256i up = b.kmax != b.kmin ? UpperLanes16(pos, p0, step) : _mm256_setzero_si256();
+        a0 = _mm256_blendv_epi8(a0, a1, up);
+        a1 = _mm256_blendv_epi8(a1, Load16x16(p + q + 2), up);
+        const __m256i w7 = _mm256_and_si256(_mm256_srli_epi16(pos, 1), _mm256_set1_epi16(0x7F80));
+        const __m256i m = _mm256_mulhrs_epi16(_mm256_sub_epi16(a1, a0), w7);
+        const __m256i r =
+            _mm256_srli_epi16(_mm256_add_epi16(_mm256_add_epi16(a0, m), _mm256_set1_epi16(64)), 7);
+        _mm_storeu_si128(
+            reinterpret_cast<__m128i*>(o + at + q),
+            _mm_packus_epi16(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1)));
+#endif
+      }
+      return;
+    }
+  }
+#endif
+  for (int j = 0; j < n; ++j) {
+    const int64_t L = L0 + j * step;
+    o[at + j] = HorizontalOne(I, w, at + j + (L >> 16), static_cast<int>((L >> 8) & 255));
+  }
+}
+
+// Output row v's preimage line l (l . (x, y, 1) = 0): through H * (0, v, 1), along
+// H * (1, 0, 0).
+Eigen::Vector3d RowLine(const Eigen::Matrix3d& H, double v) {
+  const Eigen::Vector3d a = H.col(0), b = v * H.col(1) + H.col(2);
+  return {a(1) * b(2) - a(2) * b(1), a(2) * b(0) - a(0) * b(2), a(0) * b(1) - a(1) * b(0)};
+}
+
+// Whether WarpHomographyTwoPass applies to H on a w x h frame: the map's denominator
+// positive over the frame, finite and moderate positions, every output row's preimage a
+// line with |beta| <= kMaxLineSlope.
+bool TakesTwoPass(const Eigen::Matrix3d& H, int w, int h) {
+  const double limit = 4.0 * (w + h) + 1024;
+  for (const double u : {0.0, w - 1.0}) {
+    for (const double v : {0.0, h - 1.0}) {
+      const Eigen::Vector3d p = H * Eigen::Vector3d(u, v, 1);
+      if (!(p.z() > 0) || !(std::abs(p.x() / p.z()) < limit && std::abs(p.y() / p.z()) < limit))
+        return false;
+    }
+  }
+  for (const double v : {0.0, h - 1.0}) {
+    const Eigen::Vector3d l = RowLine(H, v);
+    // l(1) < 0 at both ends (as for the identity): no pole of beta(v) in between.
+    if (!(l(1) < 0 && std::abs(l(0)) <= kMaxLineSlope * -l(1))) return false;
+  }
+  return true;
+}
+
+// The valid pixels of output row v, [lo, hi) (exact: the preimage of the frame is convex,
+// so they are one interval; its ends are solved from the linear inequalities in u and
+// then checked against the per-pixel test, Inside, with the same map).
+template <class Map>
+void ValidInterval(const Eigen::Matrix3d& H, int w, int h, int v, const Map& map, int* lo,
+                   int* hi) {
+  const auto in = [&](int c) {
+    double x, y;
+    map(c, v, &x, &y);
+    return Inside(x, w) && Inside(y, h);
+  };
+  // D(u) > 0 over the row: p + q * u >= 0 for each of the four edges.
+  const double d0 = H(2, 1) * v + H(2, 2), d1 = H(2, 0);
+  const double nx0 = H(0, 1) * v + H(0, 2), nx1 = H(0, 0);
+  const double ny0 = H(1, 1) * v + H(1, 2), ny1 = H(1, 0);
+  const double e = kEdgeTolerance;
+  double ulo = -HUGE_VAL, uhi = HUGE_VAL;
+  const auto clip = [&](double p, double q) {
+    if (q > 0) {
+      ulo = std::max(ulo, -p / q);
+    } else if (q < 0) {
+      uhi = std::min(uhi, -p / q);
+    } else if (p < 0) {
+      uhi = -1;
+    }
+  };
+  clip(nx0 + e * d0, nx1 + e * d1);
+  clip((w - 1 + e) * d0 - nx0, (w - 1 + e) * d1 - nx1);
+  clip(ny0 + e * d0, ny1 + e * d1);
+  clip((h - 1 + e) * d0 - ny0, (h - 1 + e) * d1 - ny1);
+  int a = static_cast<int>(std::ceil(std::clamp(ulo, -1.0, w + 1.0)));
+  int b = static_cast<int>(std::floor(std::clamp(uhi, -1.0, w + 1.0)));
+  a = std::clamp(a, 0, w - 1);
+  b = std::clamp(b, 0, w - 1);
+  // The solved ends are off by round-off only (~1e-12 px): check them pixel by pixel only
+  // where a bound lies that close to a pixel.
+  const auto near_pixel = [&](double t) {
+    return std::abs(t) < w + 1.0 && std::abs(t - std::round(t)) < 1e-6;
+  };
+  if (a <= b && !near_pixel(ulo) && !near_pixel(uhi) && ulo <= uhi) {
+    *lo = a;
+    *hi = b + 1;
+    return;
+  }
+  if (a > b) {
+    // Estimated empty: round-off may hide a pixel at either estimate.
+    if (in(a)) {
+      b = a;
+    } else if (in(b)) {
+      a = b;
+    } else {
+      *lo = *hi = 0;
+      return;
+    }
+  }
+  while (a <= b && !in(a)) ++a;
+  while (b >= a && !in(b)) --b;
+  if (a > b) {
+    *lo = *hi = 0;
+    return;
+  }
+  while (a > 0 && in(a - 1)) --a;
+  while (b < w - 1 && in(b + 1)) ++b;
+  *lo = a;
+  *hi = b + 1;
+}
+
+// WarpHomography for a near-identity H (TakesTwoPass): the two passes above, a block of 64
+// pixels at a time with kSimd where the build has AVX2, lane by lane otherwise (the same
+// values).
+template <bool kSimd>
+int WarpHomographyTwoPass(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Image8* valid) {
+  const int w = src.width(), h = src.height();
+  const auto map = [&](double u, double v, double* x, double* y) {
+    const double iz = 1.0 / (H(2, 0) * u + H(2, 1) * v + H(2, 2));
+    *x = (H(0, 0) * u + H(0, 1) * v + H(0, 2)) * iz;
+    *y = (H(1, 0) * u + H(1, 1) * v + H(1, 2)) * iz;
+  };
+  const auto fixed = [](double s) { return static_cast<int64_t>(std::floor(s * kOne + 0.5)); };
+  // Blocks of 64 (the last one ending at w, overlapping its neighbour); a frame narrower
+  // than a block is one short block.
+  const int nb = w >= kBlock ? (w + kBlock - 1) / kBlock : 1;
+  const auto block_at = [&](int i) { return w >= kBlock ? std::min(i * kBlock, w - kBlock) : 0; };
+  const int n = std::min(w, kBlock);
+  // Pass B's model: the exact column x at u = 64 s (s = 0 .. nb), linear in between;
+  // block s's lane-0 position relative to its column (L) and step (E), as in
+  // HorizontalBlock.
+  std::vector<int64_t> Lb(nb), Eb(nb);
+  std::vector<double> xs(nb + 1);
+  std::vector<int16_t> buffer(w + 2 * kPad);
+  int16_t* const I = buffer.data() + kPad;
+  int invalid = 0;
+  for (int v = 0; v < h; ++v) {
+    // Pass A: y = alpha + beta * x on the line l . (x, y, 1) = 0.
+    const Eigen::Vector3d l = RowLine(H, v);
+    const double alpha = -l(2) / l(1), beta = -l(0) / l(1);
+    // Block positions in 2^-32 px (exact to far below the 1/65536 px they are cut to).
+    const auto A32 = static_cast<int64_t>(std::floor(alpha * 4294967296.0 + 0.5));
+    const auto B32 = static_cast<int64_t>(std::floor(beta * 4294967296.0 + 0.5));
+    const int64_t dy = fixed(beta);
+    for (int i = 0; i < nb; ++i) {
+      const int at = block_at(i);
+      const int64_t L0 = ((A32 + at * B32) >> 16) + 128;
+#if defined(__AVX2__)
+      // The source rows a few output rows ahead: a frame not in cache is otherwise read
+      // a row (16 lines) at a time at the memory's latency.
+      const int64_t ahead = std::clamp<int64_t>((L0 >> 16) + kPrefetchRows, 0, h - 1);
+      _mm_prefetch(reinterpret_cast<const char*>(src.row(static_cast<int>(ahead)) + at),
+                   _MM_HINT_T0);
+#endif
+      VerticalBlock<kSimd>(src, at, n, L0, dy, I);
+    }
+    std::fill(I - kPad, I, I[0]);
+    std::fill(I + w, I + w + kPad, I[w - 1]);
+    // Pass B.
+    const double d0 = H(2, 1) * v + H(2, 2), nx0 = H(0, 1) * v + H(0, 2);
+#pragma omp simd
+    for (int s = 0; s <= nb; ++s) {
+      const double u = kBlock * s;
+      xs[s] = (H(0, 0) * u + nx0) / (H(2, 0) * u + d0);
+    }
+    // Relative to the lane's own column: L = x + 1/512 px - (at + j).
+    for (int s = 0; s < nb; ++s) {
+      Lb[s] = fixed(xs[s]) + 128 - kOne * kBlock * s;
+      Eb[s] = fixed((xs[s + 1] - xs[s]) * (1.0 / kBlock)) - kOne;
+    }
+    uint8_t* o = out->row(v);
+    for (int i = 0; i < nb; ++i) {
+      const int at = block_at(i), s = at / kBlock;
+      HorizontalBlock<kSimd>(I, w, at, n, Lb[s] + (at - kBlock * s) * Eb[s], Eb[s], o);
+    }
+    int lo, hi;
+    ValidInterval(H, w, h, v, map, &lo, &hi);
+    uint8_t* m = valid->row(v);
+    std::fill(m, m + lo, uint8_t{0});
+    std::fill(m + lo, m + hi, uint8_t{255});
+    std::fill(m + hi, m + w, uint8_t{0});
+    invalid += w - (hi - lo);
+  }
+  return invalid;
+}
+
+template <bool kSimd>
+int WarpHomographyOn(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Image8* valid) {
+  PrepareOutputs(src, out, valid);
+  if (src.empty()) return 0;
+  if (TakesTwoPass(H, src.width(), src.height()))
+    return WarpHomographyTwoPass<kSimd>(src, H, out, valid);
+  return WarpHomographyGeneral<kSimd>(src, H, out, valid);
 }
 
 }  // namespace
