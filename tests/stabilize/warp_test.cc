@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "daasim/stabilize/stabilizer.h"
 #include "frames.h"
@@ -218,6 +219,73 @@ TEST(WarpHomography, TheScalarPathGivesTheSamePixelsAsTheSimdOne) {
   }
   EXPECT_GT(cases, 500);
   EXPECT_GT(compared_inside, 10'000'000);
+}
+
+// The two-pass scheme (rolls up to 1/64 rad) against the exact 2-D bilinear value on full
+// frames: the benchmark's inter-frame roll, the stabiliser's accumulated one and the
+// largest the scheme takes, with pans and the perspective of a yaw of a few px. Its
+// positions are exact to ~0.01 px; the two columns' vertical samples sit on the row's
+// preimage line, |beta| * (x0 - X) off the bilinear's row, which moves a value by at most
+// |beta| / 4 times the change of the vertical slope between the columns. On the texture
+// that stays within 1 DN, the RMS at the 8-bit rounding's 0.29 DN. Uniform noise (slopes
+// of +-255 DN/px) is the worst case: the two 1/256 px position roundings and the output's
+// (0.5 DN each) plus |beta| / 4 * 510 DN (2 DN at 1/64 rad) plus the chord model's
+// ~0.002 px (0.5 DN). The edge fill follows the row's preimage line to the frame edge
+// (it differs from clamping the 2-D position by |beta| times the distance outside).
+TEST(WarpHomography, TwoPassStaysCloseToBilinear) {
+  struct Case {
+    double roll, tx, ty, g;
+  };
+  Image8 noise(1024, 768);
+  Rng rng(5);
+  for (int r = 0; r < 768; ++r)
+    for (int c = 0; c < 1024; ++c) noise.at(r, c) = static_cast<uint8_t>(rng.UniformInt(0, 255));
+  const Image8 texture = Frame(1024, 768);
+  for (const bool on_noise : {false, true}) {
+    const Image8& src = on_noise ? noise : texture;
+    for (const Case& k : {Case{0.0035, 3.7, -2.2, 2e-6}, Case{-0.009, -5.8, 8.9, -4e-6},
+                          Case{0.0155, 20.3, -11.6, 5e-6}, Case{-0.0155, -40.5, 30.2, -7e-6}}) {
+      const Eigen::Vector2d centre(511.5, 383.5);
+      Eigen::Matrix3d H = Eigen::Matrix3d::Identity();
+      H.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(k.roll).toRotationMatrix();
+      H.topRightCorner<2, 1>() =
+          centre - H.topLeftCorner<2, 2>() * centre + Eigen::Vector2d(k.tx, k.ty);
+      H(2, 0) = k.g;
+      H(2, 1) = -0.5 * k.g;
+      Image8 out, valid;
+      WarpHomography(src, H, &out, &valid);
+      double worst = 0, sum2 = 0, worst_edge = 0;
+      long count = 0;
+      for (int r = 0; r < 768; ++r) {
+        for (int c = 0; c < 1024; ++c) {
+          const Eigen::Vector3d p = H * Eigen::Vector3d(c, r, 1);
+          if (valid.at(r, c) == 0) {
+            // The edge fill: where the row's preimage line (through this pixel's source
+            // position and the next one's) crosses the clamped column, at the clamped row.
+            const Eigen::Vector3d q = H * Eigen::Vector3d(c + 1, r, 1);
+            const double x = p.x() / p.z(), y = p.y() / p.z();
+            const double slope = (q.y() / q.z() - y) / (q.x() / q.z() - x);
+            const double xc = std::clamp(x, 0.0, 1023.0);
+            const double yc = std::clamp(y + slope * (xc - x), 0.0, 767.0);
+            worst_edge = std::max(worst_edge, std::abs(out.at(r, c) - Bilinear(src, xc, yc)));
+            continue;
+          }
+          const double d = out.at(r, c) - Bilinear(src, p.x() / p.z(), p.y() / p.z());
+          worst = std::max(worst, std::abs(d));
+          sum2 += d * d;
+          ++count;
+        }
+      }
+      const double rms = std::sqrt(sum2 / static_cast<double>(count));
+      std::printf("%s, roll %+.4f: max %.3f DN, RMS %.3f DN over %ld pixels; edge fill %.3f\n",
+                  on_noise ? "noise" : "texture", k.roll, worst, rms, count, worst_edge);
+      EXPECT_GT(count, 700'000);
+      const double bound = on_noise ? 2.0 + std::abs(k.roll) / 4 * 510 : 1.01;
+      EXPECT_LE(worst, bound) << k.roll;
+      EXPECT_LE(worst_edge, bound) << k.roll;
+      EXPECT_LE(rms, on_noise ? 0.7 : 0.3) << k.roll;
+    }
+  }
 }
 
 TEST(ErodeValid, ShrinksTheValidRegionAndKeepsTheFrameEdge) {

@@ -14,11 +14,22 @@ namespace daasim::stabilize {
 // four-tap blend of two source rows. Returns the number of invalid pixels.
 int WarpTranslate(const Image8& src, double tx, double ty, Image8* out, Image8* valid);
 
-// out(p) = src(H_src_from_out * p) (homogeneous pixels, bilinear). The map is exact every
-// 64 output pixels of a row and linear in between; positions are rounded to 1/256 px and
-// blended in 16-bit fixed point (within 1 DN of the exact bilinear value), 16 pixels at a
-// time with contiguous loads. Pixels within a pixel of the frame edge or outside it are
-// sampled one by one with the exact map. Returns the number of invalid pixels.
+// out(p) = src(H_src_from_out * p) (homogeneous pixels). A near-identity H (a roll of at
+// most 1/64 rad, positive depth over the frame: every stabiliser correction) takes two
+// 1-D passes: each output row's preimage is a line y = alpha + beta * x in the source;
+// pass A samples every source column vertically on that line, pass B that row buffer
+// horizontally at the exact column x(u) (the map exact every 64 pixels, linear in
+// between), positions rounded to 1/256 px, 16-bit fixed point, 64 pixels a block with
+// contiguous loads. The position is exact; the value differs from 2-D bilinear only in
+// that the two columns are sampled on the line, |beta| * (x0 - X) off the bilinear's row:
+// within 1 DN on natural texture, up to 2 DN + |beta| * 128 DN on uniform noise (the
+// worst case; warp_test TwoPassStaysCloseToBilinear). Pixels outside the frame: above or
+// below, the edge row at the clamped column; left or right, the edge column where the
+// row's preimage line leaves the frame (both continuous at the valid boundary). The valid
+// mask is exact (one interval per row, solved from H). Any other H: one pass of 2-D
+// bilinear blends, exact every 64 output pixels of a row and linear in between, within
+// 1 DN of the exact bilinear value, border pixels sampled one by one with the exact map
+// (clamped 2-D position). Returns the number of invalid pixels.
 int WarpHomography(const Image8& src, const Eigen::Matrix3d& H_src_from_out, Image8* out,
                    Image8* valid);
 
