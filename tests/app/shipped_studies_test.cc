@@ -16,7 +16,10 @@
 // Then the jitter study's 12 gyro/hybrid rows (cases 36-39, 46-49, 56-59) for the 16-bit
 // fixed-point homography warp (docs/stabilize.md): only the hmm_/viterbi_ TDSNR, FDSNR
 // and ΔDSNR columns moved (by < 2 dB, most by < 0.1); no range, tracking, false-alarm or
-// stab_ cell, and no row of another method.
+// stab_ cell, and no row of another method. Then those 12 rows again for the two-pass
+// homography warp (warp.h): only hmm_/viterbi_ TDSNR, FDSNR and ΔDSNR cells (by < 1.7 dB,
+// most by < 0.1) and two tracking fractions by one frame of 150 (case 49 HMM, case 59
+// Viterbi; both hybrid); no range, false-alarm or stab_ cell, no row of another method.
 // Text and integer
 // cells must match exactly; other numbers to 1e-9 relative, so that a host whose
 // vector width differs from the one the rows came from (the HMM promises agreement to
