@@ -24,29 +24,47 @@ void PhaseCorrelator::Spectrum(cv::Mat* patch, cv::Mat* spectrum) const {
 cv::Point2d PhaseCorrelator::Correlate(const cv::Mat& spectrum_a, const cv::Mat& spectrum_b,
                                        double* response) {
   const int n = n_;
-  cv::mulSpectrums(spectrum_a, spectrum_b, cross_, 0, true);
-  // The magnitude OpenCV divides by (phasecorr.cpp's magSpectrums): per CCS pair (re, im)
-  // the modulus in double rounded to float at the real slot, 0 at the imaginary one; the
-  // purely real bins (first/last column's first/last row) their absolute value.
-  magnitude_.create(n, n, CV_32FC1);
-  magnitude_.setTo(0);
-  const auto modulus = [](float re, float im) {
+  // mulSpectrums(a, b, conj b), OpenCV's magnitude (phasecorr.cpp's magSpectrums) and
+  // divSpectrums by it in one pass over the CCS layout, each value as OpenCV 4.6 computes
+  // it: a pair's cross product in double rounded to float and its modulus m in double
+  // rounded to float; divSpectrums by (m, 0) then re * m / (m * m + FLT_EPSILON) in double
+  // in the first and last column, in float within the rows; the purely real bins (first/last
+  // column's first/last row) a * b / (|a * b| + FLT_EPSILON) in float. (The products of
+  // floats are exact in double, so contraction into FMAs cannot change a bit there.)
+  whitened_.create(n, n, CV_32FC1);
+  const auto cross = [](float ar, float ai, float br, float bi, float* cr, float* ci) {
+    *cr = static_cast<float>(static_cast<double>(ar) * br + static_cast<double>(ai) * bi);
+    *ci = static_cast<float>(static_cast<double>(ai) * br - static_cast<double>(ar) * bi);
     return static_cast<float>(
-        std::sqrt(static_cast<double>(re) * re + static_cast<double>(im) * im));
+        std::sqrt(static_cast<double>(*cr) * *cr + static_cast<double>(*ci) * *ci));
   };
   for (const int col : {0, n - 1}) {
-    magnitude_.at<float>(0, col) = std::abs(cross_.at<float>(0, col));
-    magnitude_.at<float>(n - 1, col) = std::abs(cross_.at<float>(n - 1, col));
-    for (int j = 1; j <= n - 2; j += 2)
-      magnitude_.at<float>(j, col) =
-          modulus(cross_.at<float>(j, col), cross_.at<float>(j + 1, col));
+    for (const int row : {0, n - 1}) {
+      const float c = spectrum_a.at<float>(row, col) * spectrum_b.at<float>(row, col);
+      whitened_.at<float>(row, col) = c / (std::abs(c) + FLT_EPSILON);
+    }
+    for (int j = 1; j <= n - 2; j += 2) {
+      float cr, ci;
+      const double m =
+          cross(spectrum_a.at<float>(j, col), spectrum_a.at<float>(j + 1, col),
+                spectrum_b.at<float>(j, col), spectrum_b.at<float>(j + 1, col), &cr, &ci);
+      const double denom = m * m + static_cast<double>(FLT_EPSILON);
+      whitened_.at<float>(j, col) = static_cast<float>(cr * m / denom);
+      whitened_.at<float>(j + 1, col) = static_cast<float>(ci * m / denom);
+    }
   }
   for (int r = 0; r < n; ++r) {
-    const float* s = cross_.ptr<float>(r);
-    float* d = magnitude_.ptr<float>(r);
-    for (int j = 1; j < n - 1; j += 2) d[j] = modulus(s[j], s[j + 1]);
+    const float* a = spectrum_a.ptr<float>(r);
+    const float* b = spectrum_b.ptr<float>(r);
+    float* w = whitened_.ptr<float>(r);
+    for (int j = 1; j < n - 1; j += 2) {
+      float cr, ci;
+      const float m = cross(a[j], a[j + 1], b[j], b[j + 1], &cr, &ci);
+      const float denom = m * m + FLT_EPSILON;
+      w[j] = cr * m / denom;
+      w[j + 1] = ci * m / denom;
+    }
   }
-  cv::divSpectrums(cross_, magnitude_, whitened_, 0, false);
   cv::idft(whitened_, whitened_);
   // Quadrant swap (zero shift at the centre), then the first maximum in row order.
   const int h = n / 2;
@@ -131,11 +149,14 @@ MotionEstimate PhaseMotion::EstimateFromPrev(const Image8& cur) {
       // phaseCorrelate's own sub-pixel step (a 5x5 centroid of the whitened correlation)
       // is off by up to 0.5 px under 3.5 DN noise: one Lucas-Kanade window over the
       // patch's central half, started at its estimate, refines it.
+      // The region LK reads (its derivatives cover all of it): the window around the patch
+      // centre, grown by the shift and a margin for the iterations, the bilinear taps and
+      // the Scharr kernel.
       const int win = (c.patch_px / 2) | 1;
       const int grow = static_cast<int>(std::ceil(std::abs(s.x) + std::abs(s.y))) + 2;
-      const cv::Rect roi =
-          cv::Rect(t.x - grow, t.y - grow, c.patch_px + 2 * grow, c.patch_px + 2 * grow) &
-          cv::Rect(0, 0, cur.width(), cur.height());
+      const int side = win + 2 * grow + 2, inset = (c.patch_px - side) / 2;
+      const cv::Rect roi = cv::Rect(t.x + inset, t.y + inset, side, side) &
+                           cv::Rect(0, 0, cur.width(), cur.height());
       const cv::Point2f p0(t.x + c.patch_px / 2.0f - 0.5f - roi.x,
                            t.y + c.patch_px / 2.0f - 0.5f - roi.y);
       pts_prev_.assign(1, p0);

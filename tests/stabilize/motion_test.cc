@@ -106,9 +106,11 @@ TEST(ImageMotion, RecoversKnownShiftsOnARenderedTerrainFrame) {
   EXPECT_LE(testing::ShiftRms(&est, frame, "image method, rendered terrain"), 0.1);
 }
 
-// The split phase correlation (each patch's spectrum once) is cv::phaseCorrelate to the
-// bit: shifted textured patches with noise, pure noise, and two patch sizes.
-TEST(PhaseCorrelator, MatchesOpenCvsPhaseCorrelateExactly) {
+// The split phase correlation (each patch's spectrum once) is cv::phaseCorrelate up to
+// float rounding (the whitening is fused into one pass; OpenCV's divSpectrums rounds a few
+// small bins 1-2 ulp otherwise): shifted textured patches with noise, pure noise, and two
+// patch sizes.
+TEST(PhaseCorrelator, MatchesOpenCvsPhaseCorrelate) {
   const Texture tex(5);
   Rng noise(55);
   const double shifts[][2] = {{0, 0}, {1.3, -0.4}, {-3.7, 2.2}, {6.0, 5.5}};
@@ -142,9 +144,9 @@ TEST(PhaseCorrelator, MatchesOpenCvsPhaseCorrelateExactly) {
       pc.Spectrum(&b, &sb);
       double response = 0;
       const cv::Point2d got = pc.Correlate(sa, sb, &response);
-      EXPECT_EQ(got.x, want.x) << "n " << n << " case " << k;
-      EXPECT_EQ(got.y, want.y) << "n " << n << " case " << k;
-      EXPECT_EQ(response, want_response) << "n " << n << " case " << k;
+      EXPECT_NEAR(got.x, want.x, 1e-4) << "n " << n << " case " << k;
+      EXPECT_NEAR(got.y, want.y, 1e-4) << "n " << n << " case " << k;
+      EXPECT_NEAR(response, want_response, 1e-5) << "n " << n << " case " << k;
       if (k > 0 && k < 4) {
         EXPECT_GT(response, 0.15);  // a real peak, not a degenerate one
       }

@@ -78,10 +78,11 @@ class ImageMotion {
   cv::Mat ncc_, corners_;
 };
 
-// cv::phaseCorrelate(a, b, hann window) in two steps, with the same result to the bit (a
-// test holds it to OpenCV's): each patch's windowed spectrum once (so a frame's spectra can
-// serve two frame pairs), then the whitened cross-power spectrum of two of them, its inverse
-// transform, the peak and its 5x5 weighted centroid. n: the patch side, a power of two.
+// cv::phaseCorrelate(a, b, hann window) in two steps, with its result up to float rounding
+// (a test holds it to OpenCV's): each patch's windowed spectrum once (so a frame's spectra
+// can serve two frame pairs), then the whitened cross-power spectrum of two of them (one
+// pass), its inverse transform, the peak and its 5x5 weighted centroid. n: the patch side, a
+// power of two.
 class PhaseCorrelator {
  public:
   explicit PhaseCorrelator(int n);
@@ -93,7 +94,7 @@ class PhaseCorrelator {
 
  private:
   int n_;
-  cv::Mat window_, cross_, magnitude_, whitened_, shifted_;
+  cv::Mat window_, whitened_, shifted_;
 };
 
 class PhaseMotion {
