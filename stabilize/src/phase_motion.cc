@@ -24,46 +24,34 @@ void PhaseCorrelator::Spectrum(cv::Mat* patch, cv::Mat* spectrum) const {
 cv::Point2d PhaseCorrelator::Correlate(const cv::Mat& spectrum_a, const cv::Mat& spectrum_b,
                                        double* response) {
   const int n = n_;
-  // mulSpectrums(a, b, conj b), OpenCV's magnitude (phasecorr.cpp's magSpectrums) and
-  // divSpectrums by it in one pass over the CCS layout, each value as OpenCV 4.6 computes
-  // it: a pair's cross product in double rounded to float and its modulus m in double
-  // rounded to float; divSpectrums by (m, 0) then re * m / (m * m + FLT_EPSILON) in double
-  // in the first and last column, in float within the rows; the purely real bins (first/last
-  // column's first/last row) a * b / (|a * b| + FLT_EPSILON) in float. (The products of
-  // floats are exact in double, so contraction into FMAs cannot change a bit there.)
+  // phaseCorrelate's mulSpectrums(a, b, conj b), magnitude and divSpectrums by it in one
+  // float pass over the CCS layout: each pair c = a * conj(b) scaled to c * |c| / (|c|^2 +
+  // FLT_EPSILON) (OpenCV's division by (|c|, 0); 0 where c is), the purely real bins (first
+  // and last column's first and last row) a * b / (|a * b| + FLT_EPSILON). OpenCV rounds its
+  // products and moduli through double; the result differs in the last bits only.
   whitened_.create(n, n, CV_32FC1);
-  const auto cross = [](float ar, float ai, float br, float bi, float* cr, float* ci) {
-    *cr = static_cast<float>(static_cast<double>(ar) * br + static_cast<double>(ai) * bi);
-    *ci = static_cast<float>(static_cast<double>(ai) * br - static_cast<double>(ar) * bi);
-    return static_cast<float>(
-        std::sqrt(static_cast<double>(*cr) * *cr + static_cast<double>(*ci) * *ci));
+  const auto whiten = [](float ar, float ai, float br, float bi, float* wr, float* wi) {
+    const float cr = ar * br + ai * bi, ci = ai * br - ar * bi;
+    const float q = cr * cr + ci * ci;
+    const float k = std::sqrt(q) / (q + FLT_EPSILON);
+    *wr = cr * k;
+    *wi = ci * k;
   };
   for (const int col : {0, n - 1}) {
     for (const int row : {0, n - 1}) {
       const float c = spectrum_a.at<float>(row, col) * spectrum_b.at<float>(row, col);
       whitened_.at<float>(row, col) = c / (std::abs(c) + FLT_EPSILON);
     }
-    for (int j = 1; j <= n - 2; j += 2) {
-      float cr, ci;
-      const double m =
-          cross(spectrum_a.at<float>(j, col), spectrum_a.at<float>(j + 1, col),
-                spectrum_b.at<float>(j, col), spectrum_b.at<float>(j + 1, col), &cr, &ci);
-      const double denom = m * m + static_cast<double>(FLT_EPSILON);
-      whitened_.at<float>(j, col) = static_cast<float>(cr * m / denom);
-      whitened_.at<float>(j + 1, col) = static_cast<float>(ci * m / denom);
-    }
+    for (int j = 1; j <= n - 2; j += 2)
+      whiten(spectrum_a.at<float>(j, col), spectrum_a.at<float>(j + 1, col),
+             spectrum_b.at<float>(j, col), spectrum_b.at<float>(j + 1, col),
+             &whitened_.at<float>(j, col), &whitened_.at<float>(j + 1, col));
   }
   for (int r = 0; r < n; ++r) {
     const float* a = spectrum_a.ptr<float>(r);
     const float* b = spectrum_b.ptr<float>(r);
     float* w = whitened_.ptr<float>(r);
-    for (int j = 1; j < n - 1; j += 2) {
-      float cr, ci;
-      const float m = cross(a[j], a[j + 1], b[j], b[j + 1], &cr, &ci);
-      const float denom = m * m + FLT_EPSILON;
-      w[j] = cr * m / denom;
-      w[j + 1] = ci * m / denom;
-    }
+    for (int j = 1; j < n - 1; j += 2) whiten(a[j], a[j + 1], b[j], b[j + 1], &w[j], &w[j + 1]);
   }
   cv::idft(whitened_, whitened_);
   // Quadrant swap (zero shift at the centre), then the first maximum in row order.

@@ -20,6 +20,10 @@
 // homography warp (warp.h): only hmm_/viterbi_ TDSNR, FDSNR and ΔDSNR cells (by < 1.7 dB,
 // most by < 0.1) and two tracking fractions by one frame of 150 (case 49 HMM, case 59
 // Viterbi; both hybrid); no range, false-alarm or stab_ cell, no row of another method.
+// Then the six phase rows (cases 34, 35, 44, 45, 54, 55) for PhaseMotion's one-pass
+// whitening and smaller LK region: stab_ error/residual cells by < 1.1e-4 px, hmm_/viterbi_
+// TDSNR, FDSNR and ΔDSNR cells by < 0.003 dB; no range, tracking, false-alarm or
+// no-estimate cell, no row of another method.
 // Text and integer
 // cells must match exactly; other numbers to 1e-9 relative, so that a host whose
 // vector width differs from the one the rows came from (the HMM promises agreement to

@@ -75,10 +75,9 @@ struct PhaseMethodConfig {
   int patch_px = 128;          // patch side, px (power of two, 32..512)
   int patches = 2;             // patches correlated per frame (1..4); with 2+ they must agree
   double min_response = 0.15;  // phaseCorrelate's peak response below this: no estimate
-  // Gaussian pre-smoothing of both patches (0: none). Off by default: the whitening divides
-  // a filter common to both patches out again (only its interplay with the window is left),
-  // and the Lucas-Kanade refinement reads the unsmoothed frames (docs/stabilize.md).
-  double presmooth_sigma_px = 0.0;
+  // Gaussian pre-smoothing of both patches (0: none). phaseCorrelate whitens the spectrum,
+  // so without it the sensor noise's high frequencies weigh as much as the texture.
+  double presmooth_sigma_px = 1.0;
   // Refine each patch's shift with one Lucas-Kanade window over its central half
   // (phaseCorrelate's own sub-pixel centroid is off by up to 0.5 px under noise).
   bool refine = true;
