@@ -201,13 +201,17 @@ __m128i Blend16(__m128i a0b, __m128i a1b, __m128i b0b, __m128i b1b, __m256i u, _
   return _mm_packus_epi16(_mm256_castsi256_si128(r), _mm256_extracti128_si256(r, 1));
 }
 
-const __m256i kIota16 = _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+// Built where used, not as namespace-scope constants: those are dynamically initialised,
+// so a warp from another file's static initialiser would see zero lanes.
+inline __m256i Iota16() {
+  return _mm256_setr_epi16(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+}
 
 // p0 + k * dp for the 16 lanes k = at .. at + 15 (mod 2^16).
 __m256i Positions16(int at, uint16_t p0, uint16_t dp) {
   return _mm256_add_epi16(
       _mm256_set1_epi16(static_cast<int16_t>(p0 + static_cast<uint16_t>(at * dp))),
-      _mm256_mullo_epi16(kIota16, _mm256_set1_epi16(static_cast<int16_t>(dp))));
+      _mm256_mullo_epi16(Iota16(), _mm256_set1_epi16(static_cast<int16_t>(dp))));
 }
 #endif
 
@@ -255,7 +259,7 @@ void BlendSegment(const uint8_t* p0, ptrdiff_t stride, uint8_t* __restrict o, in
       return _mm_packs_epi16(_mm256_castsi256_si128(m16), _mm256_extracti128_si256(m16, 1));
     };
     for (int at = 0; at < n; at += 16) {
-      const __m256i J = _mm256_add_epi16(kIota16, _mm256_set1_epi16(static_cast<int16_t>(at)));
+      const __m256i J = _mm256_add_epi16(Iota16(), _mm256_set1_epi16(static_cast<int16_t>(at)));
       __m128i mx = _mm_setzero_si128(), my = _mm_setzero_si128();
       if constexpr (kSelX) mx = bytes(_mm256_xor_si256(_mm256_cmpgt_epi16(J, ex), fx));
       if constexpr (kSelY) my = bytes(_mm256_xor_si256(_mm256_cmpgt_epi16(J, ey), fy));
@@ -477,8 +481,10 @@ inline uint8_t HorizontalOne(const int16_t* I, int w, int64_t c, int wx) {
 }
 
 #if defined(__AVX512BW__)
-const __m512i kIota32 = _mm512_set_epi16(31, 30, 29, 28, 27, 26, 25, 24, 23, 22, 21, 20, 19, 18, 17,
-                                         16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+inline __m512i Iota32() {
+  return _mm512_set_epi16(31, 30, 29, 28, 27, 26, 25, 24, 23, 22, 21, 20, 19, 18, 17, 16, 15, 14,
+                          13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+}
 
 // Lanes q + j of a block (j < 32): positions p0 + (q + j) * step (mod 2^16), and those
 // whose key is kmin + 1 in a simple block with two keys: for step > 0 the lanes that
@@ -486,7 +492,7 @@ const __m512i kIota32 = _mm512_set_epi16(31, 30, 29, 28, 27, 26, 25, 24, 23, 22,
 inline __m512i Positions32(int q, uint16_t p0, int64_t step) {
   const auto s = static_cast<uint16_t>(step);
   return _mm512_add_epi16(_mm512_set1_epi16(static_cast<int16_t>(p0 + q * s)),
-                          _mm512_mullo_epi16(kIota32, _mm512_set1_epi16(static_cast<int16_t>(s))));
+                          _mm512_mullo_epi16(Iota32(), _mm512_set1_epi16(static_cast<int16_t>(s))));
 }
 inline __mmask32 UpperLanes32(__m512i pos, uint16_t p0, int64_t step) {
   const __m512i q = _mm512_set1_epi16(static_cast<int16_t>(p0));
@@ -679,6 +685,9 @@ void ValidInterval(const Eigen::Matrix3d& H, int w, int h, int v, const Map& map
   clip((h - 1 + e) * d0 - ny0, (h - 1 + e) * d1 - ny1);
   int a = static_cast<int>(std::ceil(std::clamp(ulo, -1.0, w + 1.0)));
   int b = static_cast<int>(std::floor(std::clamp(uhi, -1.0, w + 1.0)));
+  // Intersected with the row's pixels before the emptiness test: an interval wholly left
+  // or right of the frame would otherwise collapse onto the edge pixel and mark it valid.
+  const bool empty = a > b || a > w - 1 || b < 0;
   a = std::clamp(a, 0, w - 1);
   b = std::clamp(b, 0, w - 1);
   // The solved ends are off by round-off only (~1e-12 px): check them pixel by pixel only
@@ -686,12 +695,12 @@ void ValidInterval(const Eigen::Matrix3d& H, int w, int h, int v, const Map& map
   const auto near_pixel = [&](double t) {
     return std::abs(t) < w + 1.0 && std::abs(t - std::round(t)) < 1e-6;
   };
-  if (a <= b && !near_pixel(ulo) && !near_pixel(uhi) && ulo <= uhi) {
+  if (!empty && !near_pixel(ulo) && !near_pixel(uhi) && ulo <= uhi) {
     *lo = a;
     *hi = b + 1;
     return;
   }
-  if (a > b) {
+  if (empty) {
     // Estimated empty: round-off may hide a pixel at either estimate.
     if (in(a)) {
       b = a;
@@ -731,11 +740,13 @@ int WarpHomographyTwoPass(const Image8& src, const Eigen::Matrix3d& H, Image8* o
   const int nb = w >= kBlock ? (w + kBlock - 1) / kBlock : 1;
   const auto block_at = [&](int i) { return w >= kBlock ? std::min(i * kBlock, w - kBlock) : 0; };
   const int n = std::min(w, kBlock);
-  // Pass B's model: the exact column x at u = 64 s (s = 0 .. nb), linear in between;
-  // block s's lane-0 position relative to its column (L) and step (E), as in
-  // HorizontalBlock.
+  // Pass B's model: each block's own chord, the exact column x at its first pixel and 64
+  // pixels on, linear in between (the last block of a width off the 64 grid overlaps its
+  // neighbour and must not extrapolate that one's chord); block i's lane-0 position
+  // relative to its column (L) and step (E), as in HorizontalBlock.
   std::vector<int64_t> Lb(nb), Eb(nb);
-  std::vector<double> xs(nb + 1);
+  std::vector<double> x_first(nb), x_last(nb), u_first(nb);
+  for (int i = 0; i < nb; ++i) u_first[i] = block_at(i);
   std::vector<int16_t> buffer(w + 2 * kPad);
   int16_t* const I = buffer.data() + kPad;
   int invalid = 0;
@@ -764,20 +775,18 @@ int WarpHomographyTwoPass(const Image8& src, const Eigen::Matrix3d& H, Image8* o
     // Pass B.
     const double d0 = H(2, 1) * v + H(2, 2), nx0 = H(0, 1) * v + H(0, 2);
 #pragma omp simd
-    for (int s = 0; s <= nb; ++s) {
-      const double u = kBlock * s;
-      xs[s] = (H(0, 0) * u + nx0) / (H(2, 0) * u + d0);
+    for (int i = 0; i < nb; ++i) {
+      const double u = u_first[i], u_end = u + kBlock;
+      x_first[i] = (H(0, 0) * u + nx0) / (H(2, 0) * u + d0);
+      x_last[i] = (H(0, 0) * u_end + nx0) / (H(2, 0) * u_end + d0);
     }
     // Relative to the lane's own column: L = x + 1/512 px - (at + j).
-    for (int s = 0; s < nb; ++s) {
-      Lb[s] = fixed(xs[s]) + 128 - kOne * kBlock * s;
-      Eb[s] = fixed((xs[s + 1] - xs[s]) * (1.0 / kBlock)) - kOne;
+    for (int i = 0; i < nb; ++i) {
+      Lb[i] = fixed(x_first[i]) + 128 - kOne * block_at(i);
+      Eb[i] = fixed((x_last[i] - x_first[i]) * (1.0 / kBlock)) - kOne;
     }
     uint8_t* o = out->row(v);
-    for (int i = 0; i < nb; ++i) {
-      const int at = block_at(i), s = at / kBlock;
-      HorizontalBlock<kSimd>(I, w, at, n, Lb[s] + (at - kBlock * s) * Eb[s], Eb[s], o);
-    }
+    for (int i = 0; i < nb; ++i) HorizontalBlock<kSimd>(I, w, block_at(i), n, Lb[i], Eb[i], o);
     int lo, hi;
     ValidInterval(H, w, h, v, map, &lo, &hi);
     uint8_t* m = valid->row(v);

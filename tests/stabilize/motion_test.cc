@@ -185,6 +185,43 @@ TEST(PhaseMotion, CachedSpectraGiveTheEstimatesOfAFreshPair) {
   EXPECT_GE(valid, 6);  // the pairs within one texture are estimated
 }
 
+// With up to 4 patches the chosen tiles can all move between pairs (the texture moves to
+// the other side of the frame): the cache holds the previous frame's old and new patches
+// and the current frame's (it had room for 8 spectra and aborted at 3 or 4 patches).
+TEST(PhaseMotion, EveryPatchCountSurvivesTheChosenTilesAllChanging) {
+  const Texture tex(8);
+  Rng noise(67);
+  // Full contrast only where x is in [lo, hi) of the frame's width; flat elsewhere.
+  const auto framed = [&](double dx, double lo, double hi) {
+    Image8 im = Shifted(tex, dx, 0.5 * dx, &noise);
+    for (int r = 0; r < im.height(); ++r)
+      for (int c = 0; c < im.width(); ++c) {
+        const double x = static_cast<double>(c) / im.width();
+        if (x < lo || x >= hi) im.at(r, c) = static_cast<uint8_t>(128 + (im.at(r, c) - 128) / 8);
+      }
+    return im;
+  };
+  std::vector<Image8> frames;
+  for (int k = 0; k < 6; ++k)
+    frames.push_back(k < 2 || k == 4 ? framed(0.7 * k, 0, 0.4) : framed(0.7 * k, 0.6, 1));
+  for (int patches = 1; patches <= 4; ++patches) {
+    PhaseMethodConfig c;
+    c.patches = patches;
+    PhaseMotion seq(c);
+    EXPECT_FALSE(seq.Estimate(frames[0]).valid);
+    for (size_t k = 1; k < frames.size(); ++k) {
+      const MotionEstimate got = seq.Estimate(frames[k]);
+      PhaseMotion fresh(c);
+      fresh.Estimate(frames[k - 1]);
+      const MotionEstimate want = fresh.Estimate(frames[k]);
+      EXPECT_EQ(got.valid, want.valid) << patches << " patches, pair " << k;
+      EXPECT_EQ(got.dx_px, want.dx_px) << patches << " patches, pair " << k;
+      EXPECT_EQ(got.dy_px, want.dy_px) << patches << " patches, pair " << k;
+      EXPECT_EQ(got.reason, want.reason) << patches << " patches, pair " << k;
+    }
+  }
+}
+
 TEST(CombineVotes, NeedsAgreementAndSupport) {
   ImageMethodConfig c;
   std::vector<ShiftVote> votes;

@@ -326,6 +326,76 @@ TEST(WarpHomography, TwoPassStaysCloseToBilinear) {
   }
 }
 
+// A width off the 64-px grid ends in a block that overlaps its neighbour: it takes its own
+// chord of the map. It once extrapolated the neighbour's chord up to 126 px, 5-11 DN off
+// on noise where the blocks on the grid stay within 2-3 DN; now the tail is no worse.
+TEST(WarpHomography, TwoPassLastBlockOfAnyWidthIsAsCloseAsTheOthers) {
+  for (const int w : {123, 250, 1000, 2448}) {
+    const int h = 96, tail = 64 * (w / 64);  // columns from here: only the last block
+    Image8 noise(w, h);
+    Rng rng(9);
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) noise.at(r, c) = static_cast<uint8_t>(rng.UniformInt(0, 255));
+    const double roll = 1.9e-4, g = 7.6e-6;
+    const Eigen::Vector2d centre(0.5 * (w - 1), 0.5 * (h - 1));
+    Eigen::Matrix3d H = Eigen::Matrix3d::Identity();
+    H.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(roll).toRotationMatrix();
+    H.topRightCorner<2, 1>() =
+        centre - H.topLeftCorner<2, 2>() * centre + Eigen::Vector2d(1.3, -0.6);
+    H(2, 0) = g;
+    Image8 out, valid;
+    WarpHomography(noise, H, &out, &valid);
+    double worst_grid = 0, worst_tail = 0;
+    for (int r = 0; r < h; ++r) {
+      for (int c = 0; c < w; ++c) {
+        if (valid.at(r, c) == 0) continue;
+        const Eigen::Vector3d p = H * Eigen::Vector3d(c, r, 1);
+        const double d = std::abs(out.at(r, c) - Bilinear(noise, p.x() / p.z(), p.y() / p.z()));
+        double& worst = c < tail ? worst_grid : worst_tail;
+        worst = std::max(worst, d);
+      }
+    }
+    EXPECT_LE(worst_grid, 3.5) << "width " << w;
+    EXPECT_LE(worst_tail, std::max(worst_grid, 1.0) + 0.5) << "width " << w;
+  }
+}
+
+// The mask is the per-pixel definition (the source position inside the frame, within
+// warp.cc's 1e-3 px edge tolerance) and the count its zeros, also where whole rows map
+// beside the frame: an interval solved wholly right or left of it once collapsed onto the
+// edge pixel and marked it valid. Widths off the 64-px block, shifts past the frame.
+TEST(WarpHomography, TheMaskIsTheSourcePositionInsideTheFrame) {
+  struct Case {
+    int w, h;
+    double roll, tx, ty;
+  };
+  for (const Case& k : {Case{640, 480, 0.0125, 40, 8.2}, Case{640, 480, 0.0, 650, 0},
+                        Case{640, 480, 0.002, -660.5, 3}, Case{250, 73, 0.01, 230.3, -60},
+                        Case{123, 64, -0.015, -118.7, 50.5}, Case{1024, 768, 0.0155, -3.2, 700}}) {
+    const Image8 src = Frame(k.w, k.h);
+    const Eigen::Vector2d centre(0.5 * (k.w - 1), 0.5 * (k.h - 1));
+    Eigen::Matrix3d H = Eigen::Matrix3d::Identity();
+    H.topLeftCorner<2, 2>() = Eigen::Rotation2Dd(k.roll).toRotationMatrix();
+    H.topRightCorner<2, 1>() =
+        centre - H.topLeftCorner<2, 2>() * centre + Eigen::Vector2d(k.tx, k.ty);
+    Image8 out, valid;
+    const int invalid = WarpHomography(src, H, &out, &valid);
+    int wrong = 0, zeros = 0;
+    for (int r = 0; r < k.h; ++r) {
+      for (int c = 0; c < k.w; ++c) {
+        const Eigen::Vector3d p = H * Eigen::Vector3d(c, r, 1);
+        const double x = p.x() / p.z(), y = p.y() / p.z(), e = 1e-3;
+        const bool in = x >= -e && x <= k.w - 1 + e && y >= -e && y <= k.h - 1 + e;
+        wrong += (valid.at(r, c) != 0) != in;
+        zeros += valid.at(r, c) == 0;
+      }
+    }
+    EXPECT_EQ(wrong, 0) << k.w << "x" << k.h << " roll " << k.roll << " shift " << k.tx << ", "
+                        << k.ty;
+    EXPECT_EQ(invalid, zeros);
+  }
+}
+
 TEST(ErodeValid, ShrinksTheValidRegionAndKeepsTheFrameEdge) {
   Image8 valid(50, 40, 255), out;
   ErodeValid(valid, 3, &out);

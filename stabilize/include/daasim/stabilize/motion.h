@@ -118,8 +118,10 @@ class PhaseMotion {
   PhaseCorrelator correlator_;
   FrameHistory history_;
   long serial_ = 0;  // counts Estimate calls
-  // Two frames' patches (patches <= 4 each).
-  CachedSpectrum cache_[8];
+  // While a pair is estimated the previous frame may hold its last pair's patches and
+  // this pair's (the chosen tiles can all change), the current frame this pair's: 3 ×
+  // patches (<= 4) entries always suffice.
+  CachedSpectrum cache_[3 * 4];
   std::vector<Tile> tiles_;
   std::vector<double> xs_, ys_;
   std::vector<cv::Point2f> pts_prev_, pts_cur_;
