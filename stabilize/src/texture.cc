@@ -84,11 +84,13 @@ void TextureMap::Compute(const Image8& frame, int tile_px, Image8* copy) {
   height_ = frame.height();
   tile_px_ = tile_px;
   static_assert(kReduce == 4);
-  if (copy != nullptr && width_ % kReduce == 0 && height_ % kReduce == 0) {
-    if (!copy->SameSize(frame)) copy->Resize(width_, height_);
-    Reduce4<true>(frame, &reduced_, copy);
-  } else if (width_ % kReduce == 0 && height_ % kReduce == 0) {
-    Reduce4<false>(frame, &reduced_, nullptr);
+  if (width_ % kReduce == 0 && height_ % kReduce == 0) {
+    if (copy == nullptr) {
+      Reduce4<false>(frame, &reduced_, nullptr);
+    } else {
+      if (!copy->SameSize(frame)) copy->Resize(width_, height_);
+      Reduce4<true>(frame, &reduced_, copy);
+    }
   } else {
     cv::resize(internal::View(frame), reduced_, cv::Size(width_ / kReduce, height_ / kReduce), 0, 0,
                cv::INTER_AREA);

@@ -18,6 +18,13 @@ constexpr double kEdgeTolerance = 1e-3;
 
 bool Inside(double s, int n) { return s >= -kEdgeTolerance && s <= n - 1 + kEdgeTolerance; }
 
+// (x, y) = H (u, v, 1), dehomogenised: the exact map both homography paths sample.
+inline void MapPoint(const Eigen::Matrix3d& H, double u, double v, double* x, double* y) {
+  const double iz = 1.0 / (H(2, 0) * u + H(2, 1) * v + H(2, 2));
+  *x = (H(0, 0) * u + H(0, 1) * v + H(0, 2)) * iz;
+  *y = (H(1, 0) * u + H(1, 1) * v + H(1, 2)) * iz;
+}
+
 // Bilinear sample with clamped taps (the border fill).
 inline uint8_t SampleClamped(const Image8& src, double sx, double sy) {
   const int w = src.width(), h = src.height();
@@ -159,6 +166,8 @@ namespace {
 // u = L - 65536 * tap lies in [0, 65536), so it and its per-pixel step fit 16-bit lanes
 // (modular arithmetic: the true value is always in range).
 constexpr int64_t kOne = 65536;
+// A position in 1/kOne px, rounded to nearest.
+inline int64_t Fixed(double s) { return static_cast<int64_t>(std::floor(s * kOne + 0.5)); }
 
 // Steps s >= 1 until floor((L + s * E) / 65536) differs from floor(L / 65536).
 int64_t StepsToChange(int64_t L, int64_t E) {
@@ -309,14 +318,9 @@ int WarpHomographyGeneral(const Image8& src, const Eigen::Matrix3d& H, Image8* o
   // The map is evaluated exactly every kRun pixels and linearly in between: its bend over
   // a run is ~ theta / f * kRun^2 / 4 px for a rotation theta (0.01 px at 0.01 rad, ~10 px).
   constexpr int kRun = 64;
-  const auto map = [&](double u, double v, double* x, double* y) {
-    const double iz = 1.0 / (H(2, 0) * u + H(2, 1) * v + H(2, 2));
-    *x = (H(0, 0) * u + H(0, 1) * v + H(0, 2)) * iz;
-    *y = (H(1, 0) * u + H(1, 1) * v + H(1, 2)) * iz;
-  };
+  const auto map = [&](double u, double v, double* x, double* y) { MapPoint(H, u, v, x, y); };
   // Positions beyond this (px) take the exact per-pixel path (no fixed-point overflow).
   const double limit = 4.0 * (w + h) + 1024;
-  const auto fixed = [](double s) { return static_cast<int64_t>(std::floor(s * kOne + 0.5)); };
   int invalid = 0;
   // Output pixels c in [c_lo, c_hi) of row r one by one: the exact map, clamped taps.
   const auto exact = [&](int r, int c_lo, int c_hi) {
@@ -346,8 +350,8 @@ int WarpHomographyGeneral(const Image8& src, const Eigen::Matrix3d& H, Image8* o
         continue;
       }
       // Pixel j of the segment: x = (X0 + j * DX) / 65536, likewise y.
-      const int64_t X0 = fixed(sx0), Y0 = fixed(sy0);
-      const int64_t DX = fixed((sx1 - sx0) / kRun), DY = fixed((sy1 - sy0) / kRun);
+      const int64_t X0 = Fixed(sx0), Y0 = Fixed(sy0);
+      const int64_t DX = Fixed((sx1 - sx0) / kRun), DY = Fixed((sy1 - sy0) / kRun);
       // Lx(j) = X(j) + 128 - 65536 j: its integer part is the tap column minus j.
       const int64_t Ax = X0 + 128, Ex = DX - kOne, Ay = Y0 + 128;
       if (n % 16 == 0) {
@@ -729,12 +733,7 @@ void ValidInterval(const Eigen::Matrix3d& H, int w, int h, int v, const Map& map
 template <bool kSimd>
 int WarpHomographyTwoPass(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Image8* valid) {
   const int w = src.width(), h = src.height();
-  const auto map = [&](double u, double v, double* x, double* y) {
-    const double iz = 1.0 / (H(2, 0) * u + H(2, 1) * v + H(2, 2));
-    *x = (H(0, 0) * u + H(0, 1) * v + H(0, 2)) * iz;
-    *y = (H(1, 0) * u + H(1, 1) * v + H(1, 2)) * iz;
-  };
-  const auto fixed = [](double s) { return static_cast<int64_t>(std::floor(s * kOne + 0.5)); };
+  const auto map = [&](double u, double v, double* x, double* y) { MapPoint(H, u, v, x, y); };
   // Blocks of 64 (the last one ending at w, overlapping its neighbour); a frame narrower
   // than a block is one short block.
   const int nb = w >= kBlock ? (w + kBlock - 1) / kBlock : 1;
@@ -744,10 +743,17 @@ int WarpHomographyTwoPass(const Image8& src, const Eigen::Matrix3d& H, Image8* o
   // pixels on, linear in between (the last block of a width off the 64 grid overlaps its
   // neighbour and must not extrapolate that one's chord); block i's lane-0 position
   // relative to its column (L) and step (E), as in HorizontalBlock.
-  std::vector<int64_t> Lb(nb), Eb(nb);
-  std::vector<double> x_first(nb), x_last(nb), u_first(nb);
+  // Scratch reused across calls (a warp a frame must not allocate a frame).
+  thread_local std::vector<int64_t> Lb, Eb;
+  thread_local std::vector<double> x_first, x_last, u_first;
+  thread_local std::vector<int16_t> buffer;
+  Lb.resize(nb);
+  Eb.resize(nb);
+  x_first.resize(nb);
+  x_last.resize(nb);
+  u_first.resize(nb);
+  buffer.resize(w + 2 * kPad);
   for (int i = 0; i < nb; ++i) u_first[i] = block_at(i);
-  std::vector<int16_t> buffer(w + 2 * kPad);
   int16_t* const I = buffer.data() + kPad;
   int invalid = 0;
   for (int v = 0; v < h; ++v) {
@@ -757,7 +763,7 @@ int WarpHomographyTwoPass(const Image8& src, const Eigen::Matrix3d& H, Image8* o
     // Block positions in 2^-32 px (exact to far below the 1/65536 px they are cut to).
     const auto A32 = static_cast<int64_t>(std::floor(alpha * 4294967296.0 + 0.5));
     const auto B32 = static_cast<int64_t>(std::floor(beta * 4294967296.0 + 0.5));
-    const int64_t dy = fixed(beta);
+    const int64_t dy = Fixed(beta);
     for (int i = 0; i < nb; ++i) {
       const int at = block_at(i);
       const int64_t L0 = ((A32 + at * B32) >> 16) + 128;
@@ -782,8 +788,8 @@ int WarpHomographyTwoPass(const Image8& src, const Eigen::Matrix3d& H, Image8* o
     }
     // Relative to the lane's own column: L = x + 1/512 px - (at + j).
     for (int i = 0; i < nb; ++i) {
-      Lb[i] = fixed(x_first[i]) + 128 - kOne * block_at(i);
-      Eb[i] = fixed((x_last[i] - x_first[i]) * (1.0 / kBlock)) - kOne;
+      Lb[i] = Fixed(x_first[i]) + 128 - kOne * block_at(i);
+      Eb[i] = Fixed((x_last[i] - x_first[i]) * (1.0 / kBlock)) - kOne;
     }
     uint8_t* o = out->row(v);
     for (int i = 0; i < nb; ++i) HorizontalBlock<kSimd>(I, w, block_at(i), n, Lb[i], Eb[i], o);
