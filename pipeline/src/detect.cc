@@ -38,42 +38,14 @@ struct DecodedFrame {
   double decode_s = 0, cmo_s = 0;
 };
 
-// Stage 1 of detect: decode + CMO, one frame ahead on its own thread when asked. Two
-// slots: the one the filters read and the one being filled.
-class FrameReader {
+// Stage 1 of detect: decode, stabilise, CMO; frames in order, from one thread at a time.
+class FrameDecoder {
  public:
-  FrameReader(FrameSource* source, const detector::CmoConfig& cmo,
-              const stabilize::StabilizerConfig& stabilization, bool overlap)
-      : source_(source), cmo_(cmo), stabilization_(stabilization) {
-    if (overlap) thread_ = std::thread([this] { Loop(); });
-  }
-  ~FrameReader() {
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      stop_ = true;
-      cv_.notify_all();
-    }
-    if (thread_.joinable()) thread_.join();
-  }
+  FrameDecoder(FrameSource* source, const detector::CmoConfig& cmo,
+               const stabilize::StabilizerConfig& stabilization)
+      : source_(source), cmo_(cmo), stabilization_(stabilization) {}
 
-  // The next frame, or null at the end. The frame stays valid until the next call.
-  const DecodedFrame* Next() {
-    if (!thread_.joinable()) return Read(&slots_[0]) ? &slots_[0] : nullptr;
-    std::unique_lock<std::mutex> lock(mu_);
-    reading_ = -1;  // done with the previous slot
-    cv_.notify_all();
-    cv_.wait(lock, [&] { return ready_ >= 0 || end_; });
-    if (ready_ < 0) {
-      if (error_) std::rethrow_exception(error_);
-      return nullptr;
-    }
-    reading_ = ready_;
-    ready_ = -1;
-    cv_.notify_all();
-    return &slots_[reading_];
-  }
-
- private:
+  // The next frame into *d; false at the end.
   bool Read(DecodedFrame* d) {
     const auto t0 = Clock::now();
     if (!source_->Next(&d->frame)) return false;
@@ -98,41 +70,214 @@ class FrameReader {
     return true;
   }
 
-  void Loop() {
-    int slot = 0;
-    try {
-      for (;;) {
-        if (!Read(&slots_[slot])) break;
-        std::unique_lock<std::mutex> lock(mu_);
-        ready_ = slot;
-        cv_.notify_all();
-        // The other slot is free once the consumer has moved past it.
-        cv_.wait(lock, [&] { return stop_ || (ready_ < 0 && reading_ != 1 - slot); });
-        if (stop_) return;
-        slot = 1 - slot;
-      }
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mu_);
-      error_ = std::current_exception();
-    }
-    std::lock_guard<std::mutex> lock(mu_);
-    end_ = true;
-    cv_.notify_all();
-  }
-
+ private:
   FrameSource* source_;
   detector::CmoConfig cmo_;
   stabilize::StabilizerConfig stabilization_;
   std::unique_ptr<stabilize::Stabilizer> stabilizer_;
-  DecodedFrame slots_[2];
-  std::thread thread_;
+};
+
+// A frame in flight, and what each detector made of it.
+struct FrameSlot {
+  DecodedFrame decoded;
+  long frame = -1;                        // the frame it holds; -1: free
+  int stepped = 0;                        // detectors done with it
+  std::vector<eval::Estimate> estimates;  // per detector, as it reported (frame it stepped)
+  std::vector<double> step_s;             // per detector
+  std::vector<ImageF> maps;               // per detector, with --maps only
+};
+
+// Runs stage 1 and the detectors over frames 0, 1, ... and hands each frame to the
+// caller once every detector has stepped it.
+//
+// Threaded: one thread decodes up to `depth` frames ahead, and each lane (a group of
+// detectors) steps its detectors over the frames on a thread of its own, at its own pace.
+// Nothing waits for the slowest stage frame by frame, so on two cores the loop costs
+// about its total work over two rather than the sum of its per-frame maxima. Each
+// detector sees every frame in order from one thread, so the results are those of the
+// serial loop. Not threaded: everything on the caller's thread, one frame at a time.
+class DetectPipeline {
+ public:
+  DetectPipeline(FrameDecoder* decoder, DetectorSet* detectors, bool write_maps,
+                 std::vector<std::vector<int>> lanes, int depth, bool threaded)
+      : decoder_(decoder),
+        detectors_(detectors),
+        write_maps_(write_maps),
+        lanes_(std::move(lanes)),
+        threaded_(threaded),
+        slots_(static_cast<size_t>(threaded ? depth : 1)) {
+    for (FrameSlot& s : slots_) {
+      s.estimates.resize(static_cast<size_t>(detectors_->size()));
+      s.step_s.resize(static_cast<size_t>(detectors_->size()));
+      s.maps.resize(write_maps_ ? static_cast<size_t>(detectors_->size()) : 0);
+    }
+    if (!threaded_) return;
+    threads_.emplace_back([this] { DecodeLoop(); });
+    for (size_t i = 0; i < lanes_.size(); ++i) threads_.emplace_back([this, i] { LaneLoop(i); });
+  }
+  ~DetectPipeline() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    for (std::thread& t : threads_) t.join();
+  }
+
+  // Frame k (0, 1, ... in order; each released before the next is asked for), or null
+  // after the last. A stage's error is thrown here, at the frame it failed on.
+  const FrameSlot* Wait(long k) {
+    if (!threaded_) return StepHere(k);
+    FrameSlot& s = Slot(k);
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait(lock, [&] { return Over(k) || (s.frame == k && s.stepped == detectors_->size()); });
+    if (error_ && error_frame_ <= k) std::rethrow_exception(error_);
+    if (s.frame != k) return nullptr;
+    return &s;
+  }
+
+  // Done with frame k: its slot may take frame k + depth.
+  void Release(long k) {
+    if (!threaded_) return;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      Slot(k).frame = -1;
+    }
+    cv_.notify_all();
+  }
+
+  // The detectors' time on this frame: its slowest lane's (a lane's detectors in turn).
+  double SlowestLane(const FrameSlot& s) const {
+    double slowest = 0;
+    for (const std::vector<int>& lane : lanes_) {
+      double t = 0;
+      for (const int i : lane) t += s.step_s[static_cast<size_t>(i)];
+      slowest = std::max(slowest, t);
+    }
+    return slowest;
+  }
+
+ private:
+  FrameSlot& Slot(long k) {
+    return slots_[static_cast<size_t>(k % static_cast<long>(slots_.size()))];
+  }
+  // No frame k will come: stopped, past the end, or at or past a failed frame.
+  bool Over(long k) const {
+    return stop_ || (end_ >= 0 && k >= end_) || (error_ && k >= error_frame_);
+  }
+
+  void Step(int i, FrameSlot* s) {
+    const DecodedFrame& d = s->decoded;
+    DetectorInput in{d.cmo, d.stage.applied ? &d.stage.detect_mask : nullptr};
+    in.frame = d.stage.applied ? &d.stage.frame : &d.frame;
+    in.index = static_cast<int>(s->frame);  // footage has no clock: t_s stays 0
+    detectors_->StepOne(i, in);
+    const size_t j = static_cast<size_t>(i);
+    s->estimates[j] = detectors_->at(i).estimate();
+    s->step_s[j] = detectors_->last_step_s(i);
+    if (write_maps_) s->maps[j] = detectors_->at(i).OutputMap();
+  }
+
+  const FrameSlot* StepHere(long k) {
+    FrameSlot& s = slots_[0];
+    if (!decoder_->Read(&s.decoded)) return nullptr;
+    s.frame = k;
+    for (int i = 0; i < detectors_->size(); ++i) Step(i, &s);
+    s.stepped = detectors_->size();
+    return &s;
+  }
+
+  void Fail(long k) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      if (!error_ || k < error_frame_) {
+        error_ = std::current_exception();
+        error_frame_ = k;
+      }
+    }
+    cv_.notify_all();
+  }
+
+  void DecodeLoop() {
+    for (long k = 0;; ++k) {
+      FrameSlot& s = Slot(k);
+      {
+        std::unique_lock<std::mutex> lock(mu_);
+        cv_.wait(lock, [&] { return Over(k) || s.frame == -1; });
+        if (Over(k)) return;
+      }
+      bool got = false;
+      try {
+        got = decoder_->Read(&s.decoded);
+      } catch (...) {
+        Fail(k);
+        return;
+      }
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        if (got) {
+          s.frame = k;
+          s.stepped = 0;
+        } else {
+          end_ = k;
+        }
+      }
+      cv_.notify_all();
+      if (!got) return;
+    }
+  }
+
+  void LaneLoop(size_t lane) {
+    for (long k = 0;; ++k) {
+      FrameSlot& s = Slot(k);
+      {
+        std::unique_lock<std::mutex> lock(mu_);
+        cv_.wait(lock, [&] { return Over(k) || s.frame == k; });
+        if (Over(k)) return;
+      }
+      try {
+        for (const int i : lanes_[lane]) Step(i, &s);
+      } catch (...) {
+        Fail(k);
+        return;
+      }
+      {
+        std::lock_guard<std::mutex> lock(mu_);
+        s.stepped += static_cast<int>(lanes_[lane].size());
+      }
+      cv_.notify_all();
+    }
+  }
+
+  FrameDecoder* decoder_;
+  DetectorSet* detectors_;
+  bool write_maps_;
+  std::vector<std::vector<int>> lanes_;
+  bool threaded_;
+  std::vector<FrameSlot> slots_;
+  std::vector<std::thread> threads_;
   std::mutex mu_;
   std::condition_variable cv_;
-  int ready_ = -1;    // slot filled and not yet taken
-  int reading_ = -1;  // slot the consumer holds
-  bool end_ = false, stop_ = false;
-  std::exception_ptr error_;
+  long end_ = -1;  // frames in the source, once the decoder has found its end
+  bool stop_ = false;
+  std::exception_ptr error_;  // the first failure by frame, and that frame
+  long error_frame_ = -1;
 };
+
+// Frames stage 1 may run ahead of the detectors: enough to ride out one slow frame.
+constexpr int kDetectPipelineDepth = 4;
+
+// Which detectors share a thread: each its own when side by side, else all on one.
+std::vector<std::vector<int>> DetectorLanes(const DetectOptions& options, int detectors) {
+  std::vector<std::vector<int>> lanes;
+  if (options.detectors.concurrent) {
+    for (int i = 0; i < detectors; ++i) lanes.push_back({i});
+  } else {
+    lanes.emplace_back();
+    for (int i = 0; i < detectors; ++i) lanes.back().push_back(i);
+  }
+  return lanes;
+}
 
 }  // namespace
 
@@ -143,7 +288,10 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
                  "--stabilize", stabilize::MethodName(method),
                  "footage comes without a gyro log: use image, phase or none");
   options.stabilization.Validate("--stabilize");
-  DetectorSet detectors(options.detectors, table);
+  // Side by side is the pipeline's lanes' business, not a pool inside the set.
+  DetectorSetConfig set_config = options.detectors;
+  set_config.concurrent = false;
+  DetectorSet detectors(set_config, table);
   DetectResult result;
   for (int i = 0; i < detectors.size(); ++i) {
     DetectAlgorithmStats s;
@@ -170,30 +318,30 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
   }
 
   ProgressBar progress("detect", source->FrameCount(), ProgressBar::ShouldShow(options.quiet));
-  FrameReader reader(source, options.cmo, options.stabilization, options.overlap_decode);
+  FrameDecoder decoder(source, options.cmo, options.stabilization);
+  const std::vector<std::vector<int>> lanes = DetectorLanes(options, detectors.size());
+  const bool threaded = options.overlap_decode || options.detectors.concurrent;
+  DetectPipeline pipeline(&decoder, &detectors, options.write_maps, lanes,
+                          options.overlap_decode ? kDetectPipelineDepth : 1, threaded);
   DetectProfile& prof = result.profile;
   const auto wall0 = Clock::now();
   char line[160];
   int k = 0;
-  while (const DecodedFrame* d = reader.Next()) {
+  while (const FrameSlot* slot = pipeline.Wait(k)) {
     if (Interrupted()) {
       result.interrupted = true;
       return result;
     }
+    const DecodedFrame* d = &slot->decoded;
     prof.decode_s += d->decode_s;
     prof.stabilize_s += d->stage.seconds;
     prof.cmo_s += d->cmo_s;
-    const auto t0 = Clock::now();
-    DetectorInput in{d->cmo, d->stage.applied ? &d->stage.detect_mask : nullptr};
-    in.frame = d->stage.applied ? &d->stage.frame : &d->frame;
-    in.index = k;  // footage has no clock: t_s stays 0
-    detectors.Step(in);
+    prof.filters_s += pipeline.SlowestLane(*slot);
     const auto t1 = Clock::now();
-    prof.filters_s += Seconds(t0, t1);
     for (int i = 0; i < detectors.size(); ++i) {
       const Detector& det = detectors.at(i);
       DetectAlgorithmStats& s = result.algorithms[static_cast<size_t>(i)];
-      eval::Estimate e = det.estimate();
+      eval::Estimate e = slot->estimates[static_cast<size_t>(i)];
       // Reported in the input frame's pixels, what a user overlays on the footage.
       if (d->stage.applied) ToRawFrame(d->stage.result.H_out_from_raw, &e.row, &e.col);
       const bool declared = e.statistic > det.threshold();
@@ -205,7 +353,7 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
         if (s.first_declared < 0) s.first_declared = k;
       }
       s.max_statistic = std::max(s.max_statistic, e.statistic);
-      s.filter_s += detectors.last_step_s(i);
+      s.filter_s += slot->step_s[static_cast<size_t>(i)];
       if (synthetic && Within2px(e.row, e.col, synthetic->TargetAt(k))) ++s.tracked_frames;
     }
     if (stabilized) {
@@ -231,13 +379,14 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
     if (options.write_maps) {
       WriteFloatMap(out, "cmo", k, detector::AsMat(d->cmo));
       for (int i = 0; i < detectors.size(); ++i) {
-        const ImageF map = detectors.at(i).OutputMap();
-        WriteFloatMap(out, detectors.at(i).name(), k, detector::AsMat(map));
+        WriteFloatMap(out, detectors.at(i).name(), k,
+                      detector::AsMat(slot->maps[static_cast<size_t>(i)]));
       }
     }
     prof.write_s += Seconds(t1, Clock::now());
     result.width = d->frame.width();
     result.height = d->frame.height();
+    pipeline.Release(k);
     ++k;
     progress.Update(k);
   }

@@ -128,14 +128,16 @@ void DetectorSet::Step(const Image8& cmo, const Image8* valid) {
   Step(in);
 }
 
+void DetectorSet::StepOne(int i, const DetectorInput& in) {
+  const auto t0 = std::chrono::steady_clock::now();
+  detectors_[static_cast<size_t>(i)]->Step(in);
+  last_step_s_[static_cast<size_t>(i)] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 void DetectorSet::Step(const DetectorInput& in) {
   ++steps_;
-  auto step_one = [&](int i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    detectors_[static_cast<size_t>(i)]->Step(in);
-    last_step_s_[static_cast<size_t>(i)] =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
+  auto step_one = [&](int i) { StepOne(i, in); };
   if (pool_) {
     // A detector's error (the external one's) ends the frame on the calling thread.
     std::vector<std::exception_ptr> errors(detectors_.size());

@@ -1,9 +1,9 @@
 #pragma once
 // The detector alone on footage (`daasim detect`): frames from a FrameSource → CMO →
-// DetectorSet → detections.csv (and maps). Decoding and CMO of frame k+1 overlap the
-// filters of frame k on a second thread, and the filters run side by side when the
-// DetectorSet is concurrent — the whole process then costs little more than its
-// slowest stage.
+// DetectorSet → detections.csv (and maps). Decoding and CMO run up to four frames ahead
+// on a thread of their own, and with DetectorSetConfig::concurrent each detector steps
+// through the frames on its own thread at its own pace (no per-frame barrier), so on two
+// cores the loop costs about its total work over two. Every mode writes the same bytes.
 
 #include <string>
 #include <vector>
@@ -27,7 +27,8 @@ struct DetectOptions {
   bool force = false;       // replace out_dir even if it holds files daasim did not write
   bool write_maps = false;  // maps/{cmo,<detector>}_NNNNNN.tiff
   bool quiet = false;       // no progress bar
-  // Decode and CMO the next frame on a second thread while the filters run.
+  // Decode and CMO ahead of the filters on a second thread. Without it, and without
+  // detectors.concurrent, everything runs on the calling thread.
   bool overlap_decode = true;
 };
 
@@ -41,7 +42,8 @@ struct DetectAlgorithmStats {
   double filter_s = 0;     // this filter's own time, summed over frames
 };
 
-// Seconds summed over frames per stage; wall_s is the whole loop.
+// Seconds summed over frames per stage; wall_s is the whole loop. filters_s counts, per
+// frame, the slowest detector thread (the sum of the detectors on one thread).
 struct DetectProfile {
   double decode_s = 0, stabilize_s = 0, cmo_s = 0, filters_s = 0, write_s = 0, wall_s = 0;
 };

@@ -149,7 +149,10 @@ class DetectorSet {
   // The same with the CMO output alone, frame index = the Step calls before this one.
   // `valid`: the frame's mask of valid pixels (Detector::Step), null when all are valid.
   void Step(const Image8& cmo, const Image8* valid = nullptr);
-  // Seconds detector i took on the last Step.
+  // Steps detector i alone. A caller that gives each detector a thread of its own (the
+  // detect pipeline) steps every detector from one thread, in frame order.
+  void StepOne(int i, const DetectorInput& in);
+  // Seconds detector i took on its last step.
   double last_step_s(int i) const { return last_step_s_[static_cast<size_t>(i)]; }
 
  private:
