@@ -65,7 +65,8 @@ TEST(DetectFootageTest, EveryThreadingModeWritesTheSameBytes) {
       for (const std::string& file : std::vector<std::string>{
                "detections.csv", "truth.csv", "motion.csv", "maps/viterbi_000000.tiff", last_map}) {
         ASSERT_TRUE(fs::exists(first / file)) << file;
-        EXPECT_EQ(testing::ReadFile(first / file), testing::ReadFile(fs::path(dir / mode.Name()) / file))
+        EXPECT_EQ(testing::ReadFile(first / file),
+                  testing::ReadFile(fs::path(dir / mode.Name()) / file))
             << mode.Name() << " " << file << " (" << frames << " frames)";
       }
     }
@@ -99,8 +100,7 @@ TEST(DetectFootageTest, AFrameThatCannotBeDecodedFailsTheRunInEveryMode) {
                       Options(mode, dir / "out"));
         ADD_FAILURE() << mode.Name() << ": no error for frame " << bad;
       } catch (const Error& e) {
-        EXPECT_NE(std::string(e.what()).find("cannot decode frame"), std::string::npos)
-            << e.what();
+        EXPECT_NE(std::string(e.what()).find("cannot decode frame"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find(std::to_string(bad)), std::string::npos) << e.what();
       }
       EXPECT_FALSE(fs::exists(dir / "out")) << mode.Name() << ": output left by a failed run";
@@ -119,8 +119,7 @@ TEST(DetectFootageTest, ADetectorThatFailsFailsTheRunInEveryMode) {
       DetectFootage(&seq, &seq, detector::LikelihoodTable::Default(), o);
       ADD_FAILURE() << mode.Name() << ": no error";
     } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("exited with status 5"), std::string::npos)
-          << e.what();
+      EXPECT_NE(std::string(e.what()).find("exited with status 5"), std::string::npos) << e.what();
     }
     EXPECT_FALSE(fs::exists(dir / "out")) << mode.Name();
   }
