@@ -7,4 +7,7 @@ daasim_add_module(core
 # libdeflate inflates PNG frames (src/png_gray.cc) ~3x faster than zlib; Debian libdeflate-dev.
 # GLOBAL: the tests and the fuzz target encode PNGs with it too.
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET GLOBAL libdeflate)
-target_link_libraries(daasim_core PRIVATE PkgConfig::LIBDEFLATE)
+# ISA-L (Debian libisal-dev) inflates them ~1.7x faster again; libdeflate still judges
+# every stream ISA-L does not inflate cleanly.
+pkg_check_modules(ISAL REQUIRED IMPORTED_TARGET libisal)
+target_link_libraries(daasim_core PRIVATE PkgConfig::LIBDEFLATE PkgConfig::ISAL)

@@ -1,7 +1,8 @@
 #pragma once
 // A fast decoder for the one PNG flavour daasim writes and monochrome footage mostly is:
-// non-interlaced, colour type 0 (grey), bit depth 8. libdeflate inflates the IDAT stream
-// about 3x faster than the zlib under cv::imread, and the decoder keeps its buffers, so a
+// non-interlaced, colour type 0 (grey), bit depth 8. ISA-L inflates the IDAT stream
+// about 5x faster than the zlib under cv::imread (libdeflate, 3x, decides every stream
+// ISA-L does not inflate cleanly), and the decoder keeps its buffers, so a
 // folder of frames decodes with no allocation per frame. Every other PNG (colour, palette,
 // alpha, 16-bit, other depths, interlaced) is "not handled": the caller decodes it some
 // other way (pipeline's FolderSource falls back to OpenCV).
@@ -15,6 +16,7 @@
 #include "daasim/core/image.h"
 
 struct libdeflate_decompressor;
+struct inflate_state;
 
 namespace daasim {
 
@@ -47,8 +49,9 @@ class PngGrayDecoder {
 
  private:
   libdeflate_decompressor* inflater_;
-  std::vector<uint8_t> file_;  // DecodeFile's bytes
-  std::vector<uint8_t> idat_;  // the IDAT chunks' data, concatenated
+  std::unique_ptr<inflate_state> isal_;  // ISA-L's inflate state (87 KB), kept across frames
+  std::vector<uint8_t> file_;            // DecodeFile's bytes
+  std::vector<uint8_t> idat_;            // the IDAT chunks' data, concatenated
   // Inflated scanlines (filter byte + width bytes each). Not a vector: resizing one
   // would zero up to 256 MiB that inflating overwrites anyway.
   std::unique_ptr<uint8_t[]> raw_;
