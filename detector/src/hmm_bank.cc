@@ -140,12 +140,27 @@ void SweepRow512(const float* src, const float* src_next, float* newest, const f
   *row_max = _mm512_reduce_max_ps(mx);
 }
 
+// B(Y) of one row. A gather costs most of this; CMO output is mostly dim (sky and noise
+// read 0..63), so 16 pixels that all do take their ratios from two in-register
+// permutes of the table's first 64 entries instead, the same floats.
 void LookupRow512(const uint8_t* y, const float* table, float* out, int w) {
+  const __m512 t0 = _mm512_loadu_ps(table), t1 = _mm512_loadu_ps(table + 16),
+               t2 = _mm512_loadu_ps(table + 32), t3 = _mm512_loadu_ps(table + 48);
+  const __m128i above_63 = _mm_set1_epi8(static_cast<char>(0xC0));
+  const __m512i bit5 = _mm512_set1_epi32(32);
   int c = 0;
   for (; c + 16 <= w; c += 16) {
-    const __m512i idx =
-        _mm512_maskz_cvtepu8_epi32(kAll, _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + c)));
-    _mm512_storeu_ps(out + c, _mm512_mask_i32gather_ps(_mm512_setzero_ps(), kAll, idx, table, 4));
+    const __m128i bytes = _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + c));
+    const __m512i idx = _mm512_maskz_cvtepu8_epi32(kAll, bytes);
+    __m512 b;
+    if (_mm_test_all_zeros(bytes, above_63)) {
+      const __m512 low = _mm512_permutex2var_ps(t0, idx, t1);   // entries 0..31
+      const __m512 high = _mm512_permutex2var_ps(t2, idx, t3);  // entries 32..63
+      b = _mm512_mask_blend_ps(_mm512_test_epi32_mask(idx, bit5), low, high);
+    } else {
+      b = _mm512_mask_i32gather_ps(_mm512_setzero_ps(), kAll, idx, table, 4);
+    }
+    _mm512_storeu_ps(out + c, b);
   }
   for (; c < w; ++c) out[c] = table[y[c]];
 }

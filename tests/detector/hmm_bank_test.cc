@@ -242,6 +242,47 @@ TEST(HmmBankTest, MatchesScalarReference) {
   }
 }
 
+// B(Y) is looked up in two ways (the AVX-512 sweep permutes the table in registers for
+// 16 pixels that all read 0..63, gathers otherwise): one frame from the uniform prior,
+// where the posterior is B itself up to the transition, holds every CMO value and both
+// kinds of 16-pixel block to the reference, with a table whose every bin differs.
+TEST(HmmBankTest, EveryCmoValueGetsItsOwnLikelihoodRatio) {
+  std::array<double, LikelihoodTable::kBins> ratios{};
+  for (int y = 0; y < LikelihoodTable::kBins; ++y) ratios[y] = 0.05 + 0.37 * y + 1e-3 * y * y;
+  const LikelihoodTable table(ratios);
+  const int w = 80, h = 12;  // five 16-pixel blocks a row
+  Image8 y(w, h, 0);
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const int i = r * w + c;
+      // Rows 0-3: 0..63 only; rows 4-7: every value; rows 8-11: dim blocks with one
+      // bright pixel each (the gather for that block).
+      y.at(r, c) = static_cast<uint8_t>(r < 4   ? i % 64
+                                        : r < 8 ? (7 * i) % 256
+                                                : (c % 16 == 5 ? 64 + r : i % 61));
+    }
+  }
+  for (const int radius : {1, 2, 3}) {
+    HmmConfig config;
+    config.patch_radius = radius;
+    HmmBank bank(config, table);
+    HmmBankReference ref(config, table);
+    for (int k = 0; k < 3; ++k) {
+      bank.Step(y);
+      ref.Step(y);
+      for (int f = 0; f < kHmmNumFilters; ++f) {
+        const ImageF& p = bank.posterior(f);
+        const ImageT<double>& q = ref.posterior(f);
+        for (size_t i = 0; i < q.size(); ++i) {
+          ASSERT_NEAR(p.data()[i], q.data()[i], 2e-5 * q.data()[i] + 1e-12)
+              << "R" << radius << " frame " << k << " filter " << f << " pixel " << i << " (CMO "
+              << int{y.data()[i]} << ")";
+        }
+      }
+    }
+  }
+}
+
 // The strips' partial results are combined in row order (N_k from the row sums), so any
 // thread count gives the same bits: eval and the shipped studies may run either.
 TEST(HmmBankTest, ThreadCountsGiveIdenticalOutput) {
