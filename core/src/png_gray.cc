@@ -4,6 +4,10 @@
 #include <libdeflate.h>
 #include <sys/stat.h>
 
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -55,9 +59,30 @@ void Unfilter(int filter, const uint8_t* in, const uint8_t* prev, int width, uin
       std::memcpy(out, in, width);
       break;
     case 1: {
-      // A prefix sum: each byte waits for its left neighbour (~0.3 ns/byte).
+      // A prefix sum (mod 256). Byte by byte each waits for its left neighbour; 16 at a
+      // time it is four shifted adds and the carry of the block before.
+      int i = 0;
       uint8_t left = 0;
-      for (int i = 0; i < width; ++i) out[i] = left = static_cast<uint8_t>(in[i] + left);
+#if defined(__SSE2__)
+      __m128i carry = _mm_setzero_si128();
+      for (; i + 16 <= width; i += 16) {
+        __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(in + i));
+        x = _mm_add_epi8(x, _mm_slli_si128(x, 1));
+        x = _mm_add_epi8(x, _mm_slli_si128(x, 2));
+        x = _mm_add_epi8(x, _mm_slli_si128(x, 4));
+        x = _mm_add_epi8(x, _mm_slli_si128(x, 8));
+        x = _mm_add_epi8(x, carry);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), x);
+#if defined(__SSSE3__)
+        carry = _mm_shuffle_epi8(x, _mm_set1_epi8(15));  // byte 15 everywhere
+#else
+        const __m128i last = _mm_srli_si128(x, 15);
+        carry = _mm_shuffle_epi32(_mm_shufflelo_epi16(_mm_unpacklo_epi8(last, last), 0), 0);
+#endif
+      }
+      if (i > 0) left = out[i - 1];
+#endif
+      for (; i < width; ++i) out[i] = left = static_cast<uint8_t>(in[i] + left);
       break;
     }
     case 2:

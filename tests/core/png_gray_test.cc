@@ -63,7 +63,9 @@ TEST(PngGrayTest, EachFilterTypeAndAMixDecodeToTheSource) {
 }
 
 TEST(PngGrayTest, ThinAndOddSizes) {
-  const int sizes[][2] = {{1, 1}, {1, 17}, {17, 1}, {3, 5}, {255, 2}, {2, 255}, {1001, 3}};
+  // Widths at and around the 16-byte blocks of the Sub filter's prefix sum too.
+  const int sizes[][2] = {{1, 1},    {1, 17}, {17, 1}, {3, 5},  {255, 2}, {2, 255},
+                          {1001, 3}, {15, 4}, {16, 4}, {32, 3}, {33, 2}};
   for (const auto& s : sizes) {
     for (int f = 0; f <= 4; ++f) {
       const Image8 src = RandomImage(s[0], s[1], 10 * f + s[0]);
