@@ -81,10 +81,8 @@ function(daasim_test_compile_settings target)
   endif()
 endfunction()
 
-# COST: ctest starts tests of higher cost first; give it to a binary whose tests take tens
-# of seconds, so that on a fresh build (no timing history) they do not run last, alone.
 function(daasim_add_test name)
-  cmake_parse_arguments(ARG "" "COST" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
   if(DAASIM_TEST_PCH AND NOT TARGET daasim_test_pch)
     add_library(daasim_test_pch OBJECT ${PROJECT_SOURCE_DIR}/tests/test_pch.cc)
     daasim_test_compile_settings(daasim_test_pch)
@@ -101,12 +99,7 @@ function(daasim_add_test name)
   if(NOT labels)
     set(labels unit)
   endif()
-  set(cost 0)
-  if(ARG_COST)
-    set(cost ${ARG_COST})
-  endif()
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" COST ${cost} TIMEOUT 600
-                       DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 endfunction()
 
 # daasim_add_bench(NAME SOURCES ... DEPS ...): one Google Benchmark program in bench/.

@@ -19,5 +19,4 @@ daasim_add_binary_test(sweep_command_test DEPS daasim::study nlohmann_json::nloh
 if(DAASIM_WITH_MPI AND MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
   target_compile_definitions(sweep_command_test PRIVATE DAASIM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
-# 20-50 s each: started first.
-daasim_add_binary_test(shipped_studies_test LABELS e2e COST 1000)
+daasim_add_binary_test(shipped_studies_test LABELS e2e)
