@@ -318,7 +318,6 @@ int WarpHomographyGeneral(const Image8& src, const Eigen::Matrix3d& H, Image8* o
   // The map is evaluated exactly every kRun pixels and linearly in between: its bend over
   // a run is ~ theta / f * kRun^2 / 4 px for a rotation theta (0.01 px at 0.01 rad, ~10 px).
   constexpr int kRun = 64;
-  const auto map = [&](double u, double v, double* x, double* y) { MapPoint(H, u, v, x, y); };
   // Positions beyond this (px) take the exact per-pixel path (no fixed-point overflow).
   const double limit = 4.0 * (w + h) + 1024;
   int invalid = 0;
@@ -328,7 +327,7 @@ int WarpHomographyGeneral(const Image8& src, const Eigen::Matrix3d& H, Image8* o
     uint8_t* m = valid->row(r);
     for (int c = c_lo; c < c_hi; ++c) {
       double x, y;
-      map(c, r, &x, &y);
+      MapPoint(H, c, r, &x, &y);
       o[c] = SampleClamped(src, x, y);
       const bool in = Inside(x, w) && Inside(y, h);
       m[c] = in ? 255 : 0;
@@ -339,11 +338,11 @@ int WarpHomographyGeneral(const Image8& src, const Eigen::Matrix3d& H, Image8* o
     uint8_t* o = out->row(r);
     std::fill(valid->row(r), valid->row(r) + w, uint8_t{255});
     double sx1, sy1;
-    map(0, r, &sx1, &sy1);
+    MapPoint(H, 0, r, &sx1, &sy1);
     for (int c0 = 0; c0 < w; c0 += kRun) {
       const int n = std::min(kRun, w - c0);
       const double sx0 = sx1, sy0 = sy1;
-      map(c0 + kRun, r, &sx1, &sy1);
+      MapPoint(H, c0 + kRun, r, &sx1, &sy1);
       if (!(std::abs(sx0) < limit && std::abs(sy0) < limit && std::abs(sx1) < limit &&
             std::abs(sy1) < limit)) {
         exact(r, c0, c0 + n);
@@ -660,12 +659,10 @@ bool TakesTwoPass(const Eigen::Matrix3d& H, int w, int h) {
 // The valid pixels of output row v, [lo, hi) (exact: the preimage of the frame is convex,
 // so they are one interval; its ends are solved from the linear inequalities in u and
 // then checked against the per-pixel test, Inside, with the same map).
-template <class Map>
-void ValidInterval(const Eigen::Matrix3d& H, int w, int h, int v, const Map& map, int* lo,
-                   int* hi) {
+void ValidInterval(const Eigen::Matrix3d& H, int w, int h, int v, int* lo, int* hi) {
   const auto in = [&](int c) {
     double x, y;
-    map(c, v, &x, &y);
+    MapPoint(H, c, v, &x, &y);
     return Inside(x, w) && Inside(y, h);
   };
   // D(u) > 0 over the row: p + q * u >= 0 for each of the four edges.
@@ -733,7 +730,6 @@ void ValidInterval(const Eigen::Matrix3d& H, int w, int h, int v, const Map& map
 template <bool kSimd>
 int WarpHomographyTwoPass(const Image8& src, const Eigen::Matrix3d& H, Image8* out, Image8* valid) {
   const int w = src.width(), h = src.height();
-  const auto map = [&](double u, double v, double* x, double* y) { MapPoint(H, u, v, x, y); };
   // Blocks of 64 (the last one ending at w, overlapping its neighbour); a frame narrower
   // than a block is one short block.
   const int nb = w >= kBlock ? (w + kBlock - 1) / kBlock : 1;
@@ -794,7 +790,7 @@ int WarpHomographyTwoPass(const Image8& src, const Eigen::Matrix3d& H, Image8* o
     uint8_t* o = out->row(v);
     for (int i = 0; i < nb; ++i) HorizontalBlock<kSimd>(I, w, block_at(i), n, Lb[i], Eb[i], o);
     int lo, hi;
-    ValidInterval(H, w, h, v, map, &lo, &hi);
+    ValidInterval(H, w, h, v, &lo, &hi);
     uint8_t* m = valid->row(v);
     std::fill(m, m + lo, uint8_t{0});
     std::fill(m + lo, m + hi, uint8_t{255});

@@ -23,7 +23,8 @@ int WarpTranslate(const Image8& src, double tx, double ty, Image8* out, Image8* 
 // contiguous loads. The position is exact; the value differs from 2-D bilinear only in
 // that the two columns are sampled on the line, |beta| * (x0 - X) off the bilinear's row:
 // within 1 DN on natural texture, ≈ 2-3 DN at most on uniform noise (the worst case,
-// measured: warp_test TwoPassStaysCloseToBilinear, TwoPassLastBlockOfAnyWidth...). Pixels outside
+// measured: warp_test TwoPassStaysCloseToBilinear and
+// TwoPassLastBlockOfAnyWidthIsAsCloseAsTheOthers). Pixels outside
 // the frame: above or below, the edge row at the clamped column; left or right, the edge column
 // where the row's preimage line leaves the frame (both continuous at the valid boundary). The valid
 // mask is exact (one interval per row, solved from H). Any other H: one pass of 2-D
