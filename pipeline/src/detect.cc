@@ -87,25 +87,40 @@ struct FrameSlot {
   std::vector<ImageF> maps;               // per detector, with --maps only
 };
 
+// Frames stage 1 may run ahead of the detectors: enough to ride out one slow frame.
+constexpr int kDetectPipelineDepth = 4;
+
+// Which detectors share a thread: each its own when side by side, else all on one.
+std::vector<std::vector<int>> DetectorLanes(const DetectOptions& options, int detectors) {
+  std::vector<std::vector<int>> lanes;
+  if (options.detectors.concurrent) {
+    for (int i = 0; i < detectors; ++i) lanes.push_back({i});
+  } else {
+    lanes.emplace_back();
+    for (int i = 0; i < detectors; ++i) lanes.back().push_back(i);
+  }
+  return lanes;
+}
+
 // Runs stage 1 and the detectors over frames 0, 1, ... and hands each frame to the
 // caller once every detector has stepped it.
 //
-// Threaded: one thread decodes up to `depth` frames ahead, and each lane (a group of
-// detectors) steps its detectors over the frames on a thread of its own, at its own pace.
-// Nothing waits for the slowest stage frame by frame, so on two cores the loop costs
-// about its total work over two rather than the sum of its per-frame maxima. Each
+// Threaded (options.overlap_decode or options.detectors.concurrent): one thread decodes
+// up to kDetectPipelineDepth frames ahead (one without overlap_decode), and each lane
+// (DetectorLanes) steps its detectors over the frames on a thread of its own, at its own
+// pace. Nothing waits for the slowest stage frame by frame, so on two cores the loop
+// costs about its total work over two rather than the sum of its per-frame maxima. Each
 // detector sees every frame in order from one thread, so the results are those of the
 // serial loop. Not threaded: everything on the caller's thread, one frame at a time.
 class DetectPipeline {
  public:
-  DetectPipeline(FrameDecoder* decoder, DetectorSet* detectors, bool write_maps,
-                 std::vector<std::vector<int>> lanes, int depth, bool threaded)
+  DetectPipeline(FrameDecoder* decoder, DetectorSet* detectors, const DetectOptions& options)
       : decoder_(decoder),
         detectors_(detectors),
-        write_maps_(write_maps),
-        lanes_(std::move(lanes)),
-        threaded_(threaded),
-        slots_(static_cast<size_t>(threaded ? depth : 1)) {
+        write_maps_(options.write_maps),
+        lanes_(DetectorLanes(options, detectors->size())),
+        threaded_(options.overlap_decode || options.detectors.concurrent),
+        slots_(static_cast<size_t>(options.overlap_decode ? kDetectPipelineDepth : 1)) {
     for (FrameSlot& s : slots_) {
       s.estimates.resize(static_cast<size_t>(detectors_->size()));
       s.step_s.resize(static_cast<size_t>(detectors_->size()));
@@ -264,21 +279,6 @@ class DetectPipeline {
   long error_frame_ = -1;
 };
 
-// Frames stage 1 may run ahead of the detectors: enough to ride out one slow frame.
-constexpr int kDetectPipelineDepth = 4;
-
-// Which detectors share a thread: each its own when side by side, else all on one.
-std::vector<std::vector<int>> DetectorLanes(const DetectOptions& options, int detectors) {
-  std::vector<std::vector<int>> lanes;
-  if (options.detectors.concurrent) {
-    for (int i = 0; i < detectors; ++i) lanes.push_back({i});
-  } else {
-    lanes.emplace_back();
-    for (int i = 0; i < detectors; ++i) lanes.back().push_back(i);
-  }
-  return lanes;
-}
-
 }  // namespace
 
 DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthetic,
@@ -319,10 +319,7 @@ DetectResult DetectFootage(FrameSource* source, const SyntheticSequence* synthet
 
   ProgressBar progress("detect", source->FrameCount(), ProgressBar::ShouldShow(options.quiet));
   FrameDecoder decoder(source, options.cmo, options.stabilization);
-  const std::vector<std::vector<int>> lanes = DetectorLanes(options, detectors.size());
-  const bool threaded = options.overlap_decode || options.detectors.concurrent;
-  DetectPipeline pipeline(&decoder, &detectors, options.write_maps, lanes,
-                          options.overlap_decode ? kDetectPipelineDepth : 1, threaded);
+  DetectPipeline pipeline(&decoder, &detectors, options);
   DetectProfile& prof = result.profile;
   const auto wall0 = Clock::now();
   char line[160];

@@ -137,13 +137,12 @@ void DetectorSet::StepOne(int i, const DetectorInput& in) {
 
 void DetectorSet::Step(const DetectorInput& in) {
   ++steps_;
-  auto step_one = [&](int i) { StepOne(i, in); };
   if (pool_) {
     // A detector's error (the external one's) ends the frame on the calling thread.
     std::vector<std::exception_ptr> errors(detectors_.size());
     pool_->ParallelForEach(size(), [&](int i) {
       try {
-        step_one(i);
+        StepOne(i, in);
       } catch (...) {
         errors[static_cast<size_t>(i)] = std::current_exception();
       }
@@ -152,7 +151,7 @@ void DetectorSet::Step(const DetectorInput& in) {
       if (e) std::rethrow_exception(e);
     }
   } else {
-    for (int i = 0; i < size(); ++i) step_one(i);
+    for (int i = 0; i < size(); ++i) StepOne(i, in);
   }
 }
 
