@@ -73,12 +73,9 @@ void Unfilter(int filter, const uint8_t* in, const uint8_t* prev, int width, uin
         x = _mm_add_epi8(x, _mm_slli_si128(x, 8));
         x = _mm_add_epi8(x, carry);
         _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), x);
-#if defined(__SSSE3__)
-        carry = _mm_shuffle_epi8(x, _mm_set1_epi8(15));  // byte 15 everywhere
-#else
+        // Byte 15 everywhere (SSE2 has no byte shuffle).
         const __m128i last = _mm_srli_si128(x, 15);
         carry = _mm_shuffle_epi32(_mm_shufflelo_epi16(_mm_unpacklo_epi8(last, last), 0), 0);
-#endif
       }
       if (i > 0) left = out[i - 1];
 #endif

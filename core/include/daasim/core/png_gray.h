@@ -1,11 +1,11 @@
 #pragma once
 // A fast decoder for the one PNG flavour daasim writes and monochrome footage mostly is:
 // non-interlaced, colour type 0 (grey), bit depth 8. ISA-L inflates the IDAT stream
-// about 5x faster than the zlib under cv::imread (libdeflate, 3x, decides every stream
-// ISA-L does not inflate cleanly), and the decoder keeps its buffers, so a
-// folder of frames decodes with no allocation per frame. Every other PNG (colour, palette,
-// alpha, 16-bit, other depths, interlaced) is "not handled": the caller decodes it some
-// other way (pipeline's FolderSource falls back to OpenCV).
+// (libdeflate decides every stream ISA-L does not inflate cleanly), a noisy 1024x768
+// frame decodes ~4.5x faster than with cv::imread (docs/performance.md), and the decoder
+// keeps its buffers, so a folder of frames decodes with no allocation per frame. Every other PNG
+// (colour, palette, alpha, 16-bit, other depths, interlaced) is "not handled": the caller decodes
+// it some other way (pipeline's FolderSource falls back to OpenCV).
 
 #include <cstddef>
 #include <cstdint>
