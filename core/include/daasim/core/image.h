@@ -1,13 +1,16 @@
 #pragma once
 // Image: a dense, row-major, single-channel image that owns its pixels. Row 0 is the
 // top of the picture; (row, col) = (v, u) in camera terms. Modules that use OpenCV wrap
-// it without copying (detector/cv_interop.h).
+// it without copying (detector/cv_interop.h). Large images start at staggered offsets
+// within a page (staggered_allocator.h), so kernels that walk several in lockstep do not
+// find them all in the same cache sets.
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "daasim/core/error.h"
+#include "daasim/core/staggered_allocator.h"
 
 namespace daasim {
 
@@ -51,7 +54,7 @@ class ImageT {
 
  private:
   int width_ = 0, height_ = 0;
-  std::vector<T> data_;
+  std::vector<T, StaggeredAllocator<T>> data_;
 };
 
 using Image8 = ImageT<uint8_t>;

@@ -1,0 +1,55 @@
+#pragma once
+// The allocator of large image buffers: each starts at its own offset within a 4 KB page.
+//
+// glibc places every large block 16 bytes past a page boundary (it maps them with mmap), so
+// images allocated side by side — the Viterbi filter's four cells and D_max, the HMM bank's
+// four states — would share their offset within a page. A kernel that walks them in
+// lockstep then finds the same column of each in the same L1 cache set (the set is chosen
+// by the address bits below 4 KB) and its loads alias the stores to the others. Measured
+// (docs/performance.md): the Viterbi step took 0.85–1.2 ms or 0.5 ms at 1024×768 from run
+// to run, depending on where the heap happened to put its images. Consecutive blocks here
+// step through the page by 39 cache lines (4096 / φ rounded to an odd count of lines), which
+// spreads any run of them evenly over it; every block stays 64-byte aligned.
+
+#include <cstddef>
+#include <memory>
+
+namespace daasim {
+
+// Blocks below this size come from the ordinary allocator: the alignment costs up to two
+// pages per block, and small images are not where the time goes.
+inline constexpr size_t kStaggerMinBytes = size_t{64} << 10;
+
+// `bytes` at the next staggered offset (a multiple of 64 below 4096). Throws
+// std::bad_alloc like operator new.
+void* AllocateStaggered(size_t bytes);
+// Frees a block from AllocateStaggered.
+void FreeStaggered(void* block) noexcept;
+// The offset within its page of the block the next call of AllocateStaggered returns (tests).
+size_t NextStaggerOffset();
+
+template <class T>
+struct StaggeredAllocator {
+  using value_type = T;
+  StaggeredAllocator() = default;
+  template <class U>
+  StaggeredAllocator(const StaggeredAllocator<U>&) noexcept {}
+
+  // std::vector keeps n * sizeof(T) below PTRDIFF_MAX, so the product cannot wrap.
+  T* allocate(size_t n) {
+    if (n * sizeof(T) < kStaggerMinBytes) return std::allocator<T>().allocate(n);
+    return static_cast<T*>(AllocateStaggered(n * sizeof(T)));
+  }
+  // The standard hands back the n that allocate was given, so the size test agrees.
+  void deallocate(T* p, size_t n) noexcept {
+    if (n * sizeof(T) < kStaggerMinBytes) {
+      std::allocator<T>().deallocate(p, n);
+    } else {
+      FreeStaggered(p);
+    }
+  }
+  friend bool operator==(const StaggeredAllocator&, const StaggeredAllocator&) { return true; }
+  friend bool operator!=(const StaggeredAllocator&, const StaggeredAllocator&) { return false; }
+};
+
+}  // namespace daasim

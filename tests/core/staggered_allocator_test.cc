@@ -1,0 +1,83 @@
+#include "daasim/core/staggered_allocator.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "daasim/core/image.h"
+
+namespace daasim {
+namespace {
+
+size_t PageOffset(const void* p) { return reinterpret_cast<uintptr_t>(p) % 4096; }
+
+// Distance between two offsets within a page, around the page (4032 and 0 are 64 apart).
+size_t CircularDistance(size_t a, size_t b) {
+  const size_t d = a > b ? a - b : b - a;
+  return std::min(d, 4096 - d);
+}
+
+// The five images the Viterbi filter walks in lockstep (four cells and D_max), allocated
+// one after the other as it does: each at its own offset, far enough apart that the same
+// column of two never shares an L1 set or a 4 KB alias.
+TEST(StaggeredAllocatorTest, ConsecutiveImagesStartAtSpreadOffsets) {
+  std::array<ImageT<uint16_t>, 5> images;
+  for (auto& im : images) im.Resize(1024, 768);
+  for (size_t i = 0; i < images.size(); ++i) {
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(images[i].data()) % 64, 0u) << i;
+    for (size_t j = 0; j < i; ++j) {
+      EXPECT_GE(CircularDistance(PageOffset(images[i].data()), PageOffset(images[j].data())), 640u)
+          << "images " << j << " and " << i;
+    }
+  }
+}
+
+TEST(StaggeredAllocatorTest, SixtyFourBlocksUseEverySixtyFourByteOffset) {
+  std::vector<void*> blocks;
+  std::vector<bool> seen(64, false);
+  for (int i = 0; i < 64; ++i) {
+    const size_t expected = NextStaggerOffset();
+    blocks.push_back(AllocateStaggered(kStaggerMinBytes));
+    const size_t offset = PageOffset(blocks.back());
+    EXPECT_EQ(offset, expected);
+    ASSERT_EQ(offset % 64, 0u);
+    EXPECT_FALSE(seen[offset / 64]) << "offset " << offset << " twice";
+    seen[offset / 64] = true;
+  }
+  for (void* b : blocks) FreeStaggered(b);
+}
+
+// Whole blocks are usable (ASan checks the bounds) and freed with the matching delete.
+TEST(StaggeredAllocatorTest, BlocksAreWritableEndToEndAndFreed) {
+  for (const size_t bytes : {kStaggerMinBytes, kStaggerMinBytes + 1, size_t{3} << 20}) {
+    for (int i = 0; i < 3; ++i) {
+      auto* p = static_cast<unsigned char*>(AllocateStaggered(bytes));
+      p[0] = 1;
+      p[bytes - 1] = 2;
+      EXPECT_EQ(p[0] + p[bytes - 1], 3);
+      FreeStaggered(p);
+    }
+  }
+  FreeStaggered(nullptr);
+}
+
+// Images behave as before on both sides of the size threshold: copies, moves, resizes.
+TEST(StaggeredAllocatorTest, ImagesCopyMoveAndResizeAcrossTheThreshold) {
+  ImageT<float> small(8, 8, 1.5f), large(512, 512, 2.5f);
+  ImageT<float> copy = large;
+  EXPECT_EQ(copy, large);
+  ImageT<float> moved = std::move(copy);
+  EXPECT_EQ(moved, large);
+  moved.Resize(8, 8, 1.5f);  // shrinks in place
+  EXPECT_EQ(moved, small);
+  small.Resize(512, 512, 2.5f);  // grows past the threshold
+  EXPECT_EQ(small, large);
+  std::swap(small, moved);
+  EXPECT_EQ(moved.width(), 512);
+}
+
+}  // namespace
+}  // namespace daasim
