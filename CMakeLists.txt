@@ -41,6 +41,7 @@ if(DAASIM_WITH_MPI)
 endif()
 
 add_subdirectory(core)
+add_subdirectory(media)
 add_subdirectory(sim)
 add_subdirectory(airspace)
 add_subdirectory(render)

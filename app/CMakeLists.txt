@@ -6,7 +6,7 @@ daasim_add_module(app
           src/sweep_command.cc src/report_command.cc src/fit_sensor_command.cc
           src/export_command.cc src/score_command.cc
   DEPS daasim::study daasim::pipeline daasim::core daasim::detector daasim::sim daasim::render daasim::eval
-       daasim::scenarios ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+       daasim::scenarios daasim::media opencv_core nlohmann_json::nlohmann_json)
 target_include_directories(daasim_app PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 add_executable(daasim src/main.cc)

@@ -18,5 +18,6 @@ daasim_add_module(pipeline
           src/detect.cc src/plots.cc src/float_map.cc
           src/stabilization_stats.cc src/daa_loop.cc src/parametric_tier.cc
   DEPS daasim::core daasim::sim daasim::render daasim::detector daasim::eval
-       daasim::scenarios daasim::stabilize daasim::track daasim::daa daasim::surrogate daasim::groundtruth ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+       daasim::scenarios daasim::stabilize daasim::track daasim::daa daasim::surrogate daasim::groundtruth daasim::media opencv_core opencv_imgproc
+       nlohmann_json::nlohmann_json)
 target_include_directories(daasim_pipeline PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

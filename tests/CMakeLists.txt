@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(media)
 add_subdirectory(detector)
 add_subdirectory(stabilize)
 add_subdirectory(sim)

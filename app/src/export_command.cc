@@ -5,7 +5,6 @@
 
 #include <cstdio>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
@@ -15,6 +14,7 @@
 #include "daasim/core/output_dir.h"
 #include "daasim/core/progress.h"
 #include "daasim/detector/cv_interop.h"
+#include "daasim/media/codecs.h"
 #include "daasim/pipeline/frame_maker.h"
 #include "daasim/pipeline/groundtruth.h"
 #include "daasim/render/model.h"
@@ -109,7 +109,7 @@ int ExportCommand(const std::vector<std::string>& args) {
       entry.frame = f;
       const std::string path = out.Path("frames/" + pipeline::FrameImageName(f));
       // The same call as `daasim run --frames-png`: the same bytes.
-      if (!cv::imwrite(path, detector::AsMat(image)))
+      if (!media::WriteImage(path, detector::AsMat(image)))
         throw Error("cannot write PNG frame", "", path);
       truth_writer.WriteRow(t);
       gt.entries.push_back(entry);

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "daasim/app/cli.h"
 #include "daasim/app/commands.h"
@@ -11,6 +10,7 @@
 #include "daasim/core/files.h"
 #include "daasim/detector/cv_interop.h"
 #include "daasim/eval/metrics.h"
+#include "daasim/media/codecs.h"
 #include "daasim/pipeline/frame_maker.h"
 #include "daasim/pipeline/json_file.h"
 #include "daasim/pipeline/run.h"
@@ -272,7 +272,7 @@ int RenderCommand(const std::vector<std::string>& args) {
   Image8 image;
   for (int k = 0; k <= frame; ++k) maker.Make(k, &truth, k == frame ? &image : nullptr, nullptr);
   std::vector<uint8_t> png;
-  if (!cv::imencode(".png", detector::AsMat(image), png)) throw Error("cannot encode PNG", "", out);
+  if (!media::EncodePng(detector::AsMat(image), &png)) throw Error("cannot encode PNG", "", out);
   WriteFileAtomically(out, std::string(png.begin(), png.end()));
   std::printf(
       "daasim render: frame %d (t = %.2f s, range %.0f m, intruder at u %.1f v %.1f px) -> %s\n",

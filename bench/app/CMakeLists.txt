@@ -1,6 +1,6 @@
 daasim_add_bench(loop_bench SOURCES loop_bench.cc DEPS daasim::pipeline)
 daasim_add_bench(sweep_bench SOURCES sweep_bench.cc DEPS daasim::study)
-daasim_add_bench(detect_bench SOURCES detect_bench.cc DEPS daasim::pipeline)
+daasim_add_bench(detect_bench SOURCES detect_bench.cc DEPS daasim::pipeline opencv_imgcodecs)
 daasim_add_bench(daa_bench SOURCES daa_bench.cc DEPS daasim::pipeline)
 target_compile_definitions(daa_bench PRIVATE DAASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 daasim_add_bench(aot_bench SOURCES aot_bench.cc DEPS daasim::pipeline)

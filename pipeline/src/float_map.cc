@@ -1,9 +1,9 @@
 #include "daasim/pipeline/float_map.h"
 
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 
 #include "daasim/core/error.h"
+#include "daasim/media/codecs.h"
 
 namespace daasim::pipeline {
 
@@ -14,7 +14,7 @@ void WriteFloatMap(const StagedOutputDir& out, const std::string& name, int fram
   cv::Mat f;
   map.convertTo(f, CV_32F);
   const std::string path = out.Path(file);
-  if (!cv::imwrite(path, f)) throw Error("cannot write TIFF map", "", path);
+  if (!media::WriteImage(path, f)) throw Error("cannot write TIFF map", "", path);
 }
 
 }  // namespace daasim::pipeline

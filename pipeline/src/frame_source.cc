@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <optional>
 #include <vector>
 
 #include "daasim/core/error.h"
 #include "daasim/core/png_gray.h"
+#include "daasim/media/codecs.h"
 
 namespace daasim::pipeline {
 namespace fs = std::filesystem;
@@ -91,8 +90,8 @@ class FolderSource : public FrameSource {
     const fs::path& file = files_[next_++];
     current_ = file.string();
     // 8-bit grey PNG (what daasim writes) decodes ~2.5x faster without OpenCV; any other
-    // PNG flavour, and the other formats, go through cv::imread as before. A grey PNG the
-    // fast path finds broken is still given to libpng, which tolerates more (a malformed
+    // PNG flavour, and the other formats, go through cv::imread (media/codecs.h) as before. A grey
+    // PNG the fast path finds broken is still given to libpng, which tolerates more (a malformed
     // IEND, chunks after the image data): only when it refuses too is the file an error,
     // named by the fast path's more precise reason.
     std::optional<Error> broken;
@@ -109,7 +108,7 @@ class FolderSource : public FrameSource {
     cv::Mat m;
     std::string refused;  // imread's own size check (CV_IO_MAX_IMAGE_PIXELS) throws
     try {
-      m = cv::imread(current_, cv::IMREAD_ANYDEPTH | cv::IMREAD_ANYCOLOR);
+      m = media::ReadImage(current_);
     } catch (const cv::Exception& e) {
       refused = e.err;
     }
@@ -136,11 +135,8 @@ class FolderSource : public FrameSource {
 
 class VideoSource : public FrameSource {
  public:
-  explicit VideoSource(const std::string& path) : path_(path) {
-    // FFmpeg only: it reads every common format, and the other back ends (GStreamer)
-    // print pages of noise for a file they cannot open.
-    cap_.open(path, cv::CAP_FFMPEG);
-    if (!cap_.isOpened()) {
+  explicit VideoSource(const std::string& path) : path_(path), video_(media::OpenVideo(path)) {
+    if (video_ == nullptr) {
       throw Error(
           "cannot open as a video (expected a video file OpenCV can read, or a folder "
           "of frames)",
@@ -148,7 +144,7 @@ class VideoSource : public FrameSource {
     }
   }
   bool Next(Image8* frame) override {
-    if (!cap_.read(mat_) || mat_.empty()) return false;
+    if (!video_->Read(&mat_)) return false;
     ++index_;
     const std::string where = CurrentName();
     ToGray8(mat_, where, frame);
@@ -160,7 +156,7 @@ class VideoSource : public FrameSource {
 
  private:
   std::string path_;
-  cv::VideoCapture cap_;
+  std::unique_ptr<media::VideoReader> video_;
   cv::Mat mat_;
   int index_ = 0;
   SizeGuard guard_;

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "daasim/core/error.h"
@@ -97,9 +96,9 @@ RunOutputs::RunOutputs(const scenarios::ScenarioConfig& config, const std::strin
   }
   if (settings_.video) {
     const std::string path = dir_.Path("video.mp4");
-    video_.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
-                config.sim.frame_rate_hz, cv::Size(intrinsics.width, intrinsics.height), true);
-    if (!video_.isOpened()) throw Error("cannot open the video writer (FFmpeg mp4v)", "", path);
+    video_ = media::CreateVideo(path, "mp4v", config.sim.frame_rate_hz, intrinsics.width,
+                                intrinsics.height);
+    if (video_ == nullptr) throw Error("cannot open the video writer (FFmpeg mp4v)", "", path);
   }
 }
 
@@ -131,12 +130,12 @@ void RunOutputs::WriteFrame(const FrameRecord& r, const Image8& image, const Ima
   }
   if (settings_.video) {
     DrawOverlay(image, r, &overlay_);
-    video_.write(overlay_);
+    video_->Write(overlay_);
   }
   if (settings_.frames_png) {
     char file[64];
     std::snprintf(file, sizeof(file), "frames/frame_%06d.png", t.frame);
-    if (!cv::imwrite(dir_.Path(file), detector::AsMat(image))) {
+    if (!media::WriteImage(dir_.Path(file), detector::AsMat(image))) {
       throw Error("cannot write PNG frame", "", dir_.Path(file));
     }
   }
@@ -173,7 +172,7 @@ std::string RunOutputs::Commit(const nlohmann::ordered_json& summary) {
   if (!truth_file_ || !detections_file_ || (config_.daa.enabled && !tracks_file_) || !objects_ok) {
     throw Error("write failed (disk full?)", "", dir_.Path(""));
   }
-  if (video_.isOpened()) video_.release();
+  video_.reset();  // writes the trailer
   WriteFileAtomically(dir_.Path("summary.json"), summary.dump(2) + "\n");
   if (settings_.plots) MakeRunPlots(dir_.Path(""));
   dir_.Commit();

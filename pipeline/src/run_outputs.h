@@ -6,12 +6,12 @@
 #include <fstream>
 #include <memory>
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 #include <optional>
 #include <string>
 
 #include "daasim/core/image.h"
 #include "daasim/core/output_dir.h"
+#include "daasim/media/codecs.h"
 #include "daasim/pipeline/detector_set.h"
 #include "daasim/pipeline/run.h"
 #include "daasim/scenarios/scenario.h"
@@ -47,7 +47,7 @@ class RunOutputs {
   std::ofstream objects_file_;  // open when the scene has more objects than the intruder
   std::string objects_rows_;
   sim::TruthCsvWriter truth_writer_;
-  cv::VideoWriter video_;
+  std::unique_ptr<media::VideoWriter> video_;
   cv::Mat overlay_;
 };
 

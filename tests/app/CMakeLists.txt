@@ -9,7 +9,7 @@ function(daasim_add_binary_test name)
   target_compile_definitions(${name} PRIVATE DAASIM_EXE="$<TARGET_FILE:daasim>")
 endfunction()
 
-daasim_add_binary_test(detect_command_test DEPS daasim::app)
+daasim_add_binary_test(detect_command_test DEPS daasim::app ${OpenCV_LIBS})
 daasim_add_binary_test(output_dir_test)
 daasim_add_binary_test(main_test)
 daasim_add_binary_test(run_command_test DEPS daasim::app nlohmann_json::nlohmann_json LABELS e2e)

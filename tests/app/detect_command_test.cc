@@ -111,6 +111,44 @@ TEST(DetectCommandTest, FolderInputRuns) {
   EXPECT_EQ(ReadCsv(dir / "out/detections.csv").size(), 1u + 2 * 4);
 }
 
+// OpenCV's image and video codecs are a module loaded on first use (media/codecs.h): 8-bit
+// grey PNG frames, which core's decoder reads, never load it; JPEG frames do. LD_DEBUG=libs
+// makes the dynamic loader name every library it looks for.
+TEST(DetectCommandTest, GreyPngFramesNeverLoadTheImageAndVideoCodecs) {
+  testing::ScratchDir dir("codecs");
+  fs::create_directories(dir / "png");
+  fs::create_directories(dir / "jpg");
+  for (int i = 0; i < 3; ++i) {
+    const cv::Mat m(48, 64, CV_8UC1, cv::Scalar(90 + i));
+    cv::imwrite(dir / ("png/" + std::to_string(i) + ".png"), m);
+    cv::imwrite(dir / ("jpg/" + std::to_string(i) + ".jpg"), m);
+  }
+  for (const std::string kind : {"png", "jpg"}) {
+    auto r = RunCommand("LD_DEBUG=libs " + kExe + " detect " + dir / kind + " --quiet --out " +
+                        dir / ("out_" + kind));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const bool loaded = r.output.find("libdaasim_media_codecs") != std::string::npos;
+    EXPECT_EQ(loaded, kind == "jpg") << kind;
+    EXPECT_EQ(r.output.find("libopencv_imgcodecs") != std::string::npos, kind == "jpg") << kind;
+    EXPECT_EQ(r.output.find("libopencv_videoio") != std::string::npos, kind == "jpg") << kind;
+    EXPECT_EQ(ReadCsv(dir / ("out_" + kind + "/detections.csv")).size(), 1u + 2 * 3);
+  }
+}
+
+// A codecs module that cannot be loaded is one line naming it, exit 2, and no output.
+TEST(DetectCommandTest, AMissingCodecsModuleIsOneLineAndExitTwo) {
+  testing::ScratchDir dir("nomodule");
+  fs::create_directories(dir / "jpg");
+  cv::imwrite(dir / "jpg/0.jpg", cv::Mat(48, 64, CV_8UC1, cv::Scalar(90)));
+  auto r = RunCommand("DAASIM_MEDIA_MODULE=" + dir / "absent.so" + " " + kExe + " detect " +
+                      dir / "jpg" + " --quiet --out " + dir / "out");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  EXPECT_NE(r.output.find(dir / "absent.so"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("DAASIM_MEDIA_MODULE"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 // Footage whose camera shakes by known shifts: `--stabilize image` recovers the shifts
 // (motion.csv) and the detectors still find the target, reported in the input frames'
 // pixels (where the target is drawn), not in the stabilised frames'.

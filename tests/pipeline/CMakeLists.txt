@@ -1,7 +1,7 @@
 daasim_add_test(pipeline_test
   SOURCES detector_set_test.cc frame_source_test.cc groundtruth_test.cc objects_truth_test.cc
           horizon_test.cc detect_test.cc
-  DEPS daasim::pipeline)
+  DEPS daasim::pipeline ${OpenCV_LIBS})
 target_include_directories(pipeline_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/app
                            ${PROJECT_SOURCE_DIR}/tests/core)
 target_link_libraries(pipeline_test PRIVATE PkgConfig::LIBDEFLATE)  # png_test_writer.h

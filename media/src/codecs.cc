@@ -1,0 +1,83 @@
+#include "daasim/media/codecs.h"
+
+#include <dlfcn.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <mutex>
+
+#include "codecs_module.h"
+#include "daasim/core/error.h"
+
+namespace daasim::media {
+namespace {
+
+std::atomic<bool> loaded{false};
+
+std::string ModulePath() {
+  const char* env = std::getenv("DAASIM_MEDIA_MODULE");
+  return env != nullptr && *env != '\0' ? env : DAASIM_MEDIA_MODULE_PATH;
+}
+
+// Opened once; never closed (OpenCV's codecs keep threads and static state).
+const internal::CodecsModule& Module() {
+  static std::once_flag once;
+  static const internal::CodecsModule* module = nullptr;
+  static std::string error;
+  static std::string path;
+  std::call_once(once, [] {
+    path = ModulePath();
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      const char* why = ::dlerror();
+      error = why != nullptr ? why : "dlopen failed";
+      return;
+    }
+    using Entry = const internal::CodecsModule* (*)();
+    auto entry = reinterpret_cast<Entry>(::dlsym(handle, "daasim_media_codecs_module"));
+    if (entry == nullptr) {
+      error = "no daasim_media_codecs_module symbol";
+      return;
+    }
+    const internal::CodecsModule* m = entry();
+    if (m == nullptr || m->version != internal::kCodecsModuleVersion) {
+      error = "module version " + ToText(m == nullptr ? -1 : m->version) + ", expected " +
+              ToText(internal::kCodecsModuleVersion) + " (a module from another build?)";
+      return;
+    }
+    module = m;
+    loaded = true;
+  });
+  if (module == nullptr) {
+    throw Error("cannot load daasim's image and video codecs (set DAASIM_MEDIA_MODULE to "
+                "libdaasim_media_codecs.so of this build): " +
+                    error,
+                "", path);
+  }
+  return *module;
+}
+
+}  // namespace
+
+cv::Mat ReadImage(const std::string& path) { return Module().read_image(path); }
+
+bool WriteImage(const std::string& path, const cv::Mat& image) {
+  return Module().write_image(path, image);
+}
+
+bool EncodePng(const cv::Mat& image, std::vector<uint8_t>* png) {
+  return Module().encode_png(image, png);
+}
+
+std::unique_ptr<VideoReader> OpenVideo(const std::string& path) {
+  return Module().open_video(path);
+}
+
+std::unique_ptr<VideoWriter> CreateVideo(const std::string& path, const std::string& fourcc,
+                                         double fps, int width, int height) {
+  return Module().create_video(path, fourcc, fps, width, height);
+}
+
+bool CodecsLoaded() { return loaded; }
+
+}  // namespace daasim::media
