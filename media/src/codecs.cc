@@ -49,10 +49,11 @@ const internal::CodecsModule& Module() {
     loaded = true;
   });
   if (module == nullptr) {
-    throw Error("cannot load daasim's image and video codecs (set DAASIM_MEDIA_MODULE to "
-                "libdaasim_media_codecs.so of this build): " +
-                    error,
-                "", path);
+    throw Error(
+        "cannot load daasim's image and video codecs (set DAASIM_MEDIA_MODULE to "
+        "libdaasim_media_codecs.so of this build): " +
+            error,
+        "", path);
   }
   return *module;
 }

@@ -59,8 +59,8 @@ std::unique_ptr<VideoWriter> CreateVideo(const std::string& path, const std::str
   return writer;
 }
 
-constexpr CodecsModule kModule{kCodecsModuleVersion, ReadImage,  WriteImage,
-                               EncodePng,            OpenVideo, CreateVideo};
+constexpr CodecsModule kModule{kCodecsModuleVersion, ReadImage, WriteImage, EncodePng, OpenVideo,
+                               CreateVideo};
 
 }  // namespace
 }  // namespace daasim::media::internal
