@@ -1,5 +1,6 @@
-// Viterbi filter at 1024×768 on CMO-like frames, 1 and 2 threads, NMS on (radius 2,
-// the default) and off. One iteration is one Step, so the reported (wall-clock) time is
+// Viterbi filter at 1024×768 on CMO-like frames, 1 and 2 threads, NMS radius 2 (the
+// default) and 0 (Step's time does not depend on it: NMS runs on demand), and a step with
+// its NMS. One iteration is one Step, so the reported (wall-clock) time is
 // ms per frame. Rerun: detector_bench --benchmark_filter=Viterbi --benchmark_repetitions=5
 
 #include <benchmark/benchmark.h>
@@ -59,6 +60,21 @@ void BM_ViterbiMaskedInterleaved(benchmark::State& state) {
       [&](int k) { benchmark::DoNotOptimize(masked.Step(frames[k], &valid).statistic); });
 }
 BENCHMARK(BM_ViterbiMaskedInterleaved)->Apply(bench::PerFrame);
+
+// A step followed by its NMS (what a caller of suppressed(), nms_keep() or Peaks() pays;
+// Step alone no longer computes it), radius 2, one thread.
+void BM_ViterbiStepAndNms(benchmark::State& state) {
+  const std::vector<Image8> frames = CmoLikeFrames();
+  ViterbiFilter filter;
+  filter.Step(frames[0]);
+  size_t k = 1;
+  for (auto _ : state) {
+    filter.Step(frames[k]);
+    benchmark::DoNotOptimize(filter.nms_keep().data()[0]);
+    k = k + 1 == frames.size() ? 1 : k + 1;
+  }
+}
+BENCHMARK(BM_ViterbiStepAndNms)->Apply(bench::PerFrame);
 
 }  // namespace
 }  // namespace daasim::detector

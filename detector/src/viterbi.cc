@@ -88,23 +88,20 @@ void HorizontalMax(const uint16_t* src, int dcol, uint16_t* dst, int n, int lead
 // One row of all four cells from the horizontal maxima h of their old rows (row i, and
 // the row i-drow it also looks back to): d = Blend(y terms, b, max(h_row_i, h_other));
 // the new rows go to d0..d3 in the images and their max (state units) to dmax.
-// Returns the row's maximum of D_max as state and puts its sum in *row_sum. With R > 0 it also
-// takes NMS's vertical pass for row i - R: column_max = max of D_max over rows i-2R..i (p[0..2R-1]
-// the rows above), done here, where it hides in the time the loop waits for memory. Not inlined:
+// Returns the row's maximum of D_max as state and puts its sum in *row_sum. Not inlined:
 // inlined into the sweep, gcc 12 loses the restrict guarantees and runs the loop scalar.
 // Masked (M): D of every cell is 0 where valid[j] is 0 (the lowest state: never the
 // estimate, and a zero to its neighbours' backward sets, as if it were outside the image).
-template <int R, bool M>
-[[gnu::noinline]] uint16_t UpdateRow(
-    const uint8_t* __restrict y, const uint8_t* __restrict valid, uint16_t a, uint16_t b,
-    const uint16_t* __restrict h0, const uint16_t* __restrict o0, const uint16_t* __restrict h1,
-    const uint16_t* __restrict o1, const uint16_t* __restrict h2, const uint16_t* __restrict o2,
-    const uint16_t* __restrict h3, const uint16_t* __restrict o3, uint16_t* __restrict d0,
-    uint16_t* __restrict d1, uint16_t* __restrict d2, uint16_t* __restrict d3,
-    uint16_t* __restrict dmax, const uint16_t* __restrict p0, const uint16_t* __restrict p1,
-    const uint16_t* __restrict p2, const uint16_t* __restrict p3, const uint16_t* __restrict p4,
-    const uint16_t* __restrict p5, uint16_t* __restrict column_max, uint32_t* row_sum, int n) {
-  static_assert(R >= 0 && R <= 3, "p0..p5 hold at most 2R = 6 rows");
+template <bool M>
+[[gnu::noinline]] uint16_t UpdateRow(const uint8_t* __restrict y, const uint8_t* __restrict valid,
+                                     uint16_t a, uint16_t b, const uint16_t* __restrict h0,
+                                     const uint16_t* __restrict o0, const uint16_t* __restrict h1,
+                                     const uint16_t* __restrict o1, const uint16_t* __restrict h2,
+                                     const uint16_t* __restrict o2, const uint16_t* __restrict h3,
+                                     const uint16_t* __restrict o3, uint16_t* __restrict d0,
+                                     uint16_t* __restrict d1, uint16_t* __restrict d2,
+                                     uint16_t* __restrict d3, uint16_t* __restrict dmax,
+                                     uint32_t* row_sum, int n) {
   uint16_t row_max = 0;
   uint32_t sum = 0;  // <= 65 280 per pixel: exact for rows up to 65 000 pixels
 #pragma omp simd reduction(max : row_max) reduction(+ : sum)
@@ -129,12 +126,6 @@ template <int R, bool M>
     dmax[j] = m;
     row_max = Max(row_max, m);
     sum += m;
-    if constexpr (R > 0) {
-      uint16_t c = Max(m, Max(p0[j], p1[j]));
-      if constexpr (R > 1) c = Max(c, Max(p2[j], p3[j]));
-      if constexpr (R > 2) c = Max(c, Max(p4[j], p5[j]));
-      column_max[j] = c;
-    }
   }
   *row_sum = sum;
   return row_max;
@@ -236,7 +227,7 @@ void RequireFrame(const Image8& y, const ImageT<T>& previous, long frame, const 
                  "frame size differs from the previous frame (call Reset() first)");
 }
 
-// Line-buffer layout (StripState::saved and ::line): rows at a fixed stride, each with
+// Line-buffer layout (StripState::saved and nms_line_): rows at a fixed stride, each with
 // kGuard pixels of room on both sides.
 constexpr size_t kGuard = 16;  // >= 1 for the sweep; NMS radii above this use their own
 template <class T>
@@ -262,11 +253,10 @@ T* AlignedRow(std::vector<T>& line, int w, int index, int skew) {
 }
 // saved: old D rows' horizontal maxima, cell c and row parity p at row 2c + p.
 constexpr int kSavedRows = 2 * 4;
-// NMS radii whose vertical pass runs inside the row update (UpdateRow's p0..p5), and
-// that have compiled-in NMS kernels.
-constexpr int kFusedNmsRadius = 3;
+// NMS radii with compiled-in kernels (SuppressRowFixed); wider ones take SuppressRowAny.
+constexpr int kFixedNmsRadius = 3;
 
-// Calls f(std::integral_constant<int, r>{}) for r in 0..kFusedNmsRadius: one place that
+// Calls f(std::integral_constant<int, r>{}) for r in 0..kFixedNmsRadius: one place that
 // turns a run-time radius into the compile-time one the kernels are built for.
 template <class F>
 decltype(auto) WithRadius(int r, F&& f) {
@@ -281,8 +271,8 @@ decltype(auto) WithRadius(int r, F&& f) {
       return f(std::integral_constant<int, 0>{});
   }
 }
-static_assert(kFusedNmsRadius == 3, "WithRadius lists the radii 1..3");
-// line (NMS): column max, window max, and one spare row for radii wider than the guards.
+static_assert(kFixedNmsRadius == 3, "WithRadius lists the radii 1..3");
+// nms_line_: column max, window max, and one spare row for radii wider than the guards.
 enum LineRow { kColumnMax = 0, kWindowMax = 1, kWideRow = 2, kLineRows = 3 };
 
 }  // namespace
@@ -295,7 +285,10 @@ ViterbiFilter::ViterbiFilter(const ViterbiConfig& config)
       b_(static_cast<uint16_t>(ViterbiBetaQ16(config.beta))),
       pool_(config.num_threads) {}
 
-void ViterbiFilter::Reset() { output_ = ViterbiOutput{}; }
+void ViterbiFilter::Reset() {
+  output_ = ViterbiOutput{};
+  nms_current_ = false;
+}
 
 const ViterbiState& ViterbiFilter::state(int i) const {
   DAASIM_REQUIRE(i >= 0 && i < kNumCells, "ViterbiFilter::state", i, "cell index must be 0..3");
@@ -306,7 +299,13 @@ ImageF ViterbiFilter::cell(int i) const { return GreyLevels(state(i)); }
 
 ImageF ViterbiFilter::dmax() const { return GreyLevels(dmax_); }
 
+const Image8& ViterbiFilter::nms_keep() const {
+  UpdateNms();
+  return keep_;
+}
+
 ImageF ViterbiFilter::suppressed() const {
+  UpdateNms();
   ImageF out(dmax_.width(), dmax_.height());
   for (size_t n = 0; n < out.size(); ++n) {
     out.data()[n] = keep_.data()[n] ? GreyLevel(dmax_.data()[n]) : 0.0f;
@@ -321,6 +320,7 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y, const Image8* valid) {
                  "frame width must be <= " + ToText(kViterbiMaxWidth) +
                      " (the sweep sums a row of D_max in uint32)");
   const int w = y.width(), h = y.height();
+  nms_current_ = false;
   if (output_.frame == 0) {
     // D_1 = 0. All allocation happens here (Resize keeps capacity for later frames).
     for (ViterbiState& d : cells_) d.Resize(w, h, 0);
@@ -334,8 +334,8 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y, const Image8* valid) {
       st.above.assign(static_cast<size_t>(kNumCells) * w, 0);
       st.below.assign(static_cast<size_t>(kNumCells) * w, 0);
       st.saved.assign(LineSize<uint16_t>(w, kSavedRows, 0), 0);
-      st.line.assign(LineSize<uint16_t>(w, kLineRows, 2 * config_.nms_radius), 0);
     }
+    nms_line_.assign(LineSize<uint16_t>(w, kLineRows, 2 * config_.nms_radius), 0);
     const auto offset = reinterpret_cast<uintptr_t>(cells_[0].data()) % 64;
     skew_ = static_cast<int>(offset / sizeof(uint16_t));
     dmax_skew_ =
@@ -363,19 +363,6 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y, const Image8* valid) {
   pool_.ParallelForEach(strips_, [this](int s) { SweepStrip(s); });
   frame_ = nullptr;
   valid_ = nullptr;
-  // NMS rows whose window crosses into a neighbouring strip, now that all of D_max is
-  // there (at most 2·radius rows per strip boundary).
-  const int r = config_.nms_radius;
-  for (int s = 0; s < strips_; ++s) {
-    const int begin = StripBegin(h, strips_, s), end = StripBegin(h, strips_, s + 1);
-    // Only the first and last r rows of a strip can have such a window.
-    for (int q = begin; q < std::min(end, begin + r); ++q) {
-      if (!NmsInsideStrip(q, begin, end)) SuppressRow(q, strip_state_[0]);
-    }
-    for (int q = std::max(begin + r, end - r); q < end; ++q) {
-      if (!NmsInsideStrip(q, begin, end)) SuppressRow(q, strip_state_[0]);
-    }
-  }
 
   int best = -1;
   int best_row = 0, best_col = 0;
@@ -390,31 +377,32 @@ const ViterbiOutput& ViterbiFilter::Step(const Image8& y, const Image8* valid) {
   return output_;
 }
 
-bool ViterbiFilter::NmsInsideStrip(int q, int begin, int end) const {
-  const int r = config_.nms_radius, h = dmax_.height();
-  return std::max(0, q - r) >= begin && std::min(h - 1, q + r) <= end - 1;
+void ViterbiFilter::UpdateNms() const {
+  if (nms_current_) return;
+  for (int q = 0; q < dmax_.height(); ++q) SuppressRow(q);
+  nms_current_ = true;
 }
 
-void ViterbiFilter::SuppressRow(int q, StripState& st) {
+void ViterbiFilter::SuppressRow(int q) const {
   const int w = dmax_.width();
   uint8_t* out = keep_.row(q);
-  uint16_t* column_max = AlignedRow(st.line, w, kColumnMax, dmax_skew_);
+  uint16_t* column_max = AlignedRow(nms_line_, w, kColumnMax, dmax_skew_);
   const int r = config_.nms_radius;
   if (r == 0) {
     std::memset(out, 1, w);
-  } else if (r <= kFusedNmsRadius) {
+  } else if (r <= kFixedNmsRadius) {
     WithRadius(r, [&](auto radius) { SuppressRowFixed<radius.value>(dmax_, q, column_max, out); });
   } else {
     // Radii above the guard width get room after the last line row.
     uint16_t* wide = r <= static_cast<int>(kGuard)
                          ? column_max
-                         : AlignedRow(st.line, w, kWideRow, dmax_skew_) + r;
-    SuppressRowAny(dmax_, q, r, wide, AlignedRow(st.line, w, kWindowMax, dmax_skew_), out);
+                         : AlignedRow(nms_line_, w, kWideRow, dmax_skew_) + r;
+    SuppressRowAny(dmax_, q, r, wide, AlignedRow(nms_line_, w, kWindowMax, dmax_skew_), out);
   }
 }
 
 void ViterbiFilter::SweepStrip(int strip) {
-  const int w = dmax_.width(), h = dmax_.height(), r = config_.nms_radius;
+  const int w = dmax_.width(), h = dmax_.height();
   const int begin = StripBegin(h, strips_, strip), end = StripBegin(h, strips_, strip + 1);
   StripState& st = strip_state_[strip];
   // Two line buffers per cell, by row parity, holding the horizontal maxima of old rows:
@@ -449,41 +437,20 @@ void ViterbiFilter::SweepStrip(int strip) {
       }
     }
     uint16_t* dmax = dmax_.row(i);
-    // NMS lags `r` rows behind, while its window is still in cache; rows whose window
-    // reaches into another strip wait for Step. Radii 1..3 take the vertical pass inside
-    // the update.
-    const int q = i - r;
-    const bool nms_row = q >= begin && NmsInsideStrip(q, begin, end);
-    const int fused = nms_row && r <= kFusedNmsRadius ? r : 0;
-    const uint16_t* above[2 * kFusedNmsRadius];
-    // Rows i-2r..i-1 (row 0 where that is above the image); the unused ones point at row i.
-    for (int t = 0; t < 2 * kFusedNmsRadius; ++t) {
-      above[t] = dmax_.row(t < 2 * r ? std::max(0, i - 2 * r + t) : i);
-    }
-    uint16_t* column_max = AlignedRow(st.line, w, kColumnMax, dmax_skew_);
     // Split at lead_ so that the long part's image accesses are 64-byte aligned.
     uint32_t part_sum = 0;
     const uint8_t* const valid_row = valid_ != nullptr ? valid_->row(i) : nullptr;
     auto update = [&](int j0, int j1) {
-      auto run = [&](auto radius) {
-        if (valid_row != nullptr) {
-          return UpdateRow<radius.value, true>(
-              frame_->row(i) + j0, valid_row + j0, a_, b_, current[0] + j0, other[0] + j0,
-              current[1] + j0, other[1] + j0, current[2] + j0, other[2] + j0, current[3] + j0,
-              other[3] + j0, cells_[0].row(i) + j0, cells_[1].row(i) + j0, cells_[2].row(i) + j0,
-              cells_[3].row(i) + j0, dmax + j0, above[0] + j0, above[1] + j0, above[2] + j0,
-              above[3] + j0, above[4] + j0, above[5] + j0, column_max + j0, &part_sum, j1 - j0);
-        }
-        return UpdateRow<radius.value, false>(
-            frame_->row(i) + j0, nullptr, a_, b_, current[0] + j0, other[0] + j0, current[1] + j0,
-            other[1] + j0, current[2] + j0, other[2] + j0, current[3] + j0, other[3] + j0,
-            cells_[0].row(i) + j0, cells_[1].row(i) + j0, cells_[2].row(i) + j0,
-            cells_[3].row(i) + j0, dmax + j0, above[0] + j0, above[1] + j0, above[2] + j0,
-            above[3] + j0, above[4] + j0, above[5] + j0, column_max + j0, &part_sum, j1 - j0);
-      };
       part_sum = 0;
       if (j1 <= j0) return uint16_t{0};
-      return WithRadius(fused, run);
+      auto run = [&](auto masked) {
+        return UpdateRow<masked.value>(
+            frame_->row(i) + j0, masked.value ? valid_row + j0 : nullptr, a_, b_, current[0] + j0,
+            other[0] + j0, current[1] + j0, other[1] + j0, current[2] + j0, other[2] + j0,
+            current[3] + j0, other[3] + j0, cells_[0].row(i) + j0, cells_[1].row(i) + j0,
+            cells_[2].row(i) + j0, cells_[3].row(i) + j0, dmax + j0, &part_sum, j1 - j0);
+      };
+      return valid_row != nullptr ? run(std::true_type{}) : run(std::false_type{});
     };
     const uint16_t lead_max = update(0, lead_);
     const uint32_t lead_sum = part_sum;
@@ -500,21 +467,12 @@ void ViterbiFilter::SweepStrip(int strip) {
         st.best_col = col;
       }
     }
-    if (fused > 0) {
-      WithRadius(fused, [&](auto radius) {
-        KeepRow<radius.value>(dmax_.row(q), column_max, keep_.row(q), w);
-      });
-    } else if (nms_row) {
-      SuppressRow(q, st);
-    }
-  }
-  for (int q = std::max(begin, end - r); q < end; ++q) {
-    if (NmsInsideStrip(q, begin, end)) SuppressRow(q, st);
   }
 }
 
 void ViterbiFilter::Peaks(float min_value, int max_count, std::vector<ViterbiPeak>* peaks) const {
   DAASIM_REQUIRE(peaks != nullptr, "ViterbiFilter::Peaks", "null", "peaks must not be null");
+  UpdateNms();
   peaks->clear();
   if (max_count <= 0) return;
   for (int i = 0; i < dmax_.height(); ++i) {

@@ -494,5 +494,44 @@ TEST(ViterbiTest, BrightBlobInMaskedBorderIsNeverTheEstimate) {
   EXPECT_THROW(masked.Step(Image8(w, h, 0), &none_masked), Error);
 }
 
+// NMS runs on demand, on the first query after a Step: asked on some frames only, and
+// first through each of its three accessors, it is that of the frame just stepped.
+TEST(ViterbiTest, OnDemandNmsIsThatOfTheLatestFrame) {
+  const ViterbiConfig config{0.75, 2, 2};
+  ViterbiFilter fast(config);
+  ViterbiReference ref(config);
+  int k = 0;
+  for (const Image8& y : NoiseSequence(40, 30, 12, 77)) {
+    fast.Step(y);
+    ref.Step(y);
+    const int query = k++ % 4;  // 3: not asked this frame
+    if (query == 0) {
+      ASSERT_EQ(fast.suppressed(), ref.suppressed()) << "frame " << k;
+    } else if (query == 1) {
+      const Image8& keep = fast.nms_keep();
+      const ImageF& d = ref.dmax();
+      for (int i = 0; i < 30; ++i) {
+        for (int j = 0; j < 40; ++j) {
+          bool is_max = true;  // against the 5x5 in-image window, as the reference does
+          for (int ii = std::max(0, i - 2); ii <= std::min(29, i + 2); ++ii) {
+            for (int jj = std::max(0, j - 2); jj <= std::min(39, j + 2); ++jj) {
+              is_max = is_max && d.at(ii, jj) <= d.at(i, j);
+            }
+          }
+          ASSERT_EQ(keep.at(i, j) != 0, is_max) << "frame " << k << " at " << i << "," << j;
+        }
+      }
+    } else if (query == 2) {
+      std::vector<ViterbiPeak> peaks;
+      fast.Peaks(0.0f, 1 << 20, &peaks);
+      size_t expected = 0;
+      for (int i = 0; i < 30; ++i) {
+        for (int j = 0; j < 40; ++j) expected += ref.suppressed().at(i, j) > 0;
+      }
+      ASSERT_EQ(peaks.size(), expected) << "frame " << k;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace daasim::detector

@@ -25,7 +25,9 @@
 //   so the vectorised path and the reference agree exactly.
 // - Non-maximal suppression: suppressed()[i,j] = D_max[i,j] where D_max[i,j] is the
 //   maximum of D_max over the in-image (2r+1)×(2r+1) window around (i,j), else 0. Tied
-//   maxima all survive. Peaks() lists the surviving pixels.
+//   maxima all survive. Peaks() lists the surviving pixels. It is computed on the first
+//   call of suppressed(), nms_keep() or Peaks() after a Step, not by Step: neither λ_k
+//   nor ς_k needs it, and it was ≈ 30 % of a step (docs/performance.md).
 
 #include <array>
 #include <cstdint>
@@ -104,8 +106,10 @@ class ViterbiFilter {
   const ViterbiState& state(int i) const;
   ImageF cell(int i) const;
   // NMS of D_max in grey levels (a float image made on each call from D_max and the mask).
+  // These three compute the NMS mask on their first call after a Step (so, although
+  // const, they must not run concurrently with each other).
   ImageF suppressed() const;
-  const Image8& nms_keep() const { return keep_; }  // 1 where NMS keeps dmax(), else 0
+  const Image8& nms_keep() const;  // 1 where NMS keeps dmax(), else 0
   // The pixels of suppressed() with value >= min_value, strongest first (ties in
   // row-major order), at most max_count of them, into *peaks (reuses its capacity).
   void Peaks(float min_value, int max_count, std::vector<ViterbiPeak>* peaks) const;
@@ -115,20 +119,22 @@ class ViterbiFilter {
  private:
   struct StripState;
   void SweepStrip(int strip);
-  bool NmsInsideStrip(int q, int begin, int end) const;
-  void SuppressRow(int q, StripState& st);
+  void UpdateNms() const;  // keep_ from dmax_, unless it is current
+  void SuppressRow(int q) const;
 
   ViterbiConfig config_;
   uint16_t a_, b_;  // 2^16 - B and B = ViterbiBetaQ16(β), both in [1, 2^16 - 1]
   WorkerPool pool_;
   int strips_ = 1;
   int skew_ = 0;       // pixels from a 64-byte boundary to a state row's start
-  int dmax_skew_ = 0;  // the same for dmax_ (NMS line rows)
+  int dmax_skew_ = 0;  // the same for dmax_ (nms_line_'s rows)
   int lead_ = 0;       // the first lead_ columns run apart, so the rest are aligned
   std::array<ViterbiState, kNumCells> cells_;
   ViterbiState dmax_;
   std::vector<double> row_sum_, row_max_;  // of dmax_, per row (state units)
-  Image8 keep_;                            // 1 where NMS keeps the pixel of dmax_
+  mutable Image8 keep_;  // 1 where NMS keeps the pixel of dmax_, when nms_current_
+  mutable bool nms_current_ = false;
+  mutable std::vector<uint16_t> nms_line_;  // NMS scratch rows (column and window maxima)
   ViterbiOutput output_;
   const Image8* frame_ = nullptr;  // the frame being integrated, during Step only
   const Image8* valid_ = nullptr;  // its mask (null: all valid), during Step only
@@ -137,7 +143,6 @@ class ViterbiFilter {
   struct StripState {
     std::vector<uint16_t> above, below;  // kNumCells rows each
     std::vector<uint16_t> saved;         // horizontal maxima of old rows, for the sweep
-    std::vector<uint16_t> line;          // scratch rows for NMS
     int best = -1;                       // the strip's largest D_max, as state
     int best_row = 0, best_col = 0;
   };
