@@ -3,8 +3,8 @@
 //
 // Those two libraries bring in ~220 shared libraries (FFmpeg, GDAL, GStreamer, codecs);
 // linking them into daasim cost every process 0.19 s of start-up in the dynamic loader,
-// more than a 60-frame `daasim detect` on 8-bit PNG frames (which core's PngGrayDecoder
-// reads) spends on its CMO. They live in a module of their own, libdaasim_media_codecs.so,
+// as long as 80 frames of `daasim detect`'s loop on 8-bit grey PNG frames (which core's
+// PngGrayDecoder reads). They live in a module of their own, libdaasim_media_codecs.so,
 // that the first call of any function below opens with dlopen; a process that never reads
 // a JPEG or a video, nor writes a PNG, TIFF or video, never loads them.
 //
