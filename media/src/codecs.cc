@@ -12,7 +12,10 @@
 namespace daasim::media {
 namespace {
 
-std::atomic<bool> loaded{false};
+// Set once by Module(); null until the module has loaded (or when it could not be).
+std::once_flag load_once;
+std::atomic<const internal::CodecsModule*> module{nullptr};
+std::string load_error, module_path;
 
 std::string ModulePath() {
   const char* env = std::getenv("DAASIM_MEDIA_MODULE");
@@ -21,41 +24,37 @@ std::string ModulePath() {
 
 // Opened once; never closed (OpenCV's codecs keep threads and static state).
 const internal::CodecsModule& Module() {
-  static std::once_flag once;
-  static const internal::CodecsModule* module = nullptr;
-  static std::string error;
-  static std::string path;
-  std::call_once(once, [] {
-    path = ModulePath();
-    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  std::call_once(load_once, [] {
+    module_path = ModulePath();
+    void* handle = ::dlopen(module_path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (handle == nullptr) {
       const char* why = ::dlerror();
-      error = why != nullptr ? why : "dlopen failed";
+      load_error = why != nullptr ? why : "dlopen failed";
       return;
     }
     using Entry = const internal::CodecsModule* (*)();
     auto entry = reinterpret_cast<Entry>(::dlsym(handle, "daasim_media_codecs_module"));
     if (entry == nullptr) {
-      error = "no daasim_media_codecs_module symbol";
+      load_error = "no daasim_media_codecs_module symbol";
       return;
     }
     const internal::CodecsModule* m = entry();
     if (m == nullptr || m->version != internal::kCodecsModuleVersion) {
-      error = "module version " + ToText(m == nullptr ? -1 : m->version) + ", expected " +
-              ToText(internal::kCodecsModuleVersion) + " (a module from another build?)";
+      load_error = "module version " + ToText(m == nullptr ? -1 : m->version) + ", expected " +
+                   ToText(internal::kCodecsModuleVersion) + " (a module from another build?)";
       return;
     }
     module = m;
-    loaded = true;
   });
-  if (module == nullptr) {
+  const internal::CodecsModule* m = module;
+  if (m == nullptr) {
     throw Error(
         "cannot load daasim's image and video codecs (set DAASIM_MEDIA_MODULE to "
         "libdaasim_media_codecs.so of this build): " +
-            error,
-        "", path);
+            load_error,
+        "", module_path);
   }
-  return *module;
+  return *m;
 }
 
 }  // namespace
@@ -79,6 +78,6 @@ std::unique_ptr<VideoWriter> CreateVideo(const std::string& path, const std::str
   return Module().create_video(path, fourcc, fps, width, height);
 }
 
-bool CodecsLoaded() { return loaded; }
+bool CodecsLoaded() { return module != nullptr; }
 
 }  // namespace daasim::media

@@ -26,14 +26,11 @@ class OpenCvVideoWriter : public VideoWriter {
                  cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]), fps,
                  cv::Size(width, height), true);
   }
-  ~OpenCvVideoWriter() override {
-    if (writer_.isOpened()) writer_.release();
-  }
   bool opened() const { return writer_.isOpened(); }
   void Write(const cv::Mat& frame) override { writer_.write(frame); }
 
  private:
-  cv::VideoWriter writer_;
+  cv::VideoWriter writer_;  // its destructor writes the trailer
 };
 
 cv::Mat ReadImage(const std::string& path) {

@@ -89,11 +89,11 @@ class FolderSource : public FrameSource {
     if (next_ >= files_.size()) return false;
     const fs::path& file = files_[next_++];
     current_ = file.string();
-    // 8-bit grey PNG (what daasim writes) decodes ~2.5x faster without OpenCV; any other
-    // PNG flavour, and the other formats, go through cv::imread (media/codecs.h) as before. A grey
-    // PNG the fast path finds broken is still given to libpng, which tolerates more (a malformed
-    // IEND, chunks after the image data): only when it refuses too is the file an error,
-    // named by the fast path's more precise reason.
+    // 8-bit grey PNG (what daasim writes) decodes faster without OpenCV (core/png_gray.h);
+    // any other PNG flavour, and the other formats, go through cv::imread (media/codecs.h).
+    // A grey PNG the fast path finds broken is still given to libpng, which tolerates more
+    // (a malformed IEND, chunks after the image data): only when it refuses too is the file
+    // an error, named by the fast path's more precise reason.
     std::optional<Error> broken;
     if (LowerExtension(file) == ".png") {
       try {

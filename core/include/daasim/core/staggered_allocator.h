@@ -35,21 +35,24 @@ struct StaggeredAllocator {
   template <class U>
   StaggeredAllocator(const StaggeredAllocator<U>&) noexcept {}
 
-  // std::vector keeps n * sizeof(T) below PTRDIFF_MAX, so the product cannot wrap.
   T* allocate(size_t n) {
-    if (n * sizeof(T) < kStaggerMinBytes) return std::allocator<T>().allocate(n);
-    return static_cast<T*>(AllocateStaggered(n * sizeof(T)));
+    return Staggered(n) ? static_cast<T*>(AllocateStaggered(n * sizeof(T)))
+                        : std::allocator<T>().allocate(n);
   }
-  // The standard hands back the n that allocate was given, so the size test agrees.
+  // The standard hands back the n that allocate was given, so both take the same branch.
   void deallocate(T* p, size_t n) noexcept {
-    if (n * sizeof(T) < kStaggerMinBytes) {
-      std::allocator<T>().deallocate(p, n);
-    } else {
+    if (Staggered(n)) {
       FreeStaggered(p);
+    } else {
+      std::allocator<T>().deallocate(p, n);
     }
   }
   friend bool operator==(const StaggeredAllocator&, const StaggeredAllocator&) { return true; }
   friend bool operator!=(const StaggeredAllocator&, const StaggeredAllocator&) { return false; }
+
+ private:
+  // std::vector keeps n * sizeof(T) below PTRDIFF_MAX, so the product cannot wrap.
+  static bool Staggered(size_t n) { return n * sizeof(T) >= kStaggerMinBytes; }
 };
 
 }  // namespace daasim

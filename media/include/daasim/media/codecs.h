@@ -48,7 +48,7 @@ std::unique_ptr<VideoReader> OpenVideo(const std::string& path);
 std::unique_ptr<VideoWriter> CreateVideo(const std::string& path, const std::string& fourcc,
                                          double fps, int width, int height);
 
-// Whether this process has loaded the codecs module (for tests and the profile).
+// Whether this process has loaded the codecs module (tests).
 bool CodecsLoaded();
 
 }  // namespace daasim::media
