@@ -27,6 +27,18 @@ include(cmake/daasim_helpers.cmake)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+# render/ opens libOSMesa at run time (render/src/gl_api.h): by its soname where objdump
+# can read it (the loader then finds the system's copy wherever the binary runs), else by
+# the path pkg-config gave.
+set(DAASIM_OSMESA_LIBRARY "${OSMESA_LINK_LIBRARIES}")
+if(CMAKE_OBJDUMP)
+  execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${OSMESA_LINK_LIBRARIES}
+                  OUTPUT_VARIABLE osmesa_headers ERROR_QUIET RESULT_VARIABLE osmesa_objdump_rc)
+  if(osmesa_objdump_rc EQUAL 0 AND osmesa_headers MATCHES "SONAME +([^ \n]+)")
+    set(DAASIM_OSMESA_LIBRARY "${CMAKE_MATCH_1}")
+  endif()
+endif()
+message(STATUS "OSMesa, opened at run time: ${DAASIM_OSMESA_LIBRARY}")
 find_package(glm CONFIG REQUIRED)
 find_package(TinyGLTF CONFIG REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "daasim/core/error.h"
+#include "gl_api.h"
 
 namespace daasim::render {
 namespace {
@@ -20,6 +21,7 @@ std::mutex& GlMutex() {
 }  // namespace
 
 GlContext::GlContext(int llvmpipe_threads) {
+  internal::LoadGlApi();
   std::lock_guard<std::mutex> lock(GlMutex());
   // Mesa reads LP_NUM_THREADS when the first context is made; a user's setting wins.
   static std::once_flag env_once;

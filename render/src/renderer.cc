@@ -1,8 +1,5 @@
 #include "daasim/render/renderer.h"
 
-#include <GL/gl.h>
-#include <GL/glext.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -20,6 +17,8 @@
 #include "distortion.h"
 #include "procedural.h"
 #include "shaders.h"
+// Last: it turns the GL names into calls through the loaded table.
+#include "gl_api.h"  // NOLINT(build/include_order)
 
 namespace daasim::render {
 namespace {

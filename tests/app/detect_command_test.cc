@@ -112,8 +112,9 @@ TEST(DetectCommandTest, FolderInputRuns) {
 }
 
 // OpenCV's image and video codecs are a module loaded on first use (media/codecs.h): 8-bit
-// grey PNG frames, which core's decoder reads, never load it; JPEG frames do. LD_DEBUG=libs
-// makes the dynamic loader name every library it looks for.
+// grey PNG frames, which core's decoder reads, never load it; JPEG frames do. Nor does
+// detect, which never renders, load libOSMesa (render/src/gl_api.h). LD_DEBUG=libs makes
+// the dynamic loader name every library it looks for.
 TEST(DetectCommandTest, GreyPngFramesNeverLoadTheImageAndVideoCodecs) {
   testing::ScratchDir dir("codecs");
   fs::create_directories(dir / "png");
@@ -131,6 +132,8 @@ TEST(DetectCommandTest, GreyPngFramesNeverLoadTheImageAndVideoCodecs) {
     EXPECT_EQ(loaded, kind == "jpg") << kind;
     EXPECT_EQ(r.output.find("libopencv_imgcodecs") != std::string::npos, kind == "jpg") << kind;
     EXPECT_EQ(r.output.find("libopencv_videoio") != std::string::npos, kind == "jpg") << kind;
+    EXPECT_EQ(r.output.find("libOSMesa"), std::string::npos) << kind;
+    EXPECT_EQ(r.output.find("libLLVM"), std::string::npos) << kind;
     EXPECT_EQ(ReadCsv(dir / ("out_" + kind + "/detections.csv")).size(), 1u + 2 * 3);
   }
 }

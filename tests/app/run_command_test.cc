@@ -206,6 +206,27 @@ TEST(RunCommandTest, BadScenarioExitsTwoWithOneLineAndNoOutput) {
   EXPECT_THAT(r.output, HasSubstr("missing.yaml: no such file"));
 }
 
+// libOSMesa is opened when the first frame is rendered (render/src/gl_api.h): a library
+// that cannot be opened, or that lacks the GL entry points, is one line naming it and
+// DAASIM_OSMESA_LIBRARY, exit 2, and no output.
+TEST(RunCommandTest, AnUnloadableOsMesaIsOneLineAndExitTwo) {
+  testing::ScratchDir dir("noosmesa");
+  const std::string cases[][2] = {{dir / "absent.so", "cannot open shared object file"},
+                                  {"libz.so.1", "it lacks OSMesaCreateContextAttribs and"}};
+  for (int i = 0; i < 2; ++i) {
+    const std::string &library = cases[i][0], &why = cases[i][1];
+    const std::string out = dir / ("out" + std::to_string(i));
+    auto r = RunCommand("DAASIM_OSMESA_LIBRARY=" + library + " " + kExe +
+                        " run --quiet --no-plots --max-frames 5 --out " + out);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(library + ": cannot load OSMesa for rendering"));
+    EXPECT_THAT(r.output, HasSubstr("DAASIM_OSMESA_LIBRARY"));
+    EXPECT_THAT(r.output, HasSubstr(why));
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
 TEST(RunCommandTest, SchemaPrintsAFileThatRunsTheDefault) {
   testing::ScratchDir dir("schema");
   auto r = RunCommand(kExe + " schema > " + dir / "default.yaml");
