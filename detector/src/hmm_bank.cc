@@ -16,6 +16,7 @@
 #endif
 
 #include "daasim/core/error.h"
+#include "daasim/core/staggered_allocator.h"
 #include "daasim/detector/valid_mask.h"
 
 namespace daasim::detector {
@@ -226,13 +227,20 @@ HmmPatch QuadrantPatch(const HmmConfig& config, int filter) {
 // ---------------------------------------------------------------------------------------
 // HmmBank
 
+// Each scratch buffer 64-byte aligned at its own offset within a page, whatever heap
+// state came before: at glibc's 16-byte alignment the row kernel's vector loads of the
+// rings and B(Y) split cache lines, and the bank ran 1.75–2.2 ms a frame in `daasim
+// detect` depending on what the process had loaded before it, against 1.25 ms so placed
+// (docs/performance.md, eighth session).
+using ScratchRow = std::vector<float, StaggeredAllocator<float, 0>>;
+
 struct HmmBank::Strip {
   // Old (previous-frame) rows r − R .. r + R of each filter, ring-indexed by row mod 2R+1:
   // the in-place sweep overwrites row r while rows below it still need its old values.
-  std::array<std::vector<float>, kHmmNumFilters> ring;
-  std::vector<float> vpad;  // vertical-pass result with R zeros either side
-  std::vector<float> brow;  // B(Y) of the current block of rows, shared by the four filters
-  std::vector<float> frow;  // masked steps: the floor per pixel of the block (0 where masked)
+  std::array<ScratchRow, kHmmNumFilters> ring;
+  ScratchRow vpad;  // vertical-pass result with R zeros either side
+  ScratchRow brow;  // B(Y) of the current block of rows, shared by the four filters
+  ScratchRow frow;  // masked steps: the floor per pixel of the block (0 where masked)
   std::array<float, kHmmNumFilters> max{};
   std::array<long, kHmmNumFilters> argmax{};
 };

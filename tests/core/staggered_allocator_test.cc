@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <type_traits>
 #include <vector>
 
 #include "daasim/core/image.h"
@@ -77,6 +79,32 @@ TEST(StaggeredAllocatorTest, ImagesCopyMoveAndResizeAcrossTheThreshold) {
   EXPECT_EQ(small, large);
   std::swap(small, moved);
   EXPECT_EQ(moved.width(), 512);
+}
+
+// MinBytes 0 staggers small blocks too (the HMM bank's 20 KB ring buffers): each vector
+// 64-byte aligned at its own offset, whatever the heap held before, through copies and
+// regrowth (rebind keeps the threshold).
+TEST(StaggeredAllocatorTest, AThresholdOfZeroStaggersSmallBlocks) {
+  using Row = std::vector<float, StaggeredAllocator<float, 0>>;
+  std::vector<void*> noise;  // leaves the ordinary heap at an arbitrary offset
+  for (int i = 1; i < 9; ++i) noise.push_back(::operator new(static_cast<size_t>(i) * 24));
+  std::array<Row, 5> rows;
+  for (auto& r : rows) r.assign(5 * 1024, 0.0f);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(rows[i].data()) % 64, 0u) << i;
+    for (size_t j = 0; j < i; ++j) {
+      EXPECT_NE(PageOffset(rows[i].data()), PageOffset(rows[j].data())) << j << " and " << i;
+    }
+  }
+  Row copy = rows[0];
+  copy.resize(3, 1.0f);  // shrinks in place
+  copy.resize(9000, 2.0f);  // regrows: a new staggered block
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(copy.data()) % 64, 0u);
+  EXPECT_EQ(copy[2], 0.0f);
+  EXPECT_EQ(copy[8999], 2.0f);
+  static_assert(std::is_same_v<std::allocator_traits<Row::allocator_type>::rebind_alloc<int>,
+                               StaggeredAllocator<int, 0>>);
+  for (void* p : noise) ::operator delete(p);
 }
 
 }  // namespace

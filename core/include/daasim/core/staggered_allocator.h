@@ -28,12 +28,19 @@ void FreeStaggered(void* block) noexcept;
 // The offset within its page of the block the next call of AllocateStaggered returns (tests).
 size_t NextStaggerOffset();
 
-template <class T>
+// MinBytes: blocks of at least this size are staggered. 0 staggers every block: for the
+// scratch rows a kernel walks in lockstep with images, which need a 64-byte start for their
+// vector loads more than they need the pages (the HMM bank's ring buffers, docs/performance.md).
+template <class T, size_t MinBytes = kStaggerMinBytes>
 struct StaggeredAllocator {
   using value_type = T;
+  template <class U>
+  struct rebind {
+    using other = StaggeredAllocator<U, MinBytes>;
+  };
   StaggeredAllocator() = default;
   template <class U>
-  StaggeredAllocator(const StaggeredAllocator<U>&) noexcept {}
+  StaggeredAllocator(const StaggeredAllocator<U, MinBytes>&) noexcept {}
 
   T* allocate(size_t n) {
     return Staggered(n) ? static_cast<T*>(AllocateStaggered(n * sizeof(T)))
@@ -52,7 +59,7 @@ struct StaggeredAllocator {
 
  private:
   // std::vector keeps n * sizeof(T) below PTRDIFF_MAX, so the product cannot wrap.
-  static bool Staggered(size_t n) { return n * sizeof(T) >= kStaggerMinBytes; }
+  static bool Staggered(size_t n) { return n * sizeof(T) >= MinBytes; }
 };
 
 }  // namespace daasim
