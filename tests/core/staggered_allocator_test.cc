@@ -97,7 +97,7 @@ TEST(StaggeredAllocatorTest, AThresholdOfZeroStaggersSmallBlocks) {
     }
   }
   Row copy = rows[0];
-  copy.resize(3, 1.0f);  // shrinks in place
+  copy.resize(3, 1.0f);     // shrinks in place
   copy.resize(9000, 2.0f);  // regrows: a new staggered block
   EXPECT_EQ(reinterpret_cast<uintptr_t>(copy.data()) % 64, 0u);
   EXPECT_EQ(copy[2], 0.0f);
