@@ -27,12 +27,16 @@ include(cmake/daasim_helpers.cmake)
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-# render/ opens libOSMesa at run time (render/src/gl_api.h): by its soname where objdump
-# can read it (the loader then finds the system's copy wherever the binary runs), else by
-# the path pkg-config gave.
-set(DAASIM_OSMESA_LIBRARY "${OSMESA_LINK_LIBRARIES}")
-if(CMAKE_OBJDUMP)
-  execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${OSMESA_LINK_LIBRARIES}
+# render/ opens libOSMesa at run time (render/src/gl_api.h). A system copy by its soname,
+# so that the loader finds the system's wherever the binary runs; one from elsewhere (a
+# PKG_CONFIG_PATH to a Mesa build) by its real path, since nothing else would find it.
+set(osmesa_library ${OSMESA_LINK_LIBRARIES})
+list(FILTER osmesa_library INCLUDE REGEX "OSMesa")
+list(GET osmesa_library 0 osmesa_library)
+file(REAL_PATH "${osmesa_library}" DAASIM_OSMESA_LIBRARY)
+get_filename_component(osmesa_dir "${osmesa_library}" DIRECTORY)
+if(CMAKE_OBJDUMP AND osmesa_dir IN_LIST CMAKE_CXX_IMPLICIT_LINK_DIRECTORIES)
+  execute_process(COMMAND ${CMAKE_OBJDUMP} -p ${osmesa_library}
                   OUTPUT_VARIABLE osmesa_headers ERROR_QUIET RESULT_VARIABLE osmesa_objdump_rc)
   if(osmesa_objdump_rc EQUAL 0 AND osmesa_headers MATCHES "SONAME +([^ \n]+)")
     set(DAASIM_OSMESA_LIBRARY "${CMAKE_MATCH_1}")

@@ -228,9 +228,10 @@ HmmPatch QuadrantPatch(const HmmConfig& config, int filter) {
 // HmmBank
 
 // Each scratch buffer 64-byte aligned at its own offset within a page, whatever heap
-// state came before: at glibc's 16-byte alignment the row kernel's vector loads of the
-// rings and B(Y) split cache lines, and the bank ran 1.75–2.2 ms a frame in `daasim
-// detect` depending on what the process had loaded before it, against 1.25 ms so placed
+// state came before (its rows are then aligned too where the width is a multiple of 16):
+// at glibc's 16-byte alignment the row kernel's vector loads of the rings and B(Y) split
+// cache lines, and the bank took 1.75 or 2.1–2.2 ms a frame in `daasim detect --serial`
+// depending on what the process had loaded before it, 1.2 ms so placed
 // (docs/performance.md, eighth session).
 using ScratchRow = std::vector<float, StaggeredAllocator<float, 0>>;
 

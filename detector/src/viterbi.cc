@@ -251,14 +251,19 @@ T* AlignedRow(std::vector<T>& line, int w, int index, int skew) {
   return reinterpret_cast<T*>(aligned) + kGuard + static_cast<size_t>(index) * RowStride<T>(w) +
          skew;
 }
-// The sweep asks for the D rows it reads and rewrites this many rows ahead. In the
-// detector loop the D images (7.9 MB at 1024×768) are out of cache by the next frame, and
-// the hardware prefetcher, following ten streams at once, left HorizontalMax waiting on
-// their first loads (docs/performance.md: 1.08 → 0.81 ms a frame in `detect --serial`).
+// The sweep asks for the rows it will touch this many rows ahead. In the detector loop
+// the D images (7.9 MB at 1024×768) are out of cache by the next frame, and the hardware
+// prefetcher, following ten streams at once, left HorizontalMax waiting on their first
+// loads (docs/performance.md: 1.08 → 0.81 ms a frame in `detect --serial`). For write:
+// each line is read and then rewritten in place (D_max only written).
 constexpr int kPrefetchRows = 2;
 void PrefetchForWrite(const void* row, size_t bytes) {
-  const char* p = static_cast<const char*>(row);
-  for (size_t b = 0; b < bytes; b += 64) __builtin_prefetch(p + b, 1, 3);
+  // From the line holding the first byte: image rows need not start on a line.
+  const uintptr_t first = reinterpret_cast<uintptr_t>(row) & ~uintptr_t{63};
+  const uintptr_t end = reinterpret_cast<uintptr_t>(row) + bytes;
+  for (uintptr_t line = first; line < end; line += 64) {
+    __builtin_prefetch(reinterpret_cast<const void*>(line), 1, 3);
+  }
 }
 // saved: old D rows' horizontal maxima, cell c and row parity p at row 2c + p.
 constexpr int kSavedRows = 2 * 4;
@@ -426,13 +431,16 @@ void ViterbiFilter::SweepStrip(int strip) {
   st.best = -1;
   const size_t row_bytes = sizeof(uint16_t) * static_cast<size_t>(w);
   for (int i = begin; i < end; ++i) {
-    // What row i + kPrefetchRows will read first: that row of cells 0, 1 and D_max, and
-    // the one below it of cells 2, 3 (drow = -1 looks a row down).
+    // The rows that row i + kPrefetchRows touches first: that row of cells 0, 1 and D_max,
+    // and the one below it of cells 2, 3 (drow = -1 looks a row down). Only this strip's:
+    // past its end the rows are a neighbour's, and asking for them to write would pull
+    // lines from the thread writing them (the sweep reads the row after the end from
+    // StripState::below).
     for (int c = 0; c < kNumCells; ++c) {
       const int ahead = i + kPrefetchRows + (kViterbiCells[c].drow < 0 ? 1 : 0);
-      if (ahead < h) PrefetchForWrite(cells_[c].row(ahead), row_bytes);
+      if (ahead < end) PrefetchForWrite(cells_[c].row(ahead), row_bytes);
     }
-    if (i + kPrefetchRows < h) PrefetchForWrite(dmax_.row(i + kPrefetchRows), row_bytes);
+    if (i + kPrefetchRows < end) PrefetchForWrite(dmax_.row(i + kPrefetchRows), row_bytes);
     const uint16_t* current[kNumCells];  // from old row i
     const uint16_t* other[kNumCells];    // from old row i - drow; row i where outside
     for (int c : {0, 1}) {

@@ -26,7 +26,10 @@ std::string Load(const std::string& path) {
   void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (handle == nullptr) {
     const char* why = ::dlerror();
-    return why != nullptr ? why : "dlopen failed";
+    std::string text = why != nullptr ? why : "dlopen failed";
+    // dlerror starts with the path, which the error names already.
+    if (text.rfind(path + ": ", 0) == 0) text.erase(0, path.size() + 2);
+    return text;
   }
   GlApi api;
   std::string first_missing;
@@ -36,6 +39,7 @@ std::string Load(const std::string& path) {
     if (slot == nullptr && missing++ == 0) first_missing = name;
   });
   if (missing > 0) {
+    ::dlclose(handle);  // not Mesa, or not all of it: nothing of it is used
     return "it lacks " + first_missing +
            (missing > 1 ? " and " + std::to_string(missing - 1) + " more entry points" : "");
   }
