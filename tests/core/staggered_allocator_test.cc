@@ -5,7 +5,11 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <memory>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -15,6 +19,27 @@ namespace daasim {
 namespace {
 
 size_t PageOffset(const void* p) { return reinterpret_cast<uintptr_t>(p) % 4096; }
+
+std::string ReadSmallFile(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// AnonHugePages (kB) of the mapping in /proc/self/smaps that holds `p`.
+size_t AnonHugeKb(const void* p) {
+  std::ifstream smaps("/proc/self/smaps");
+  const auto at = reinterpret_cast<uintptr_t>(p);
+  bool inside = false;
+  for (std::string line; std::getline(smaps, line);) {
+    unsigned long begin = 0, end = 0;
+    if (std::sscanf(line.c_str(), "%lx-%lx ", &begin, &end) == 2 && line.find(':') > 8) {
+      inside = at >= begin && at < end;
+    } else if (inside && line.rfind("AnonHugePages:", 0) == 0) {
+      return std::stoul(line.substr(14));
+    }
+  }
+  return 0;
+}
 
 // Distance between two offsets within a page, around the page (4032 and 0 are 64 apart).
 size_t CircularDistance(size_t a, size_t b) {
@@ -49,7 +74,39 @@ TEST(StaggeredAllocatorTest, SixtyFourBlocksUseEverySixtyFourByteOffset) {
     EXPECT_FALSE(seen[offset / 64]) << "offset " << offset << " twice";
     seen[offset / 64] = true;
   }
-  for (void* b : blocks) FreeStaggered(b);
+  for (void* b : blocks) FreeStaggered(b, kStaggerMinBytes);
+}
+
+// Blocks of kHugePageMinBytes and more also spread over 128 KB, the L2's set period: huge
+// pages are physically contiguous, so only the offset separates two images' sets.
+TEST(StaggeredAllocatorTest, LargeBlocksSpreadOverTheL2SetPeriod) {
+  std::array<ImageT<float>, 5> images;
+  for (auto& im : images) im.Resize(1024, 768);
+  for (size_t i = 0; i < images.size(); ++i) {
+    const auto at = reinterpret_cast<uintptr_t>(images[i].data());
+    EXPECT_EQ(at % 64, 0u) << i;
+    EXPECT_LT(at % (size_t{2} << 20), kHugeStaggerSpan) << i;  // just past a 2 MB boundary
+    for (size_t j = 0; j < i; ++j) {
+      const size_t a = at % kHugeStaggerSpan,
+                   b = reinterpret_cast<uintptr_t>(images[j].data()) % kHugeStaggerSpan;
+      const size_t d = a > b ? a - b : b - a;
+      EXPECT_GE(std::min(d, kHugeStaggerSpan - d), size_t{16} << 10) << j << " and " << i;
+    }
+  }
+}
+
+// The huge-page hint takes where the kernel allows it (transparent_hugepage not "never"):
+// once touched, the block's mapping holds huge pages (/proc/self/smaps AnonHugePages).
+TEST(StaggeredAllocatorTest, LargeBlocksAreBackedByHugePages) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "ASan's allocator maps its own blocks";
+#endif
+  const std::string mode = ReadSmallFile("/sys/kernel/mm/transparent_hugepage/enabled");
+  if (mode.empty() || mode.find("[never]") != std::string::npos) {
+    GTEST_SKIP() << "transparent huge pages are off here: " << mode;
+  }
+  ImageT<float> image(1024, 768, 1.0f);  // 3 MB: at least one whole 2 MB page
+  EXPECT_GE(AnonHugeKb(image.data()), 2048u);
 }
 
 // Whole blocks are usable (ASan checks the bounds) and freed with the matching delete.
@@ -60,10 +117,10 @@ TEST(StaggeredAllocatorTest, BlocksAreWritableEndToEndAndFreed) {
       p[0] = 1;
       p[bytes - 1] = 2;
       EXPECT_EQ(p[0] + p[bytes - 1], 3);
-      FreeStaggered(p);
+      FreeStaggered(p, bytes);
     }
   }
-  FreeStaggered(nullptr);
+  FreeStaggered(nullptr, 0);
 }
 
 // Images behave as before on both sides of the size threshold: copies, moves, resizes.

@@ -20,11 +20,22 @@ namespace daasim {
 // pages per block, and small images are not where the time goes.
 inline constexpr size_t kStaggerMinBytes = size_t{64} << 10;
 
-// `bytes` at the next staggered offset (a multiple of 64 below 4096). Throws
-// std::bad_alloc like operator new.
+// Blocks of this size and more (a 1024×768 float or uint16 image) are also backed by
+// transparent huge pages: the block is 2 MB aligned, rounded up to 2 MB pages and marked
+// MADV_HUGEPAGE. The first touch of a 4 KB page cost 10–13 µs on the project's VM (a
+// hypervisor fault), so the filters' first frame paid 50–65 ms for 20 MB of state at
+// 1024×768 and ≈ 0.5 s at AOT's 2448×2048; a huge page costs about 0.35 µs per 4 KB.
+// Such blocks move through 128 KB rather than 4 KB, so that images side by side also
+// spread over the L2's sets, which physically contiguous 2 MB pages no longer shuffle.
+inline constexpr size_t kHugePageMinBytes = size_t{1} << 20;
+inline constexpr size_t kHugeStaggerSpan = size_t{128} << 10;
+
+// `bytes` at the next staggered offset: a multiple of 64 below 4096 (below 128 KB for a
+// block of kHugePageMinBytes or more, the same offset modulo 4096). Throws std::bad_alloc
+// like operator new.
 void* AllocateStaggered(size_t bytes);
-// Frees a block from AllocateStaggered.
-void FreeStaggered(void* block) noexcept;
+// Frees a block from AllocateStaggered; `bytes` as it was allocated with.
+void FreeStaggered(void* block, size_t bytes) noexcept;
 // The offset within its page of the block the next call of AllocateStaggered returns (tests).
 size_t NextStaggerOffset();
 
@@ -49,7 +60,7 @@ struct StaggeredAllocator {
   // The standard hands back the n that allocate was given, so both take the same branch.
   void deallocate(T* p, size_t n) noexcept {
     if (Staggered(n)) {
-      FreeStaggered(p);
+      FreeStaggered(p, n * sizeof(T));
     } else {
       std::allocator<T>().deallocate(p, n);
     }
