@@ -7,7 +7,7 @@ target_include_directories(daasim_media_codecs PRIVATE ${CMAKE_CURRENT_SOURCE_DI
 
 daasim_add_module(media
   SOURCES src/codecs.cc
-  DEPS daasim::core opencv_core ${CMAKE_DL_LIBS})
+  DEPS daasim::core opencv_core)
 target_compile_definitions(daasim_media PRIVATE
   DAASIM_MEDIA_MODULE_PATH="$<TARGET_FILE:daasim_media_codecs>")
 # Whatever links daasim_media gets the module built too.

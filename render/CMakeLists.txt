@@ -1,7 +1,7 @@
 daasim_add_module(render
   SOURCES src/view.cc src/gl_api.cc src/gl_context.cc src/model.cc src/procedural.cc
     src/background.cc src/composite.cc src/distortion.cc src/auto_exposure.cc src/renderer.cc
-  DEPS daasim::core glm::glm TinyGLTF::TinyGLTF ${CMAKE_DL_LIBS})
+  DEPS daasim::core glm::glm TinyGLTF::TinyGLTF)
 # libOSMesa is opened on the first GlContext, not linked (src/gl_api.h says why): its
 # headers only, and the library by its soname so that a copied binary finds the system's.
 target_include_directories(daasim_render PRIVATE ${OSMESA_INCLUDE_DIRS})

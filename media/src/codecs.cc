@@ -3,11 +3,11 @@
 #include <dlfcn.h>
 
 #include <atomic>
-#include <cstdlib>
 #include <mutex>
 
 #include "codecs_module.h"
 #include "daasim/core/error.h"
+#include "daasim/core/shared_library.h"
 
 namespace daasim::media {
 namespace {
@@ -17,23 +17,17 @@ std::once_flag load_once;
 std::atomic<const internal::CodecsModule*> module{nullptr};
 std::string load_error, module_path;
 
-std::string ModulePath() {
-  const char* env = std::getenv("DAASIM_MEDIA_MODULE");
-  return env != nullptr && *env != '\0' ? env : DAASIM_MEDIA_MODULE_PATH;
-}
-
 // Opened once; never closed (OpenCV's codecs keep threads and static state).
 const internal::CodecsModule& Module() {
   std::call_once(load_once, [] {
-    module_path = ModulePath();
-    void* handle = ::dlopen(module_path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    if (handle == nullptr) {
-      const char* why = ::dlerror();
-      load_error = why != nullptr ? why : "dlopen failed";
+    const SharedLibrary lib = OpenSharedLibrary("DAASIM_MEDIA_MODULE", DAASIM_MEDIA_MODULE_PATH);
+    module_path = lib.path;
+    if (lib.handle == nullptr) {
+      load_error = lib.error;
       return;
     }
     using Entry = const internal::CodecsModule* (*)();
-    auto entry = reinterpret_cast<Entry>(::dlsym(handle, "daasim_media_codecs_module"));
+    auto entry = reinterpret_cast<Entry>(::dlsym(lib.handle, "daasim_media_codecs_module"));
     if (entry == nullptr) {
       load_error = "no daasim_media_codecs_module symbol";
       return;

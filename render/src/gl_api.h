@@ -6,6 +6,8 @@
 // Like a GL loader (glad), each name below is a macro for a pointer in gl_api, so the
 // calls read as plain GL. daasim does not link libOSMesa: a GL call missing from
 // DAASIM_GL_FUNCTIONS fails to link, it does not load anything behind the list's back.
+// The #define list at the end repeats DAASIM_GL_FUNCTIONS (the preprocessor cannot make
+// a #define): a name in one and not the other fails to compile or to link, never quietly.
 // Include this after every other header that declares GL functions.
 
 #include <GL/gl.h>
